@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(tpsmooth VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TPSMOOTH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TPSMOOTH_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+include(cmake/warnings.cmake)
+
+# Every dependency is a Debian package found on the system; nothing is fetched.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(DXFLIB REQUIRED IMPORTED_TARGET dxflib)
+
+file(GLOB_RECURSE TPSMOOTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(tpsmooth STATIC ${TPSMOOTH_SOURCES})
+add_library(tpsmooth::tpsmooth ALIAS tpsmooth)
+target_include_directories(tpsmooth PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(tpsmooth
+  PUBLIC Eigen3::Eigen fmt::fmt
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::DXFLIB)
+tpsmooth_warnings(tpsmooth)
+
+file(GLOB TPSMOOTH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
+add_executable(tpsmooth_cli ${TPSMOOTH_CLI_SOURCES})
+set_target_properties(tpsmooth_cli PROPERTIES OUTPUT_NAME tpsmooth)
+target_link_libraries(tpsmooth_cli PRIVATE tpsmooth CLI11::CLI11 nlohmann_json::nlohmann_json)
+tpsmooth_warnings(tpsmooth_cli)
+
+if(TPSMOOTH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TPSMOOTH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,58 @@
+# tpsmooth: the two commands of a fresh Debian 12 machine (as root).
+#   make demo   install missing packages, build (Release), smooth a bundled example
+#   make test   same set-up, then every test through ctest
+# Also: make build, make bench (Google Benchmark, not part of the tests), make clean.
+
+BUILD_DIR ?= build
+JOBS      ?= $(shell nproc)
+SUDO      := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+TPSMOOTH  := $(BUILD_DIR)/bin/tpsmooth
+
+# Debian packages the build needs.
+BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev \
+                  libcli11-dev libdxflib-dev libgtest-dev libgmock-dev libbenchmark-dev
+# Debian packages only the tests need: LinuxCNC's rs274 interpreter judges our
+# G-code. Installed without recommends, which would pull a real-time kernel.
+TEST_PACKAGES := linuxcnc-uspace
+
+.PHONY: all deps deps-test configure build demo test bench clean
+
+all: build
+
+# Install each package only when it is missing (apt-get update once, first).
+define apt_install_missing
+	@missing=""; for p in $(1); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "tpsmooth: installing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $(2) $$missing; \
+	fi
+endef
+
+deps:
+	$(call apt_install_missing,$(BUILD_PACKAGES),)
+
+deps-test: deps
+	$(call apt_install_missing,$(TEST_PACKAGES),--no-install-recommends)
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@./examples/demo.sh $(TPSMOOTH)
+
+test: deps-test configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+bench: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench
+	$(BUILD_DIR)/bin/tpsmooth_bench
+
+clean:
+	rm -rf $(BUILD_DIR)

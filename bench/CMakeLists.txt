@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB TPSMOOTH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+add_executable(tpsmooth_bench ${TPSMOOTH_BENCH_SOURCES})
+target_link_libraries(tpsmooth_bench PRIVATE tpsmooth benchmark::benchmark benchmark::benchmark_main)
+tpsmooth_warnings(tpsmooth_bench)
+# Built by `make bench`, never by `make test`.
+set_target_properties(tpsmooth_bench PROPERTIES EXCLUDE_FROM_ALL TRUE)

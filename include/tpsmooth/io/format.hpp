@@ -1,0 +1,45 @@
+#pragma once
+// File format selection and the read/write entry points of every format.
+// Readers throw ParseError (FILE:LINE:COL) or IoError; writers write a
+// temporary file in the target folder and rename it when complete.
+
+#include <optional>
+#include <string>
+
+#include "tpsmooth/io/program.hpp"
+
+namespace tpsmooth::io {
+
+enum class Format { json, csv, gcode, dxf };
+
+// Options that change how a file becomes passes.
+struct ReadOptions {
+    double break_angle_deg = 30.0;  // G-code: split a pass at sharper corners
+};
+
+// How G-code is written.
+enum class GcodeStyle {
+    automatic,  // G5 for XY passes (cubic; other degrees G5.2), G1 for 3-D passes
+    g1,         // G1 polylines everywhere
+    g5_2,       // G5.2 NURBS blocks for XY passes
+};
+
+struct WriteOptions {
+    GcodeStyle gcode_style = GcodeStyle::automatic;
+    double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline
+};
+
+// Format from a name ("json", "csv", "gcode", "ngc", "nc", "tap", "dxf"...);
+// std::nullopt when unknown.
+std::optional<Format> format_from_name(const std::string& name);
+// Format from the file extension, or from `override_name` when given.
+// Throws Error naming the extension and the known ones.
+Format format_for(const std::string& path, const std::optional<std::string>& override_name = {});
+std::string format_name(Format f);
+
+Program read_program(const std::string& path, Format format, const ReadOptions& options = {});
+// Writes atomically. Throws IoError; never touches `path` when it fails.
+void write_program(const std::string& path, const Program& program, Format format,
+                   const WriteOptions& options = {});
+
+}  // namespace tpsmooth::io

@@ -1,0 +1,56 @@
+#pragma once
+// The program model every reader produces and every writer consumes: the
+// feed passes of a tool path as B-splines, and, for G-code, every other line
+// in its original place.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "tpsmooth/bspline/bspline.hpp"
+
+namespace tpsmooth::io {
+
+// The modal G-code state in force at a pass, so that a writer can emit the
+// pass and restore the state the following verbatim lines rely on.
+struct GcodeState {
+    bool inch = false;         // G20 active (coordinates in the file are inches)
+    bool incremental = false;  // G91 active
+    int motion_after = 1;      // motion mode the source had after the pass (0, 1, 2, 3, 5...)
+    std::optional<double> feed;  // F in force, in program units per minute
+    Vec3 start_position;         // absolute position before the pass, mm
+    bool feed_word_in_pass = false;  // the pass's first move carried an F word
+};
+
+// One maximal run of feed moves, held exactly (G5, or within documented
+// tolerances: G1 interpolation, arcs) as a B-spline in millimetres.
+struct Pass {
+    BSpline path;
+    std::size_t source_line = 0;  // first input line of the pass, 1-based (0: none)
+    std::size_t source_line_end = 0;  // last input line of the pass
+    GcodeState gcode;             // meaningful only for passes read from G-code
+};
+
+// A line outside the passes (header, comments, tool changes, rapids, ...),
+// copied through unchanged.
+struct VerbatimLine {
+    std::string text;
+};
+
+// A reference to passes[index] at this place of the program.
+struct PassRef {
+    std::size_t index;
+};
+
+struct Program {
+    std::vector<Pass> passes;
+    // For programs read from G-code: the order of lines and passes. Empty for
+    // formats that hold only paths (JSON, CSV, DXF): writers then make their
+    // own header and footer.
+    std::vector<std::variant<VerbatimLine, PassRef>> items;
+    std::string units = "mm";  // units of the source file ("mm" or "inch"); paths are always mm
+};
+
+}  // namespace tpsmooth::io

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE TPSMOOTH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(tpsmooth_tests ${TPSMOOTH_TEST_SOURCES})
+target_link_libraries(tpsmooth_tests PRIVATE tpsmooth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(tpsmooth_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests of the command line run the real binary on files in tests/data.
+target_compile_definitions(tpsmooth_tests PRIVATE
+  TPSMOOTH_CLI="$<TARGET_FILE:tpsmooth_cli>"
+  TPSMOOTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TPSMOOTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(tpsmooth_tests tpsmooth_cli)
+tpsmooth_warnings(tpsmooth_tests)
+gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
