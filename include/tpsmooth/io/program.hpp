@@ -20,13 +20,15 @@ struct GcodeState {
     bool incremental = false;  // G91 active
     int motion_after = 1;      // motion mode the source had after the pass (0, 1, 2, 3, 5...)
     std::optional<double> feed;  // F in force, in program units per minute
-    Vec3 start_position;         // absolute position before the pass, mm
+    Vec3 start_position = Vec3::Zero();  // absolute position before the pass, mm
     bool feed_word_in_pass = false;  // the pass's first move carried an F word
 };
 
 // One maximal run of feed moves, held exactly (G5, or within documented
 // tolerances: G1 interpolation, arcs) as a B-spline in millimetres.
 struct Pass {
+    explicit Pass(BSpline p, std::size_t line = 0) : path(std::move(p)), source_line(line) {}
+
     BSpline path;
     std::size_t source_line = 0;  // first input line of the pass, 1-based (0: none)
     std::size_t source_line_end = 0;  // last input line of the pass

@@ -1,0 +1,28 @@
+#pragma once
+// Options every command that writes a path shares, and saving with them.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tpsmooth/io/format.hpp"
+
+namespace tpsmooth::cli {
+
+struct OutputOptions {
+    std::optional<std::string> format;  // --to: overrides the extension
+    io::WriteOptions write;
+    bool in_place = false;
+};
+
+void add_output_options(CLI::App& cmd, OutputOptions& options);
+
+// Throws Error when `out` names the same file as `in` and in_place is off:
+// an input is never overwritten by accident.
+void check_not_overwriting_input(const std::string& in, const std::string& out, bool in_place);
+
+// Writes atomically (temporary file + rename).
+void save(const std::string& path, const io::Program& program, const OutputOptions& options);
+
+}  // namespace tpsmooth::cli
