@@ -14,6 +14,9 @@ double curvature(const BSpline& s, double t);
 // Eq. 3.3: split the Bezier segment containing t at t, take the first three
 // control points P0, P1, P2 of the part after t (before t at t = t_max):
 // kappa = ((n-1)/n) * h / a^2, a = |P1 - P0|, h = distance of P2 from line P0P1.
+// (For t in the second half of its span the last three points of the part
+// before t are used instead, read backwards: the same value, but the longer
+// polygon keeps full precision.)
 double curvature_control_polygon(const BSpline& s, double t);
 
 // The sample parameters of the paper's 'precision': `precision` parameter-
