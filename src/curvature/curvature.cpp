@@ -73,7 +73,7 @@ double bezier_curvature(const Local& pts, int degree, double length, double u) {
 
 void check_precision(int precision) {
     if (precision < 1)
-        throw Error(fmt::format("curvature precision {}, expected at least 1 sample per span", precision));
+        throw Error(fmt::format("error: curvature precision {}, expected at least 1 sample per span", precision));
 }
 
 }  // namespace
