@@ -1,0 +1,115 @@
+// The tpsmooth-spline JSON format: exact round trips and located errors.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <sstream>
+
+#include "tpsmooth/bspline/knots.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/io/json.hpp"
+
+using namespace tpsmooth;
+using namespace tpsmooth::io;
+
+namespace {
+
+BSpline random_spline(std::mt19937& rng, int degree, int dimension) {
+    std::uniform_real_distribution<double> u(-100, 100);
+    const int n = degree + 1 + static_cast<int>(rng() % 6);
+    std::vector<double> interior;
+    for (int i = 0; i < n - degree - 1; ++i) interior.push_back(std::uniform_real_distribution<double>(0.1, 9.9)(rng));
+    std::sort(interior.begin(), interior.end());
+    std::vector<Vec3> pts;
+    for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), dimension == 3 ? u(rng) : 0.0);
+    return BSpline(degree, clamped_knots(degree, 0.0, 10.0, interior), pts, dimension);
+}
+
+std::string expect_parse_error(const std::string& text) {
+    try {
+        read_json(text, "in.json");
+    } catch (const ParseError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no ParseError for: " << text;
+    return {};
+}
+
+}  // namespace
+
+TEST(Json, WriteThenReadIsBitExactForEveryDegreeAndDimension) {
+    std::mt19937 rng(42);
+    for (int dim : {2, 3})
+        for (int degree = 1; degree <= 7; ++degree) {
+            Program p;
+            p.passes.emplace_back(random_spline(rng, degree, dim));
+            std::ostringstream out;
+            write_json(out, p);
+            const Program back = read_json(out.str(), "mem.json");
+            ASSERT_EQ(back.passes.size(), 1u);
+            const BSpline& a = p.passes[0].path;
+            const BSpline& b = back.passes[0].path;
+            EXPECT_EQ(a.degree(), b.degree());
+            EXPECT_EQ(a.dimension(), b.dimension());
+            EXPECT_EQ(a.knots(), b.knots());  // shortest round-trip text: exact
+            ASSERT_EQ(a.size(), b.size());
+            for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.control_points()[i], b.control_points()[i]);
+        }
+}
+
+TEST(Json, SeveralPassesUseThePathsArray) {
+    std::mt19937 rng(7);
+    Program p;
+    p.passes.emplace_back(random_spline(rng, 3, 2));
+    p.passes.emplace_back(random_spline(rng, 2, 3));
+    std::ostringstream out;
+    write_json(out, p);
+    EXPECT_NE(out.str().find("\"paths\""), std::string::npos);
+    const Program back = read_json(out.str(), "mem.json");
+    ASSERT_EQ(back.passes.size(), 2u);
+    EXPECT_EQ(back.passes[1].path.degree(), 2);
+    EXPECT_EQ(back.passes[1].path.dimension(), 3);
+}
+
+TEST(Json, HandWrittenFileGivesItsSpline) {
+    // Given the issue's schema with a degree-1 spline from (0,0) to (2,4),
+    // when read, then its midpoint is (1,2) (hand computation).
+    const Program p = read_json(
+        R"({"format":"tpsmooth-spline","version":1,"units":"mm","degree":1,"knots":[0,0,1,1],"control_points":[[0,0],[2,4]]})",
+        "a.json");
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_DOUBLE_EQ(p.passes[0].path.eval(0.5).x(), 1.0);
+    EXPECT_DOUBLE_EQ(p.passes[0].path.eval(0.5).y(), 2.0);
+}
+
+TEST(Json, InchUnitsAreConvertedToMillimetres) {
+    const Program p = read_json(
+        R"({"format":"tpsmooth-spline","version":1,"units":"inch","degree":1,"knots":[0,0,1,1],"control_points":[[0,0],[1,2]]})",
+        "a.json");
+    EXPECT_DOUBLE_EQ(p.passes[0].path.back().y(), 50.8);
+}
+
+TEST(Json, ErrorsAreLocatedAndSayWhatWasExpected) {
+    EXPECT_EQ(expect_parse_error(""), "in.json:1:1: error: empty file, expected a tpsmooth-spline JSON object");
+    // NaN is no JSON literal: the parser stops at it (line 2, column 1).
+    EXPECT_EQ(expect_parse_error("{\"format\":\"tpsmooth-spline\",\n NaN}").substr(0, 12), "in.json:2:2:");
+    const std::string head = R"({"format":"tpsmooth-spline","version":1,"units":"mm",)";
+    EXPECT_EQ(expect_parse_error(head + "\n\"degree\":3,\"knots\":[0,0,0,1,0.5,1,1,1],\"control_points\":[[0,0],[1,1],[2,0],[3,1],[4,0]]}"),
+              "in.json:2:12: error: knot 5 (0.5) < knot 4 (1), expected non-decreasing knots");
+    EXPECT_NE(expect_parse_error(head + R"("degree":2,"knots":[0,0,1,1],"control_points":[[0,0],[1,1]]})")
+                  .find("expected control points + degree + 1"),
+              std::string::npos);
+    EXPECT_NE(expect_parse_error(head + R"("degree":9,"knots":[0,1],"control_points":[[0,0]]})")
+                  .find("degree 9, expected an integer from 1 to 7"),
+              std::string::npos);
+    EXPECT_NE(expect_parse_error(head + R"("degree":1,"knots":[0,0.5,1,1],"control_points":[[0,0],[1,1]]})")
+                  .find("expected a clamped start"),
+              std::string::npos);
+    EXPECT_NE(expect_parse_error(head + R"("degree":1,"knots":[0,0,1,1],"control_points":[[0,0],[1,1,1]]})")
+                  .find("control point 1 has 3 coordinates, expected 2"),
+              std::string::npos);
+    EXPECT_NE(expect_parse_error(head + R"("degree":1,"knots":[0,0,1,1],"control_points":[[0,0],[1,1e999]]})")
+                  .find("expected a finite number"),
+              std::string::npos);
+    EXPECT_NE(expect_parse_error(R"({"format":"svg","version":1})").find("expected \"tpsmooth-spline\""),
+              std::string::npos);
+}
