@@ -25,4 +25,19 @@ inline constexpr double same_point = 1e-9;
 // A pass whose Z varies by less than this (mm) is planar.
 inline constexpr double planar_z = 1e-9;
 
+// G2/G3 whose end radius differs from its start radius: LinuxCNC 2.9
+// (interp_arc.cc, arc_data_ijk) rejects the arc when the difference exceeds
+// 100 x this, or exceeds this while the relative difference exceeds
+// gcode_arc_radius_rel. 2*0.01*sqrt(2) mm (CENTER_ARC_RADIUS_TOLERANCE_MM);
+// in G20 programs 2*0.001*sqrt(2) inch is used, compared in inches.
+inline constexpr double gcode_arc_radius_mm = 2 * 0.01 * 1.4142135623730951;
+inline constexpr double gcode_arc_radius_inch = 2 * 0.001 * 1.4142135623730951;
+inline constexpr double gcode_arc_radius_rel = 0.001;
+
+// G2/G3 R form: a radius shorter than half the chord by at most this is
+// taken as half the chord (LinuxCNC RADIUS_TOLERANCE_INCH = 0.00005 inch,
+// 0.00127 mm); shorter still is an error.
+inline constexpr double gcode_r_form_mm = 0.00005 * 25.4;
+inline constexpr double gcode_r_form_inch = 0.00005;
+
 }  // namespace tpsmooth::tol

@@ -1,13 +1,823 @@
+// G-code reader: LinuxCNC / RS274NGC program -> passes (B-splines, mm) and
+// verbatim lines. The writer is in gcode_writer.cpp.
+//
+// Decisions (see also the README section on G-code):
+// - A pass is a maximal run of feed moves (G1 with XY motion, G2/G3, G5,
+//   G5.1, G5.2..G5.3). It ends at a rapid (G0), a pure-Z G1 (plunge or
+//   retract, |dXY| < tol::same_point), G28/G30/G53 moves, any line with a
+//   non-motion word (M, S, T, F with a new value, G17, G43, ...: a pass never
+//   spans a tool, spindle, coolant or feed change), an active comment
+//   ((MSG, ...)), a block-delete line, and at a corner sharper than
+//   ReadOptions::break_angle_deg between the end tangent of one move and the
+//   start tangent of the next (the corner point ends one pass and starts the
+//   next).
+// - Blank lines, plain comment lines and zero-length moves inside a pass are
+//   absorbed by it (not reproduced by the writer); after the pass's last move
+//   they stay verbatim lines.
+// - A move line that also carries other words (`N120 G1 X1 Y2 M8`) is split:
+//   the other words (RS274NGC runs them before the motion) become a verbatim
+//   line before the pass, the motion words (G1 X Y Z and the arc/spline
+//   words) go into the pass. N numbers of pass lines are dropped; a rest with
+//   only an N number is dropped.
+// - Paths are in mm (G20 values scaled by 25.4), absolute (G91 accumulated),
+//   dimension 3 (Z is part of the programmed path; BSpline::is_planar()
+//   tells the XY passes). Before any move the position is X0 Y0 Z0, as in
+//   LinuxCNC's interpreter; after G28/G30/G53 the moved axes are unknown
+//   until programmed again, and a pass may not start from an unknown axis.
+// - Block-delete lines ('/') are assumed to run (rs274's default) and are
+//   always verbatim.
+// - Lines after M2/M30 are verbatim and not interpreted (the controller
+//   stops there).
+
 #include "tpsmooth/io/gcode.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/bspline/arc.hpp"
+#include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {
-// Placeholder until the reader lands.
-Program read_gcode(std::string_view, const std::string& file_name, const ReadOptions&) {
-    throw Unsupported(file_name + ": G-code reading is not implemented yet");
+namespace {
+
+using detail::LexedLine;
+using detail::Word;
+using detail::code_times_ten;
+
+constexpr double mm_per_inch = 25.4;
+
+// Motion modes, G number times ten.
+constexpr int mode_none = -1;
+constexpr int mode_rapid = 0;
+constexpr int mode_line = 10;
+constexpr int mode_cw = 20;
+constexpr int mode_ccw = 30;
+constexpr int mode_cubic = 50;
+constexpr int mode_quadratic = 51;
+constexpr int mode_nurbs = 52;
+constexpr int mode_nurbs_end = 53;
+constexpr int mode_cancel = 800;
+
+const char* const expected_g_words =
+    "expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a non-motion word "
+    "(G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 "
+    "G94 G95 G96 G97 G98 G99)";
+
+std::string g_name(int code10) {
+    return code10 % 10 == 0 ? fmt::format("G{}", code10 / 10) : fmt::format("G{}.{}", code10 / 10, code10 % 10);
 }
-void write_gcode(std::ostream&, const Program&, const WriteOptions&) {
-    throw Unsupported("G-code writing is not implemented yet");
+
+// Why a G word is refused, or empty when it is accepted.
+std::optional<std::string> unsupported_g_reason(int c) {
+    switch (c) {
+        case 0: case 10: case 20: case 30: case 50: case 51: case 52: case 53:
+        case 40: case 170: case 180: case 190: case 200: case 210: case 280: case 300:
+        case 400: case 430: case 431: case 490: case 530:
+        case 540: case 550: case 560: case 570: case 580: case 590: case 591: case 592: case 593:
+        case 610: case 611: case 640: case 800: case 900: case 910: case 901: case 911:
+        case 940: case 950: case 960: case 970: case 980: case 990:
+            return std::nullopt;
+        case 330: case 331: return "spindle-synchronized motion";
+        case 382: case 383: case 384: case 385: return "probing";
+        case 410: case 420: case 411: case 421: return "cutter radius compensation";
+        case 730: case 740: case 760: case 810: case 820: case 830: case 840: case 850:
+        case 860: case 870: case 880: case 890: return "canned cycle";
+        case 100: return "setting offsets";
+        case 920: case 921: case 922: case 923: return "coordinate system offset";
+        case 930: return "inverse time feed";
+        case 70: case 80: return "lathe diameter mode";
+        case 171: case 181: case 191: return "UVW plane";
+        default: return "unknown";
+    }
 }
+
+struct Piece {
+    bool is_line = true;
+    Vec3 start;
+    Vec3 end;
+    std::optional<BSpline> spline;  // arcs and G5/G5.1/G5.2 pieces
+};
+
+// First nonzero direction from an end of a control polygon: for a clamped
+// spline it is the end tangent (P1 - P0 unless P1 coincides with P0).
+Vec3 polygon_direction(const std::vector<Vec3>& p, bool at_start) {
+    const std::size_t n = p.size();
+    for (std::size_t k = 1; k < n; ++k) {
+        const Vec3 d = at_start ? Vec3(p[k] - p[0]) : Vec3(p[n - 1] - p[n - 1 - k]);
+        if (d.norm() > tol::same_point) return d;
+    }
+    return Vec3::Zero();
+}
+
+Vec3 start_tangent(const Piece& piece) {
+    return piece.is_line ? Vec3(piece.end - piece.start) : polygon_direction(piece.spline->control_points(), true);
+}
+Vec3 end_tangent(const Piece& piece) {
+    return piece.is_line ? Vec3(piece.end - piece.start) : polygon_direction(piece.spline->control_points(), false);
+}
+
+// Moves the first and last control point onto `start` and `end` exactly and
+// the others by the blend of both corrections: a spiral G2/G3 (radii differ
+// within LinuxCNC's tolerance) ends where it was programmed.
+BSpline pinned_ends(const BSpline& s, const Vec3& start, const Vec3& end) {
+    std::vector<Vec3> p = s.control_points();
+    const Vec3 d0 = start - p.front();
+    const Vec3 d1 = end - p.back();
+    const double last = static_cast<double>(p.size() - 1);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double w = static_cast<double>(k) / last;
+        p[k] += (1.0 - w) * d0 + w * d1;
+    }
+    p.front() = start;
+    p.back() = end;
+    return s.with_control_points(std::move(p));
+}
+
+class Reader {
+public:
+    Reader(const std::string& file, const ReadOptions& options) : file_(file), options_(options) {}
+
+    Program read(std::string_view text);
+
+private:
+    struct Run {
+        bool open = false;
+        std::vector<Piece> pieces;
+        GcodeState state;
+        std::size_t first_line = 0;
+        std::size_t last_line = 0;
+    };
+
+    [[noreturn]] void fail(int column, const std::string& message) const {
+        throw ParseError(file_, line_number_, column, message);
+    }
+
+    void process(std::string_view text);
+    void verbatim(std::string_view text) { program_.items.emplace_back(VerbatimLine{std::string(text)}); }
+    void hold(std::string_view text) {
+        if (run_.open) {
+            pending_.emplace_back(text);
+        } else {
+            verbatim(text);
+        }
+    }
+    void close_run();
+    void add_piece(Piece piece, bool feed_word, std::size_t first_line);
+    double scale() const { return inch_ ? mm_per_inch : 1.0; }
+    Vec3 target(const std::array<const Word*, 26>& w) const;
+    void require_known_start(int column) const;
+    Piece arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const;
+
+    const std::string file_;
+    ReadOptions options_;
+    int line_number_ = 0;
+    bool ended_ = false;
+
+    bool inch_ = false;
+    bool incremental_ = false;
+    bool arc_absolute_ = false;
+    int plane_ = 170;
+    int motion_ = mode_none;
+    std::optional<double> feed_;
+    Vec3 pos_ = Vec3::Zero();
+    std::array<int, 3> unknown_since_{0, 0, 0};  // line that made an axis unknown, 0 = known
+    std::optional<Vec3> g5_mirror_;                // previous G5's (-P, -Q) in mm, right after a G5
+    std::optional<std::string> units_;
+
+    bool in_nurbs_ = false;
+    int nurbs_line_ = 0;
+    int nurbs_column_ = 0;
+    int nurbs_order_ = 3;
+    bool nurbs_feed_word_ = false;
+    Vec3 nurbs_base_;
+    std::vector<Vec3> nurbs_points_;
+
+    Run run_;
+    std::vector<std::string> pending_;
+    Program program_;
+};
+
+Program Reader::read(std::string_view text) {
+    bool any = false;
+    for (const char c : text) {
+        if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+            any = true;
+            break;
+        }
+    }
+    if (!any) throw ParseError(file_, 1, 1, "empty file, expected G-code");
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+        std::size_t end = text.find('\n', begin);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view line = text.substr(begin, end - begin);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        ++line_number_;
+        process(line);
+        begin = end + 1;
+    }
+    if (in_nurbs_) {
+        throw ParseError(file_, nurbs_line_, nurbs_column_,
+                         "G5.2 NURBS block not closed, expected G5.3 after its control points");
+    }
+    close_run();
+    program_.units = units_.value_or("mm");
+    return std::move(program_);
+}
+
+void Reader::close_run() {
+    if (run_.open && !run_.pieces.empty()) {
+        std::vector<BSpline> parts;
+        std::vector<Vec3> points;
+        auto flush_points = [&] {
+            if (points.size() >= 2) parts.push_back(interpolate_cubic(points, 3));
+            points.clear();
+        };
+        for (const Piece& piece : run_.pieces) {
+            if (piece.is_line) {
+                if (points.empty()) points.push_back(piece.start);
+                points.push_back(piece.end);
+            } else {
+                flush_points();
+                parts.push_back(*piece.spline);
+            }
+        }
+        flush_points();
+        BSpline path = parts.size() == 1 ? parts.front() : concatenate(parts);
+        program_.items.emplace_back(PassRef{program_.passes.size()});
+        Pass pass{std::move(path)};
+        pass.source_line = run_.first_line;
+        pass.source_line_end = run_.last_line;
+        pass.gcode = run_.state;
+        program_.passes.push_back(std::move(pass));
+    }
+    run_ = Run{};
+    for (const std::string& line : pending_) verbatim(line);
+    pending_.clear();
+}
+
+Vec3 Reader::target(const std::array<const Word*, 26>& w) const {
+    Vec3 end = pos_;
+    const char axes[3] = {'X', 'Y', 'Z'};
+    for (int a = 0; a < 3; ++a) {
+        const Word* word = w[static_cast<std::size_t>(axes[a] - 'A')];
+        if (word == nullptr) continue;
+        const double v = word->value * scale();
+        end[a] = incremental_ ? end[a] + v : v;
+    }
+    return end;
+}
+
+void Reader::require_known_start(int column) const {
+    const char axes[3] = {'X', 'Y', 'Z'};
+    for (int a = 0; a < 3; ++a) {
+        if (unknown_since_[static_cast<std::size_t>(a)] != 0) {
+            fail(column, fmt::format("feed move from an unknown {} position (not programmed since the G28/G30/G53 "
+                                     "on line {}), expected a G0 or G1 to a known {} first",
+                                     axes[a], unknown_since_[static_cast<std::size_t>(a)], axes[a]));
+        }
+    }
+}
+
+Piece Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const {
+    const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    const std::string name = g_name(mode);
+    if (plane_ != 170) {
+        fail(column, fmt::format("unsupported {} in plane {} (arcs outside the XY plane), expected G17 arcs", name,
+                                 g_name(plane_)));
+    }
+    const bool ijk = word('I') || word('J') || word('K');
+    if (!ijk && !word('R')) {
+        fail(column, fmt::format("missing arc centre for {}: none of I J R given, expected I and J (centre) or R "
+                                 "(radius)", name));
+    }
+    if (ijk && word('R')) fail(word('R')->column, fmt::format("{} with both R and I/J, expected one of them", name));
+    if (word('K')) fail(word('K')->column, fmt::format("K word with {} in the XY plane (G17), expected I and J", name));
+    const Vec3 start = pos_;
+    const double s = scale();
+    Vec3 center = start;
+    if (ijk) {
+        if (arc_absolute_) {
+            if (!word('I') || !word('J')) {
+                fail(column, fmt::format("missing {} word in absolute centre arc (G90.1), expected both I and J",
+                                         word('I') ? 'J' : 'I'));
+            }
+            center.x() = word('I')->value * s;
+            center.y() = word('J')->value * s;
+        } else {
+            center.x() += word('I') ? word('I')->value * s : 0.0;
+            center.y() += word('J') ? word('J')->value * s : 0.0;
+        }
+    } else {
+        const Vec3 chord(end.x() - start.x(), end.y() - start.y(), 0.0);
+        const double length = chord.norm();
+        if (length < tol::same_point) {
+            fail(column, fmt::format("{} in R form ends at its start point, expected an end point away from the "
+                                     "start (a full circle needs I J)", name));
+        }
+        double r = std::abs(word('R')->value) * s;
+        const double half = length / 2.0;
+        const double r_tol = inch_ ? tol::gcode_r_form_inch * mm_per_inch : tol::gcode_r_form_mm;
+        if (r < half) {
+            if (half - r > r_tol) {
+                fail(word('R')->column, fmt::format("radius R{} too small to reach the end point (half chord {}), "
+                                                    "expected |R| >= half the chord",
+                                                    word('R')->value, half / s));
+            }
+            r = half;
+        }
+        const double h = std::sqrt(std::max(0.0, r * r - half * half));
+        const Vec3 left(-chord.y() / length, chord.x() / length, 0.0);
+        // Small arc (R > 0): the centre is left of the chord for G3, right for G2.
+        double side = mode == mode_ccw ? 1.0 : -1.0;
+        if (word('R')->value < 0) side = -side;
+        center = start + 0.5 * chord + side * h * left;
+    }
+    center.z() = 0.0;
+    const double r1 = std::hypot(start.x() - center.x(), start.y() - center.y());
+    const double r2 = std::hypot(end.x() - center.x(), end.y() - center.y());
+    if (r1 < tol::same_point || r2 < tol::same_point) {
+        fail(column, fmt::format("zero-radius {} (start or end point at the centre), expected a centre away from "
+                                 "both", name));
+    }
+    {
+        // LinuxCNC compares in program units (interp_arc.cc, arc_data_ijk).
+        const double abs_err = std::abs(r1 - r2) / s;
+        const double rel_err = std::abs(r1 - r2) / std::max(r1, r2);
+        const double abs_tol = inch_ ? tol::gcode_arc_radius_inch : tol::gcode_arc_radius_mm;
+        if (abs_err > 100.0 * abs_tol || (rel_err > tol::gcode_arc_radius_rel && abs_err > abs_tol)) {
+            fail(column, fmt::format("radius to end of arc differs from radius to start ({}: r1={:.4f} r2={:.4f} "
+                                     "{}), expected a difference within LinuxCNC's tolerance {:.4f} {} or {}%",
+                                     name, r1 / s, r2 / s, inch_ ? "inch" : "mm", abs_tol, inch_ ? "inch" : "mm",
+                                     100.0 * tol::gcode_arc_radius_rel));
+        }
+    }
+    const double a0 = std::atan2(start.y() - center.y(), start.x() - center.x());
+    const double a1 = std::atan2(end.y() - center.y(), end.x() - center.x());
+    const double two_pi = 2.0 * std::numbers::pi;
+    const bool closed = std::hypot(end.x() - start.x(), end.y() - start.y()) < tol::same_point;
+    double sweep = a1 - a0;
+    if (mode == mode_ccw) {
+        while (sweep <= 0.0) sweep += two_pi;
+        if (closed) sweep = two_pi;
+    } else {
+        while (sweep >= 0.0) sweep -= two_pi;
+        if (closed) sweep = -two_pi;
+    }
+    if (const Word* p = word('P')) {
+        const long turns = std::lround(p->value);
+        if (turns < 1 || std::abs(p->value - static_cast<double>(turns)) > 1e-9) {
+            fail(p->column, fmt::format("P{} turns of {}, expected a whole number >= 1", p->value, name));
+        }
+        sweep += static_cast<double>(turns - 1) * (sweep > 0 ? two_pi : -two_pi);
+    }
+    const Arc arc{center, r1, a0, sweep, start.z(), end.z()};
+    Piece piece;
+    piece.is_line = false;
+    piece.start = start;
+    piece.end = end;
+    piece.spline = pinned_ends(arc_to_cubic(arc, tol::arc_to_cubic, 3), start, end);
+    return piece;
+}
+
+void Reader::add_piece(Piece piece, bool feed_word, std::size_t first_line) {
+    if (run_.open && !run_.pieces.empty()) {
+        const Vec3 a = end_tangent(run_.pieces.back());
+        const Vec3 b = start_tangent(piece);
+        double angle = 180.0;
+        if (a.norm() > 0 && b.norm() > 0) {
+            const double c = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
+            angle = std::acos(c) * 180.0 / std::numbers::pi;
+        }
+        if (angle > options_.break_angle_deg) close_run();
+    }
+    if (!run_.open) {
+        run_.open = true;
+        run_.first_line = first_line;
+        run_.state.inch = inch_;
+        run_.state.incremental = incremental_;
+        run_.state.feed = feed_;
+        run_.state.feed_word_in_pass = feed_word;
+        run_.state.start_position = piece.start;
+    }
+    pending_.clear();  // comments and zero-length moves inside a pass belong to it
+    run_.pieces.push_back(std::move(piece));
+    run_.last_line = static_cast<std::size_t>(line_number_);
+}
+
+// The line without the characters of `removed` words, spaces collapsed;
+// empty when nothing but N numbers and comments would remain.
+std::string rest_of_line(std::string_view text, const LexedLine& line, const std::vector<const Word*>& removed) {
+    std::vector<bool> drop(text.size(), false);
+    bool keeps_word = false;
+    for (const Word& w : line.words) {
+        bool is_removed = false;
+        for (const Word* r : removed) is_removed = is_removed || r == &w;
+        if (is_removed) {
+            for (std::size_t k = w.begin; k < w.end && k < text.size(); ++k) drop[k] = true;
+        } else if (w.letter != 'N') {
+            keeps_word = true;
+        }
+    }
+    if (!keeps_word) return {};
+    std::string out;
+    for (std::size_t k = 0; k < text.size(); ++k) {
+        if (drop[k]) continue;
+        const char c = text[k];
+        const bool space = c == ' ' || c == '\t';
+        if (space && (out.empty() || out.back() == ' ')) continue;
+        out.push_back(space ? ' ' : c);
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out;
+}
+
+void Reader::process(std::string_view text) {
+    if (ended_) {
+        verbatim(text);
+        return;
+    }
+    const LexedLine line = detail::lex_line(text, file_, line_number_);
+    if (line.percent) {
+        close_run();
+        verbatim(text);
+        return;
+    }
+    if (line.empty()) {
+        bool active = false;
+        for (const auto& c : line.comments) active = active || detail::is_active_comment(c);
+        if (active || line.block_delete) {
+            if (in_nurbs_) fail(1, "active comment inside a G5.2 NURBS block, expected X Y P control points or G5.3");
+            close_run();
+            verbatim(text);
+        } else {
+            hold(text);
+        }
+        return;
+    }
+
+    // Sort the words: G and M codes, and one of every other letter.
+    std::array<const Word*, 26> w{};
+    std::vector<std::pair<int, const Word*>> g_codes;
+    const Word* motion_word = nullptr;
+    int motion_code = mode_none;
+    bool program_end = false;
+    for (const Word& word : line.words) {
+        const char l = word.letter;
+        if (l == 'G') {
+            const int c = code_times_ten(word.value);
+            if (c < 0) fail(word.column, fmt::format("unknown G-code word G{}, {}", word.value, expected_g_words));
+            if (const auto reason = unsupported_g_reason(c)) {
+                fail(word.column, fmt::format("{} G-code word {}{}, {}", *reason == "unknown" ? "unknown" : "unsupported",
+                                              g_name(c), *reason == "unknown" ? "" : " (" + *reason + ")",
+                                              expected_g_words));
+            }
+            const bool is_motion = c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 ||
+                                   c == 53 || c == mode_cancel;
+            if (is_motion) {
+                if (motion_word != nullptr) {
+                    fail(word.column, fmt::format("two motion words {} and {} on one line, expected one",
+                                                  g_name(motion_code), g_name(c)));
+                }
+                motion_word = &word;
+                motion_code = c;
+            } else {
+                g_codes.emplace_back(c, &word);
+            }
+            continue;
+        }
+        if (l == 'M') {
+            const int c = code_times_ten(word.value);
+            if (c == 980 || c == 990) {
+                fail(word.column, fmt::format("unsupported M-code word M{} (subprograms), expected M-codes that do "
+                                              "not jump", c / 10));
+            }
+            if (c == 20 || c == 300) program_end = true;
+            continue;
+        }
+        if (l == 'A' || l == 'B' || l == 'C' || l == 'U' || l == 'V' || l == 'W') {
+            fail(word.column, fmt::format("unsupported axis word {} (rotary and extra axes), expected X Y Z", l));
+        }
+        if (l == 'E') fail(word.column, "unsupported word E, expected RS274NGC words (E is not a LinuxCNC axis)");
+        auto& slot = w[static_cast<std::size_t>(l - 'A')];
+        if (slot != nullptr) fail(word.column, fmt::format("two {} words on one line, expected one", l));
+        slot = &word;
+    }
+    const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    const auto has_g = [&](int c) {
+        for (const auto& g : g_codes)
+            if (g.first == c) return true;
+        return false;
+    };
+
+    if (in_nurbs_ && motion_code != mode_nurbs_end && motion_code != mode_none && motion_code != mode_nurbs) {
+        fail(motion_word->column, fmt::format("{} inside a G5.2 NURBS block, expected X Y P control points or G5.3",
+                                              g_name(motion_code)));
+    }
+    if (in_nurbs_) {
+        for (const Word& x : line.words) {
+            const bool allowed = x.letter == 'X' || x.letter == 'Y' || x.letter == 'P' || x.letter == 'L' ||
+                                 x.letter == 'N' || (x.letter == 'G' && &x == motion_word);
+            if (!allowed) {
+                fail(x.column, fmt::format("word {} inside a G5.2 NURBS block, expected X Y P control points or G5.3",
+                                           x.letter));
+            }
+        }
+    }
+
+    // Modal state of the line (RS274NGC runs it before the motion).
+    const std::optional<double> feed_before = feed_;
+    bool state_changed = false;
+    for (const auto& [c, g] : g_codes) {
+        switch (c) {
+            case 200: case 210:
+                inch_ = c == 200;
+                if (!units_) units_ = inch_ ? "inch" : "mm";
+                break;
+            case 900: incremental_ = false; break;
+            case 910: incremental_ = true; break;
+            case 901: arc_absolute_ = true; break;
+            case 911: arc_absolute_ = false; break;
+            case 170: case 180: case 190: plane_ = c; break;
+            default: break;
+        }
+        state_changed = true;
+    }
+    if (const Word* f = word('F')) feed_ = f->value;
+    if (motion_code == mode_cancel) motion_ = mode_none;
+
+    const bool axis_words = word('X') || word('Y') || word('Z');
+    const bool axes_consumed = has_g(280) || has_g(300) || has_g(431);
+    int mode = motion_code;
+    if (mode == mode_none && axis_words && !axes_consumed) {
+        if (motion_ == mode_none) {
+            const Word* first = word('X') ? word('X') : word('Y') ? word('Y') : word('Z');
+            fail(first->column, "axis words without a motion mode, expected G0, G1, G2, G3 or G5 first");
+        }
+        mode = motion_;
+    }
+    if (has_g(530) && mode != mode_rapid && mode != mode_line) {
+        fail(1, "G53 without G0 or G1, expected G53 G0 or G53 G1");
+    }
+
+    // Lines that are never part of a pass.
+    if (mode == mode_none || mode == mode_cancel || axes_consumed) {
+        if (in_nurbs_ && (state_changed || word('F'))) {
+            fail(1, "non-motion words inside a G5.2 NURBS block, expected X Y P control points or G5.3");
+        }
+        if (has_g(280) || has_g(300)) {
+            // G28/G30 go to a stored position: the axes named (all when none) become unknown.
+            for (int a = 0; a < 3; ++a) {
+                if (!axis_words || word(static_cast<char>('X' + a))) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
+            }
+            g5_mirror_.reset();
+        }
+        ended_ = program_end;
+        close_run();
+        verbatim(text);
+        return;
+    }
+
+    const int column = motion_word != nullptr ? motion_word->column : line.words.front().column;
+    const std::string name = g_name(mode);
+    const double s = scale();
+    bool stop_code = false;  // M0 M1 M2 M30 M60 run after the motion of their line
+    for (const Word& x : line.words) {
+        if (x.letter != 'M') continue;
+        const int c = code_times_ten(x.value);
+        stop_code = stop_code || c == 0 || c == 10 || c == 20 || c == 300 || c == 600;
+    }
+    const bool verbatim_move = line.block_delete || has_g(530) || stop_code;
+    if ((mode == mode_nurbs || mode == mode_nurbs_end) && verbatim_move && !in_nurbs_) {
+        fail(column, fmt::format("unsupported {} on a line with '/', G53 or a stop M-code, expected a plain NURBS "
+                                 "block", name));
+    }
+
+    // The words a pass takes from the line; the others form the rest line.
+    const auto motion_letters = [&](char l) {
+        switch (mode) {
+            case mode_cw: case mode_ccw: return l == 'I' || l == 'J' || l == 'K' || l == 'R' || l == 'P';
+            case mode_cubic: return l == 'I' || l == 'J' || l == 'P' || l == 'Q';
+            case mode_quadratic: return l == 'I' || l == 'J';
+            case mode_nurbs: return l == 'P' || l == 'L';
+            default: return false;
+        }
+    };
+    std::vector<const Word*> removed;
+    bool pure = g_codes.empty();
+    for (const Word& x : line.words) {
+        const char l = x.letter;
+        if (&x == motion_word || l == 'X' || l == 'Y' || l == 'Z' || l == 'F' || motion_letters(l)) {
+            removed.push_back(&x);
+        } else if (l != 'N') {
+            pure = false;
+        }
+    }
+    const bool feed_word = word('F') != nullptr;
+    if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
+    const auto begin_pass_line = [&] {
+        if (!pure) {
+            close_run();
+            const std::string rest = rest_of_line(text, line, removed);
+            if (!rest.empty()) verbatim(rest);
+        }
+    };
+
+    if (mode == mode_nurbs) {
+        if (plane_ != 170) fail(column, fmt::format("unsupported G5.2 in plane {}, expected G17", g_name(plane_)));
+        if (word('Z')) fail(word('Z')->column, "Z word in a G5.2 NURBS block, expected X Y P control points");
+        const Word* p = word('P');
+        if (!in_nurbs_) {
+            require_known_start(column);
+            begin_pass_line();
+            in_nurbs_ = true;
+            nurbs_line_ = line_number_;
+            nurbs_column_ = column;
+            nurbs_order_ = 3;
+            nurbs_feed_word_ = feed_word;
+            nurbs_base_ = pos_;
+            nurbs_points_.assign(1, pos_);
+            if (!word('X') && !word('Y') && p != nullptr && std::abs(p->value - 1.0) > 1e-12) {
+                fail(p->column, fmt::format("rational NURBS (weight P{} of the start point), expected weights of 1",
+                                            p->value));
+            }
+        }
+        if (const Word* l = word('L')) {
+            const long order = std::lround(l->value);
+            if (std::abs(l->value - static_cast<double>(order)) > 1e-9 || order > max_degree + 1) {
+                fail(l->column, fmt::format("NURBS order L{}, expected a whole number up to {} (degree {})", l->value,
+                                            max_degree + 1, max_degree));
+            }
+            if (order > 3) nurbs_order_ = static_cast<int>(order);
+        }
+        if (word('X') || word('Y')) {
+            if (!word('X') || !word('Y')) {
+                fail(column, fmt::format("NURBS control point with only {}, expected both X and Y",
+                                         word('X') ? 'X' : 'Y'));
+            }
+            if (p == nullptr) fail(column, "missing weight P of a NURBS control point, expected P1");
+            if (std::abs(p->value - 1.0) > 1e-12) {
+                fail(p->column, fmt::format("rational NURBS (weight P{}), expected weights of 1", p->value));
+            }
+            // LinuxCNC updates the current point only at G5.3: in G91 every
+            // control point is relative to the start of the block.
+            Vec3 point = nurbs_base_;
+            point.x() = word('X')->value * s + (incremental_ ? nurbs_base_.x() : 0.0);
+            point.y() = word('Y')->value * s + (incremental_ ? nurbs_base_.y() : 0.0);
+            nurbs_points_.push_back(point);
+        }
+        motion_ = mode_nurbs;
+        return;
+    }
+    if (mode == mode_nurbs_end) {
+        if (!in_nurbs_) fail(column, "G5.3 without a G5.2 block, expected G5.2 control points before G5.3");
+        const std::size_t count = nurbs_points_.size();
+        const auto order = static_cast<std::size_t>(nurbs_order_);
+        if (count < order) {
+            fail(column, fmt::format("NURBS block with {} control points, expected at least the order L = {}", count,
+                                     order));
+        }
+        // LinuxCNC's knot_vector_creator (nurbs_additional_functions.cc):
+        // uniform clamped knots 0 (k times), 1 .. n-k+1, n-k+2 (k times),
+        // n = count - 1, k = order.
+        const std::size_t n = count - 1;
+        std::vector<double> knots;
+        for (std::size_t i = 0; i <= n + order; ++i) {
+            knots.push_back(i < order ? 0.0 : i <= n ? static_cast<double>(i - order + 1)
+                                                     : static_cast<double>(n - order + 2));
+        }
+        Piece piece;
+        piece.is_line = false;
+        piece.start = nurbs_points_.front();
+        piece.end = nurbs_points_.back();
+        piece.spline = BSpline(nurbs_order_ - 1, std::move(knots), nurbs_points_, 3);
+        in_nurbs_ = false;
+        motion_ = mode_none;
+        g5_mirror_.reset();
+        pos_ = piece.end;
+        add_piece(std::move(piece), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
+        run_.state.motion_after = mode_none;
+        ended_ = program_end;
+        return;
+    }
+
+    const Vec3 start = pos_;
+    const Vec3 end = target(w);
+    // Axes programmed absolutely are known from now on; in G91 an unknown axis stays unknown.
+    const auto update_known = [&] {
+        for (int a = 0; a < 3; ++a) {
+            if (word(static_cast<char>('X' + a)) && !incremental_) unknown_since_[static_cast<std::size_t>(a)] = 0;
+            if (has_g(530) && word(static_cast<char>('X' + a))) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
+        }
+    };
+    motion_ = mode;
+    if (mode == mode_rapid || verbatim_move) {
+        update_known();
+        g5_mirror_.reset();
+        if (mode == mode_cubic && word('P') && word('Q')) g5_mirror_ = Vec3(-word('P')->value * s, -word('Q')->value * s, 0);
+        pos_ = end;
+        ended_ = program_end;
+        close_run();
+        verbatim(text);
+        return;
+    }
+    const bool xy_moves = std::hypot(end.x() - start.x(), end.y() - start.y()) >= tol::same_point;
+    const bool z_moves = std::abs(end.z() - start.z()) >= tol::same_point;
+    if (mode == mode_line && !xy_moves) {
+        update_known();
+        g5_mirror_.reset();
+        pos_ = end;
+        if (!z_moves && pure && !feed_word) {
+            hold(text);  // zero-length move
+        } else {
+            close_run();
+            verbatim(text);
+        }
+        return;
+    }
+    require_known_start(column);
+
+    Piece piece;
+    piece.start = start;
+    piece.end = end;
+    std::optional<Vec3> mirror;
+    if (mode == mode_line) {
+        piece.is_line = true;
+    } else if (mode == mode_cw || mode == mode_ccw) {
+        piece = arc_piece(mode, w, end, column);
+    } else {
+        if (plane_ != 170) {
+            fail(column, fmt::format("unsupported {} in plane {} (splines outside the XY plane), expected G17", name,
+                                     g_name(plane_)));
+        }
+        if (word('Z')) {
+            fail(word('Z')->column, fmt::format("Z word with {}, expected X Y only (LinuxCNC splines do not move Z)",
+                                                name));
+        }
+        const bool i = word('I') != nullptr;
+        const bool j = word('J') != nullptr;
+        if (i != j) fail(column, fmt::format("{} with only {}, expected both I and J", name, i ? 'I' : 'J'));
+        Vec3 c1;
+        if (i) {
+            c1 = start + Vec3(word('I')->value * s, word('J')->value * s, 0.0);
+        } else if (mode == mode_cubic && g5_mirror_) {
+            c1 = start + *g5_mirror_;  // mirror of the previous G5's second control point
+        } else if (mode == mode_cubic) {
+            fail(column, "missing I and J of G5 not right after another G5, expected G5 X Y I J P Q (I J: first "
+                         "control point offset from the start)");
+        } else {
+            fail(column, "missing I and J of G5.1, expected G5.1 X Y I J (control point offset from the start)");
+        }
+        Bezier bezier;
+        if (mode == mode_cubic) {
+            if (!word('P') || !word('Q')) {
+                fail(column, fmt::format("missing {} of G5, expected G5 X Y I J P Q (P Q: second control point "
+                                         "offset from the end)", !word('P') && !word('Q') ? "P and Q" : !word('P') ? "P" : "Q"));
+            }
+            const Vec3 pq(word('P')->value * s, word('Q')->value * s, 0.0);
+            bezier.points = {start, c1, end + pq, end};
+            mirror = -pq;
+        } else {
+            bezier.points = {start, c1, end};
+        }
+        piece.is_line = false;
+        piece.spline = from_bezier(std::span<const Bezier>(&bezier, 1), 3);
+    }
+    update_known();
+    g5_mirror_ = mirror;
+    pos_ = end;
+    if (!piece.is_line) {
+        double reach = 0.0;
+        for (const Vec3& p : piece.spline->control_points()) reach = std::max(reach, (p - start).norm());
+        if (reach < tol::same_point) {
+            if (pure && !feed_word) {
+                hold(text);
+            } else {
+                close_run();
+                verbatim(text);
+            }
+            return;
+        }
+    }
+    begin_pass_line();
+    add_piece(std::move(piece), feed_word, static_cast<std::size_t>(line_number_));
+    run_.state.motion_after = motion_;
+    ended_ = program_end;
+}
+
+}  // namespace
+
+Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options) {
+    return Reader(file_name, options).read(text);
+}
+
 }  // namespace tpsmooth::io

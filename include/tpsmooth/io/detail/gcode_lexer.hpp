@@ -1,0 +1,54 @@
+#pragma once
+// Splitting one RS274NGC line into words and comments (LinuxCNC dialect),
+// with the column of every word for error messages. Internal to io.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tpsmooth::io::detail {
+
+// A letter and its number, as written: `G5.1`, `X-1.25`.
+struct Word {
+    char letter = 0;      // upper case
+    double value = 0.0;   // finite
+    int column = 0;       // 1-based column of the letter
+    std::size_t begin = 0;  // [begin, end): the characters of the word in the line
+    std::size_t end = 0;
+};
+
+struct Comment {
+    std::string text;  // without the parentheses or the ';'
+    std::size_t begin = 0;
+    std::size_t end = 0;
+};
+
+struct LexedLine {
+    std::vector<Word> words;
+    std::vector<Comment> comments;
+    bool block_delete = false;  // the line starts with '/'
+    bool percent = false;       // a '%' program delimiter line
+    // No words (blank, or comments only).
+    bool empty() const { return words.empty(); }
+};
+
+// Throws ParseError(file, line_number, column, ...) for what the reader does
+// not accept: missing or non-finite numbers, exponent notation, parameters
+// (#), expressions ([ ]), O-words, unclosed or nested comments, stray
+// characters.
+LexedLine lex_line(std::string_view text, const std::string& file, int line_number);
+
+// The word's G or M number times ten (G5.1 -> 51, G90.1 -> 901, G1 -> 10);
+// -1 when the number has more than one decimal (G5.12).
+int code_times_ten(double value);
+
+// Fixed-point text for G-code: at most `decimals` decimals, trailing zeros
+// trimmed, never exponent notation, never "-0".
+std::string format_number(double value, int decimals);
+
+// A comment LinuxCNC acts on: (MSG, ...), (DEBUG, ...), (PRINT, ...),
+// (LOG...), (PROBEOPEN...), (PROBECLOSE), (ABORT, ...).
+bool is_active_comment(const Comment& comment);
+
+}  // namespace tpsmooth::io::detail

@@ -1,0 +1,153 @@
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/error.hpp"
+
+namespace tpsmooth::io::detail {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+char upper(char c) { return static_cast<char>(std::toupper(static_cast<unsigned char>(c))); }
+
+std::string lower_prefix(std::string_view s, std::size_t n) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size() && out.size() < n; ++i) {
+        if (!is_space(s[i])) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(s[i]))));
+    }
+    return out;
+}
+
+}  // namespace
+
+LexedLine lex_line(std::string_view text, const std::string& file, int line_number) {
+    LexedLine out;
+    auto fail = [&](std::size_t pos, const std::string& message) -> void {
+        throw ParseError(file, line_number, static_cast<int>(pos) + 1, message);
+    };
+    std::size_t i = 0;
+    const std::size_t n = text.size();
+    while (i < n && is_space(text[i])) ++i;
+    if (i < n && text[i] == '%') {
+        std::size_t j = i + 1;
+        while (j < n && is_space(text[j])) ++j;
+        if (j == n) {
+            out.percent = true;
+            return out;
+        }
+    }
+    if (i < n && text[i] == '/') {
+        out.block_delete = true;
+        ++i;
+    }
+    while (i < n) {
+        const char c = text[i];
+        if (is_space(c)) {
+            ++i;
+            continue;
+        }
+        if (c == '(') {
+            const std::size_t close = text.find(')', i + 1);
+            const std::size_t nested = text.find('(', i + 1);
+            if (close == std::string_view::npos) fail(i, "unclosed comment '(', expected ')' on the same line");
+            if (nested != std::string_view::npos && nested < close)
+                fail(nested, "nested comment '(' inside a comment, expected ')' first");
+            out.comments.push_back({std::string(text.substr(i + 1, close - i - 1)), i, close + 1});
+            i = close + 1;
+            continue;
+        }
+        if (c == ';') {
+            out.comments.push_back({std::string(text.substr(i + 1)), i, n});
+            break;
+        }
+        if (c == '#') fail(i, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
+        if (c == '[') fail(i, "unsupported expression '[' (expressions), expected plain numbers");
+        if (!std::isalpha(static_cast<unsigned char>(c))) {
+            fail(i, fmt::format("unexpected character '{}', expected a word such as G1 or X1.5", c));
+        }
+        const char letter = upper(c);
+        if (letter == 'O') fail(i, "unsupported O-word (subroutines and control flow), expected plain G-code words");
+        const std::size_t begin = i;
+        std::size_t j = i + 1;
+        while (j < n && is_space(text[j])) ++j;
+        const std::size_t number_begin = j;
+        std::string digits;
+        if (j < n && (text[j] == '+' || text[j] == '-')) digits.push_back(text[j++]);
+        while (j < n && is_space(text[j])) ++j;
+        bool any_digit = false;
+        while (j < n && is_digit(text[j])) {
+            digits.push_back(text[j++]);
+            any_digit = true;
+        }
+        if (j < n && text[j] == '.') {
+            digits.push_back(text[j++]);
+            while (j < n && is_digit(text[j])) {
+                digits.push_back(text[j++]);
+                any_digit = true;
+            }
+        }
+        if (!any_digit) {
+            const std::string rest = lower_prefix(text.substr(number_begin), 4);
+            const bool signless = !rest.empty() && (rest[0] == '+' || rest[0] == '-');
+            const std::string word = signless ? rest.substr(1) : rest;
+            if (word.rfind("nan", 0) == 0 || word.rfind("inf", 0) == 0) {
+                fail(begin, fmt::format("number of {} is not finite ({}), expected a finite decimal number",
+                                        letter, word.substr(0, 3)));
+            }
+            fail(begin, fmt::format("missing number after {}, expected a number such as {}1.5", letter, letter));
+        }
+        if (j < n && (text[j] == 'e' || text[j] == 'E')) {
+            std::size_t k = j + 1;
+            if (k < n && (text[k] == '+' || text[k] == '-')) ++k;
+            if (k < n && is_digit(text[k]))
+                fail(begin, fmt::format("exponent notation in {}{}e..., expected a plain decimal number",
+                                        letter, digits));
+        }
+        const double value = std::strtod(digits.c_str(), nullptr);
+        if (!std::isfinite(value))
+            fail(begin, fmt::format("number of {} is not finite ({}), expected a finite decimal number", letter,
+                                    digits));
+        out.words.push_back({letter, value, static_cast<int>(begin) + 1, begin, j});
+        i = j;
+    }
+    return out;
+}
+
+int code_times_ten(double value) {
+    const double scaled = value * 10.0;
+    const double rounded = std::round(scaled);
+    if (std::abs(scaled - rounded) > 1e-6) return -1;
+    return static_cast<int>(rounded);
+}
+
+std::string format_number(double value, int decimals) {
+    std::string s = fmt::format("{:.{}f}", value, decimals);
+    if (s.find('.') != std::string::npos) {
+        while (!s.empty() && s.back() == '0') s.pop_back();
+        if (!s.empty() && s.back() == '.') s.pop_back();
+    }
+    if (s.empty() || s == "-0") return std::string(1, '0');
+    return s;
+}
+
+bool is_active_comment(const Comment& comment) {
+    std::string head;
+    for (const char c : comment.text) {
+        if (is_space(c)) {
+            if (head.empty()) continue;
+            break;
+        }
+        if (c == ',') break;
+        head.push_back(upper(c));
+        if (head.size() > 12) break;
+    }
+    return head == "MSG" || head == "DEBUG" || head == "PRINT" || head.rfind("LOG", 0) == 0 ||
+           head == "PROBEOPEN" || head == "PROBECLOSE" || head == "ABORT";
+}
+
+}  // namespace tpsmooth::io::detail

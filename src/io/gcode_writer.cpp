@@ -1,0 +1,267 @@
+// G-code writer (LinuxCNC dialect); the reader is in gcode.cpp.
+//
+// Decisions:
+// - Programs read from G-code (items not empty): items in order, verbatim
+//   lines unchanged; a pass is written in the units in force at it (G20:
+//   inches), absolute (wrapped in G90 ... G91 when the source was in G91),
+//   with its F on the first motion line when its first source move had one.
+//   When the output's motion mode differs from the source's after the pass
+//   and a following verbatim line relies on the modal G1/G0 (axis words
+//   without a motion word), a bare `G1` (or `G0`) restores it: LinuxCNC
+//   accepts it as a zero-length move.
+// - XY passes (BSpline::is_planar()), style automatic: degree 1 as G1 (exact),
+//   degree 2 as one G5.1 per Bezier segment, degree 3 as one G5 per Bezier
+//   segment (explicit I J P Q each time: exact), degree >= 4 as G5.2 NURBS
+//   blocks. Style g5_2: G5.2 blocks for degree >= 2. A G5.2 block is the whole
+//   spline when its knots are uniform (LinuxCNC builds uniform clamped knots),
+//   else one block per Bezier segment (a Bezier is a NURBS with knots 0 and 1):
+//   both exact.
+// - 3-D passes, or style g1: G1 polylines; each Bezier segment is halved
+//   until the control points of every piece lie within `chord` of the
+//   piece's chord, so by the convex hull property the whole spline is within
+//   `chord` of the polyline.
+// - Numbers: fixed point, trailing zeros trimmed, 10 decimals in mm and 12
+//   in inches (round trips keep the geometry to about 1e-10 mm); F with up to
+//   6 decimals.
+// - Programs without items (JSON, CSV, DXF): header `G21 G90 G17 G94`,
+//   default feed F1000 (mm/min, a conservative milling feed; the file holds
+//   none), each pass reached by G0 (with a retract to 5 mm above the highest
+//   point when any pass leaves z = 0), footer M2.
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/io/gcode.hpp"
+
+namespace tpsmooth::io {
+namespace {
+
+constexpr double mm_per_inch = 25.4;
+constexpr double default_feed = 1000.0;   // mm/min, programs without G-code state
+constexpr double safe_height = 5.0;       // mm above the highest point of the program
+constexpr double start_gap = 1e-6;        // mm: a pass not starting at the current point is reached by G1
+
+constexpr int mode_unknown = -2;
+constexpr int mode_none = -1;
+
+class PassWriter {
+public:
+    PassWriter(std::ostream& out, bool inch, const WriteOptions& options) : out_(out), inch_(inch), options_(options) {}
+
+    std::string num(double mm) const {
+        return detail::format_number(inch_ ? mm / mm_per_inch : mm, inch_ ? 12 : 10);
+    }
+    std::string xy(const Vec3& p) const { return fmt::format("X{} Y{}", num(p.x()), num(p.y())); }
+    std::string xyz(const Vec3& p) const { return fmt::format("X{} Y{} Z{}", num(p.x()), num(p.y()), num(p.z())); }
+
+    // The motion of a pass; returns the motion mode the output is left in.
+    int write(const BSpline& path, std::optional<double> feed) {
+        feed_ = feed;
+        const bool planar = path.is_planar() && options_.gcode_style != GcodeStyle::g1;
+        if (!planar) return write_polyline(path);
+        const int degree = path.degree();
+        if (degree == 1) {
+            for (std::size_t k = 1; k < path.size(); ++k) line(fmt::format("G1 {}", xy(path.control_points()[k])));
+            return 10;
+        }
+        if (options_.gcode_style == GcodeStyle::g5_2 || degree >= 4) return write_nurbs(path);
+        for (const Bezier& b : path.to_bezier()) {
+            const auto& p = b.points;
+            if (degree == 3) {
+                const Vec3 ij = p[1] - p[0];
+                const Vec3 pq = p[2] - p[3];
+                line(fmt::format("G5 {} I{} J{} P{} Q{}", xy(p[3]), num(ij.x()), num(ij.y()), num(pq.x()),
+                                 num(pq.y())));
+            } else {
+                const Vec3 ij = p[1] - p[0];
+                line(fmt::format("G5.1 {} I{} J{}", xy(p[2]), num(ij.x()), num(ij.y())));
+            }
+        }
+        return degree == 3 ? 50 : 51;
+    }
+
+private:
+    void line(const std::string& text) {
+        out_ << text;
+        if (feed_) {
+            out_ << " F" << detail::format_number(*feed_, 6);
+            feed_.reset();
+        }
+        out_ << '\n';
+    }
+
+    static double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+        const Vec3 d = b - a;
+        const double len2 = d.squaredNorm();
+        const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+        return (p - (a + t * d)).norm();
+    }
+
+    void flatten(const Bezier& b, std::vector<Vec3>& out, int depth) const {
+        double d = 0.0;
+        for (std::size_t k = 1; k + 1 < b.points.size(); ++k)
+            d = std::max(d, segment_distance(b.points[k], b.points.front(), b.points.back()));
+        // 2^-40 of a segment is below any machine resolution: stop there.
+        if (d <= options_.chord || depth >= 40) {
+            out.push_back(b.points.back());
+            return;
+        }
+        const auto halves = b.split(0.5);
+        flatten(halves.first, out, depth + 1);
+        flatten(halves.second, out, depth + 1);
+    }
+
+    int write_polyline(const BSpline& path) {
+        if (!(options_.chord > 0) || !std::isfinite(options_.chord)) {
+            throw Error(fmt::format("error: chord {} mm, expected a positive chord error", options_.chord));
+        }
+        std::vector<Vec3> points;
+        for (const Bezier& b : path.to_bezier()) flatten(b, points, 0);
+        for (const Vec3& p : points) line(fmt::format("G1 {}", xyz(p)));
+        return 10;
+    }
+
+    static bool uniform_knots(const BSpline& s) {
+        const auto& t = s.knots();
+        const std::size_t k = static_cast<std::size_t>(s.degree()) + 1;
+        const std::size_t n = s.size() - 1;
+        const double steps = static_cast<double>(n - k + 2);
+        const double h = (s.t_max() - s.t_min()) / steps;
+        for (std::size_t i = k; i <= n; ++i) {
+            const double expected = s.t_min() + static_cast<double>(i - k + 1) * h;
+            if (std::abs(t[i] - expected) > 1e-12 * (s.t_max() - s.t_min())) return false;
+        }
+        return true;
+    }
+
+    void nurbs_block(const std::vector<Vec3>& p, int degree) {
+        line(fmt::format("G5.2 {} P1 L{}", xy(p[1]), degree + 1));
+        for (std::size_t k = 2; k < p.size(); ++k) out_ << xy(p[k]) << " P1\n";
+        out_ << "G5.3\n";
+    }
+
+    int write_nurbs(const BSpline& path) {
+        if (uniform_knots(path)) {
+            nurbs_block(path.control_points(), path.degree());
+        } else {
+            for (const Bezier& b : path.to_bezier()) nurbs_block(b.points, path.degree());
+        }
+        return mode_none;
+    }
+
+    std::ostream& out_;
+    bool inch_;
+    const WriteOptions& options_;
+    std::optional<double> feed_;
+};
+
+// True when a verbatim line after the pass moves by the modal motion mode
+// (axis words and no motion word) before any line that sets one.
+bool modal_motion_needed(const Program& program, std::size_t from) {
+    for (std::size_t k = from; k < program.items.size(); ++k) {
+        const auto* v = std::get_if<VerbatimLine>(&program.items[k]);
+        if (v == nullptr) return false;
+        detail::LexedLine line;
+        try {
+            line = detail::lex_line(v->text, "", 0);
+        } catch (const ParseError&) {
+            return false;  // not G-code we read: not ours to judge
+        }
+        bool axes = false;
+        bool consumed = false;
+        for (const auto& w : line.words) {
+            if (w.letter == 'G') {
+                const int c = detail::code_times_ten(w.value);
+                if (c == 280 || c == 300 || c == 431 || c == 100 || c == 920) consumed = true;
+                else if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53 ||
+                         c == 800 || c == 330 || c == 331 || (c >= 380 && c <= 385) || c == 730 || c == 760 ||
+                         (c >= 810 && c <= 890))
+                    return false;
+            }
+            if (w.letter == 'M') {
+                const int c = detail::code_times_ten(w.value);
+                if (c == 20 || c == 300) return false;
+            }
+            axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
+        }
+        if (axes && !consumed) return true;
+    }
+    return false;
+}
+
+void write_items(std::ostream& out, const Program& program, const WriteOptions& options) {
+    for (std::size_t k = 0; k < program.items.size(); ++k) {
+        const auto& item = program.items[k];
+        if (const auto* v = std::get_if<VerbatimLine>(&item)) {
+            out << v->text << '\n';
+            continue;
+        }
+        const std::size_t index = std::get<PassRef>(item).index;
+        if (index >= program.passes.size()) {
+            throw Error(fmt::format("error: program item {} refers to pass {} of {}, expected an existing pass", k,
+                                    index, program.passes.size()));
+        }
+        const Pass& pass = program.passes[index];
+        const GcodeState& state = pass.gcode;
+        PassWriter writer(out, state.inch, options);
+        if (state.incremental) out << "G90\n";
+        std::optional<double> feed;
+        if (state.feed_word_in_pass && state.feed) feed = state.feed;
+        int mode = mode_unknown;
+        if ((pass.path.front() - state.start_position).norm() > start_gap) {
+            out << "G1 " << writer.xyz(pass.path.front());
+            if (feed) out << " F" << detail::format_number(*feed, 6);
+            out << '\n';
+            feed.reset();
+        }
+        mode = writer.write(pass.path, feed);
+        if (state.incremental) out << "G91\n";
+        const int after = state.motion_after;
+        if (after != mode && (after == 0 || after == 10) && modal_motion_needed(program, k + 1)) {
+            out << (after == 0 ? "G0\n" : "G1\n");
+        }
+    }
+}
+
+void write_paths(std::ostream& out, const Program& program, const WriteOptions& options) {
+    bool lifted = false;
+    double top = 0.0;
+    for (const Pass& pass : program.passes) {
+        for (const Vec3& p : pass.path.control_points()) {
+            lifted = lifted || std::abs(p.z()) > 0.0;
+            top = std::max(top, p.z());
+        }
+    }
+    PassWriter writer(out, false, options);
+    const double safe = top + safe_height;
+    out << fmt::format("(tpsmooth: {} passes, mm)\n", program.passes.size());
+    out << "G21 G90 G17 G94\n";
+    out << "F" << detail::format_number(default_feed, 6) << '\n';
+    for (const Pass& pass : program.passes) {
+        const Vec3 start = pass.path.front();
+        if (lifted) out << "G0 Z" << writer.num(safe) << '\n';
+        out << "G0 " << writer.xy(start) << '\n';
+        if (lifted) out << "G1 Z" << writer.num(start.z()) << '\n';
+        writer.write(pass.path, std::nullopt);
+        if (lifted) out << "G0 Z" << writer.num(safe) << '\n';
+    }
+    out << "M2\n";
+}
+
+}  // namespace
+
+void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options) {
+    if (program.items.empty()) {
+        write_paths(out, program, options);
+    } else {
+        write_items(out, program, options);
+    }
+    if (!out) throw Error("error: writing G-code failed, expected a writable stream");
+}
+
+}  // namespace tpsmooth::io
