@@ -14,6 +14,7 @@ double arc_length(const BSpline& s, double a, double b);
 double arc_length(const BSpline& s);
 
 // Cumulative arc length at every breakpoint, for fast s(t) and t(s) queries.
+// Holds its own copy of the Bezier segments: it stays valid when the spline goes.
 class ArcLengthMap {
 public:
     explicit ArcLengthMap(const BSpline& s);
@@ -25,7 +26,11 @@ public:
     double t_at(double s) const;
 
 private:
-    const BSpline* spline_;
+    // Arc length from the start of segment k to t (inside that segment).
+    double within(std::size_t k, double t) const;
+    std::size_t segment_of(double t) const;
+
+    std::vector<Bezier> segments_;    // the spline's Bezier segments
     std::vector<double> breaks_;      // breakpoints of the spline
     std::vector<double> cumulative_;  // arc length at each breakpoint
 };

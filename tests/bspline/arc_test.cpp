@@ -1,0 +1,158 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "tpsmooth/bspline/arc.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/tolerances.hpp"
+
+using tpsmooth::Arc;
+using tpsmooth::arc_to_cubic;
+using tpsmooth::BSpline;
+using tpsmooth::InvalidSpline;
+using tpsmooth::Vec3;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+struct Deviation {
+    double radial = 0.0;   // max | |p - c|_xy - r |
+    double helical = 0.0;  // max |z - z(angle)|
+    double outside = 0.0;  // how far (rad) the angle leaves the sweep
+};
+
+// Closed-form check, independent of the library's own error check: 400
+// samples per span, the radius and height measured against the circle
+// x^2 + y^2 = r^2 and z linear in the unwrapped angle.
+Deviation deviation(const BSpline& s, const Arc& arc) {
+    Deviation d;
+    const auto br = s.breakpoints();
+    double prev_angle = arc.start_angle;
+    for (std::size_t k = 0; k + 1 < br.size(); ++k) {
+        for (int j = 0; j <= 400; ++j) {
+            const double t = br[k] + (br[k + 1] - br[k]) * j / 400.0;
+            const Vec3 p = s.eval(t);
+            const double dx = p.x() - arc.center.x();
+            const double dy = p.y() - arc.center.y();
+            d.radial = std::max(d.radial, std::abs(std::hypot(dx, dy) - arc.radius));
+            double a = std::atan2(dy, dx);
+            a = prev_angle + std::remainder(a - prev_angle, 2.0 * pi);  // unwrap: steps are small
+            prev_angle = a;
+            const double f = (a - arc.start_angle) / arc.sweep;
+            d.outside = std::max({d.outside, -f * std::abs(arc.sweep), (f - 1.0) * std::abs(arc.sweep)});
+            const double z = arc.z_start + std::clamp(f, 0.0, 1.0) * (arc.z_end - arc.z_start);
+            d.helical = std::max(d.helical, std::abs(p.z() - z));
+        }
+    }
+    return d;
+}
+
+Vec3 arc_tangent(const Arc& arc, double f) {
+    const double a = arc.start_angle + f * arc.sweep;
+    return Vec3(-std::sin(a) * arc.radius * arc.sweep, std::cos(a) * arc.radius * arc.sweep,
+                arc.z_end - arc.z_start)
+        .normalized();
+}
+
+}  // namespace
+
+TEST(Arc, PointAtHandValues) {
+    // Quarter circle r = 2 about (1, 1) from 0 rad, CCW: fraction 0.5 is at 45 degrees.
+    const Arc arc{Vec3(1, 1, 0), 2.0, 0.0, pi / 2, 0.0, 4.0};
+    EXPECT_NEAR((arc.point_at(0.0) - Vec3(3, 1, 0)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR((arc.point_at(1.0) - Vec3(1, 3, 4)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR((arc.point_at(0.5) - Vec3(1 + std::sqrt(2.0), 1 + std::sqrt(2.0), 2)).norm(), 0.0, 1e-15);
+}
+
+TEST(Arc, WithinToleranceEndsExactCcwAndCw) {
+    // Given arcs CCW and CW, large and small, when turned into cubics at the G-code
+    // tolerance, then the closed-form deviation is <= tolerance, the ends are exact
+    // and the end tangents are the arc's.
+    const double tol = tpsmooth::tol::arc_to_cubic;
+    const std::vector<Arc> arcs{
+        {Vec3(0, 0, 0), 10.0, 0.3, 2.0, 0, 0},        // CCW (G3)
+        {Vec3(5, -2, 0), 250.0, 1.0, -2.5, 0, 0},     // CW (G2), large radius
+        {Vec3(0, 0, 0), 0.5, -1.0, 0.2, 0, 0},        // small
+        {Vec3(1, 2, 0), 3.0, pi, -pi / 2, 0, 0},      // quarter CW
+    };
+    for (const Arc& arc : arcs) {
+        const BSpline s = arc_to_cubic(arc, tol);
+        EXPECT_EQ(s.degree(), 3);
+        EXPECT_EQ(s.dimension(), 2);
+        EXPECT_EQ(s.front(), arc.point_at(0.0));
+        EXPECT_EQ(s.back(), arc.point_at(1.0));
+        const Deviation d = deviation(s, arc);
+        EXPECT_LE(d.radial, tol) << arc.radius;
+        EXPECT_LE(d.outside, 1e-12);
+        const Vec3 t0 = s.derivative_at(s.t_min(), 1).normalized();
+        const Vec3 t1 = s.derivative_at(s.t_max(), 1).normalized();
+        EXPECT_LE((t0 - arc_tangent(arc, 0.0)).norm(), 1e-12);
+        EXPECT_LE((t1 - arc_tangent(arc, 1.0)).norm(), 1e-12);
+        // Direction of travel: (p - c) x r' has the sign of the sweep.
+        const Vec3 mid = s.eval(0.5 * (s.t_min() + s.t_max()));
+        const Vec3 turn = (mid - arc.center).cross(s.derivative_at(0.5 * (s.t_min() + s.t_max()), 1));
+        EXPECT_GT(turn.z() * arc.sweep, 0.0);
+    }
+}
+
+TEST(Arc, TighterToleranceIsMet) {
+    // Given tolerances from 1e-2 to 1e-7 mm on r = 50, then each is met.
+    const Arc arc{Vec3(0, 0, 0), 50.0, 0.0, 3.0, 0, 0};
+    for (double tol : {1e-2, 1e-4, 1e-7}) {
+        const BSpline s = arc_to_cubic(arc, tol);
+        EXPECT_LE(deviation(s, arc).radial, tol) << tol;
+    }
+}
+
+TEST(Arc, FullCircle) {
+    // Given a full CCW circle, then it is within tolerance and returns to its start
+    // (up to the rounding of cos/sin at start + 2 pi).
+    const Arc arc{Vec3(2, 3, 0), 7.0, 0.25, 2 * pi, 0, 0};
+    const BSpline s = arc_to_cubic(arc, 1e-4);
+    EXPECT_LE((s.back() - s.front()).norm(), 1e-13);
+    const Deviation d = deviation(s, arc);
+    EXPECT_LE(d.radial, 1e-4);
+    EXPECT_LE(d.outside, 1e-12);
+}
+
+TEST(Arc, HelixZIsLinearInTheAngle) {
+    // Given a helix (1.5 turns CW, z from 1 to -2), then z follows the angle linearly
+    // within tolerance, and the 3-D end tangents are the helix's.
+    const Arc arc{Vec3(0, 0, 0), 4.0, 0.0, -3 * pi, 1.0, -2.0};
+    const BSpline s = arc_to_cubic(arc, 1e-4, 3);
+    EXPECT_EQ(s.dimension(), 3);
+    const Deviation d = deviation(s, arc);
+    EXPECT_LE(std::hypot(d.radial, d.helical), 1e-4);
+    EXPECT_EQ(s.back(), arc.point_at(1.0));
+    EXPECT_LE((s.derivative_at(s.t_min(), 1).normalized() - arc_tangent(arc, 0.0)).norm(), 1e-12);
+    EXPECT_LE((s.derivative_at(s.t_max(), 1).normalized() - arc_tangent(arc, 1.0)).norm(), 1e-12);
+    EXPECT_GT(std::abs(arc_tangent(arc, 0.0).z()), 0.01);  // the tangent really is 3-D
+}
+
+TEST(Arc, TinyArc) {
+    // Given an arc of length 1e-7 mm (r = 1e-3, sweep 1e-4), then one span suffices and
+    // it is within tolerance.
+    const Arc arc{Vec3(0, 0, 0), 1e-3, 0.5, 1e-4, 0, 0};
+    const BSpline s = arc_to_cubic(arc, 1e-4);
+    EXPECT_EQ(s.span_count(), 1u);
+    EXPECT_EQ(s.back(), arc.point_at(1.0));
+    EXPECT_LE(deviation(s, arc).radial, 1e-12);
+}
+
+TEST(Arc, BadArcsThrow) {
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 0.0, 0.0, 1.0}, 1e-4), InvalidSpline);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 0.0}, 1e-4), InvalidSpline);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0}, 0.0), InvalidSpline);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0, 0.0, 1.0}, 1e-4, 2), InvalidSpline);
+}
+
+TEST(Arc, UnreachableToleranceThrows) {
+    // Given 1e-14 mm on r = 1000 mm (below the rounding of the coordinates, ~1e-13),
+    // then Unsupported rather than an endless refinement.
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1000.0, 0.0, 3.0}, 1e-14), tpsmooth::Unsupported);
+}
