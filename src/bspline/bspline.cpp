@@ -106,6 +106,14 @@ BSpline BSpline::derivative() const {
         throw InvalidSpline(fmt::format("derivative of a degree {} spline, expected degree >= 2", degree_));
     const std::size_t n = points_.size();
     const auto p = static_cast<std::size_t>(degree_);
+    // At an interior knot of multiplicity = degree (a C0 joint) the derivative
+    // jumps, which no valid clamped spline of degree - 1 can hold.
+    for (std::size_t i = p + 1; i + p <= n; ++i)
+        if (knots_[i] == knots_[i + p - 1])
+            throw InvalidSpline(fmt::format(
+                "derivative of a degree {} spline across knot {} of multiplicity {} (a C0 joint), expected "
+                "interior multiplicities below the degree",
+                degree_, knots_[i], degree_));
     std::vector<Vec3> q(n - 1);
     for (std::size_t i = 0; i + 1 < n; ++i)
         q[i] = static_cast<double>(degree_) * (points_[i + 1] - points_[i]) /
@@ -292,6 +300,12 @@ BSpline BSpline::reversed() const {
     const double b = t_max();
     std::vector<double> u(knots_.rbegin(), knots_.rend());
     for (double& x : u) x = a + b - x;
+    // a + b - b need not round to a: keep the clamped ends bit-exact.
+    const auto p = static_cast<std::size_t>(degree_);
+    for (std::size_t i = 0; i <= p; ++i) {
+        u[i] = a;
+        u[u.size() - 1 - i] = b;
+    }
     std::vector<Vec3> q(points_.rbegin(), points_.rend());
     return BSpline(degree_, std::move(u), std::move(q), dimension_);
 }
