@@ -1,0 +1,364 @@
+// DXF through dxflib: SPLINE entities exactly, polylines and LINE chains
+// interpolated, $INSUNITS, SPLINE writing, and every bad input located by
+// the line of its group code. Inputs: tests/data/dxf (hand-written).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tpsmooth/bspline/interpolate.hpp"
+#include "tpsmooth/bspline/knots.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/io/dxf.hpp"
+#include "tpsmooth/tolerances.hpp"
+
+using namespace tpsmooth;
+using namespace tpsmooth::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string data(const std::string& name) { return std::string(TPSMOOTH_TEST_DATA) + "/dxf/" + name; }
+
+// A fresh folder per test, removed at the end.
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        path_ = fs::temp_directory_path() / ("tpsmooth-dxf-" + std::to_string(rd()) + std::to_string(rd()));
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+    std::vector<std::string> entries() const {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+
+private:
+    fs::path path_;
+};
+
+void write_text(const std::string& path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+}
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Knots with interior multiplicities 1..degree, so the round trip sees
+// repeated knots (C0 joints for multiplicity = degree).
+BSpline random_spline(std::mt19937& rng, int degree, int dimension) {
+    std::uniform_real_distribution<double> coord(-500.0, 500.0);
+    std::vector<double> interior;
+    double u = 0.0;
+    for (int m = 1; m <= degree; ++m) {
+        u += std::uniform_real_distribution<double>(0.01, 3.0)(rng);
+        for (int r = 0; r < m; ++r) interior.push_back(u);
+    }
+    const double end = u + 1.0 / 3.0;
+    std::vector<double> knots(static_cast<std::size_t>(degree) + 1, -0.1);
+    knots.insert(knots.end(), interior.begin(), interior.end());
+    knots.insert(knots.end(), static_cast<std::size_t>(degree) + 1, end);
+    const std::size_t n = knots.size() - static_cast<std::size_t>(degree) - 1;
+    std::vector<Vec3> pts;
+    for (std::size_t i = 0; i < n; ++i) pts.emplace_back(coord(rng), coord(rng), dimension == 3 ? coord(rng) : 0.0);
+    return BSpline(degree, knots, pts, dimension);
+}
+
+void expect_same_spline(const BSpline& a, const BSpline& b, double tolerance) {
+    EXPECT_EQ(a.degree(), b.degree());
+    EXPECT_EQ(a.dimension(), b.dimension());
+    ASSERT_EQ(a.knots().size(), b.knots().size());
+    for (std::size_t i = 0; i < a.knots().size(); ++i) EXPECT_NEAR(a.knots()[i], b.knots()[i], tolerance) << "knot " << i;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        EXPECT_LE((a.control_points()[i] - b.control_points()[i]).norm(), tolerance) << "control point " << i;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ writer
+
+TEST(Dxf, WriteThenReadKeepsDegreeKnotsAndControlPointsOfEveryDegreeAndDimension) {
+    // Given one pass per degree 1..7 and dimension, with interior knot
+    // multiplicities 1..degree.
+    std::mt19937 rng(2008);
+    Program p;
+    for (int dim : {2, 3})
+        for (int degree = 1; degree <= 7; ++degree) p.passes.emplace_back(random_spline(rng, degree, dim));
+    TempDir dir;
+    const std::string path = dir.file("round.dxf");
+
+    // When written and read back.
+    write_dxf(path, p);
+    const Program back = read_dxf(path);
+
+    // Then every pass is the same spline, in order. Numbers are written as the
+    // shortest text that reads back as the same double, so the trip is exact
+    // (the issue asks for 1e-9).
+    ASSERT_EQ(back.passes.size(), p.passes.size());
+    for (std::size_t i = 0; i < p.passes.size(); ++i) {
+        SCOPED_TRACE("pass " + std::to_string(i));
+        expect_same_spline(p.passes[i].path, back.passes[i].path, 0.0);
+    }
+    EXPECT_TRUE(back.items.empty());
+    EXPECT_EQ(back.units, "mm");
+}
+
+TEST(Dxf, WriteKeepsTinyAndHugeCoordinatesThatDxflibsRealFormatWouldLose) {
+    // Given coordinates dxflib's "%.16f" turns into 0 (1e-20) or overflows on (1e250).
+    const BSpline s(1, {0, 0, 1, 1}, {Vec3(1e-20, -3e-17, 0), Vec3(1e250, 0.1, 0)});
+    Program p;
+    p.passes.emplace_back(s);
+    TempDir dir;
+    write_dxf(dir.file("x.dxf"), p);
+    // Then they read back bit for bit.
+    expect_same_spline(s, read_dxf(dir.file("x.dxf")).passes.at(0).path, 0.0);
+}
+
+TEST(Dxf, WrittenFileIsAnR2000DxfWithOneSplineEntityPerPassAndPlanarFlag) {
+    std::mt19937 rng(5);
+    Program p;
+    p.passes.emplace_back(random_spline(rng, 3, 2));
+    p.passes.emplace_back(random_spline(rng, 2, 3));
+    TempDir dir;
+    write_dxf(dir.file("a.dxf"), p);
+    const std::string text = read_text(dir.file("a.dxf"));
+    EXPECT_NE(text.find("AC1015"), std::string::npos);
+    EXPECT_NE(text.find("$INSUNITS\n 70\n4\n"), std::string::npos);
+    // dxflib writes group code 70 (flags) right before 71 (degree): 8 = planar.
+    EXPECT_NE(text.find(" 70\n8\n 71\n3\n"), std::string::npos);
+    EXPECT_NE(text.find(" 70\n0\n 71\n2\n"), std::string::npos);
+    std::size_t splines = 0;
+    for (std::size_t at = text.find("\nSPLINE\n"); at != std::string::npos; at = text.find("\nSPLINE\n", at + 1)) ++splines;
+    EXPECT_EQ(splines, 2u);
+    EXPECT_TRUE(text.ends_with("EOF\n"));
+}
+
+TEST(Dxf, WriteReplacesTheTargetAndLeavesNoTemporaryFile) {
+    TempDir dir;
+    const std::string path = dir.file("out.dxf");
+    write_text(path, "old content");
+    Program p;
+    p.passes.emplace_back(BSpline::line(Vec3(0, 0, 0), Vec3(1, 2, 0)));
+    write_dxf(path, p);
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.dxf"});
+    EXPECT_NE(read_text(path), "old content");
+}
+
+TEST(Dxf, WriteIntoAMissingFolderThrowsIoErrorAndCreatesNothing) {
+    TempDir dir;
+    Program p;
+    p.passes.emplace_back(BSpline::line(Vec3(0, 0, 0), Vec3(1, 2, 0)));
+    EXPECT_THROW(write_dxf(dir.file("missing/out.dxf"), p), IoError);
+    EXPECT_TRUE(dir.entries().empty());
+}
+
+// ------------------------------------------------------------------ reader
+
+TEST(Dxf, HandWrittenSplineGivesTheSplineOfItsGroupCodes) {
+    // Given spline_2d.dxf: a planar cubic SPLINE, weights all 1, normal (0,0,1).
+    const Program p = read_dxf(data("spline_2d.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    // Then the spline is exactly the numbers of the file.
+    const BSpline expected(3, {0, 0, 0, 0, 0.5, 1, 1, 1, 1},
+                           {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, 3, 0), Vec3(5, 1, 0), Vec3(6, 0, 0)}, 2);
+    expect_same_spline(p.passes[0].path, expected, 0.0);
+    EXPECT_EQ(p.passes[0].source_line, 5u);  // the group code 0 before "SPLINE"
+    EXPECT_EQ(p.passes[0].source_line_end, 80u);  // last value line before "0 ENDSEC" on line 81
+}
+
+TEST(Dxf, InsunitsInchConvertsControlPointsToMillimetresAndKeepsKnots) {
+    // Given spline_3d_inch.dxf: $INSUNITS 1, a 3-D quadratic with control
+    // points (0,0,0) (1,0,1) (1,1,2) (0,1,3) inches.
+    const Program p = read_dxf(data("spline_3d_inch.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    // Then the points are 25.4 times larger (1 in = 25.4 mm exactly), the knots unchanged.
+    const double in = 25.4;
+    const BSpline expected(2, {0, 0, 0, 1, 2, 2, 2},
+                           {Vec3(0, 0, 0), Vec3(in, 0, in), Vec3(in, in, 2 * in), Vec3(0, in, 3 * in)}, 3);
+    expect_same_spline(p.passes[0].path, expected, 1e-12);
+    EXPECT_EQ(p.units, "inch");
+}
+
+TEST(Dxf, LwpolylineIsInterpolatedThroughItsVertices) {
+    const std::vector<Vec3> vertices{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(20, 5, 0), Vec3(30, 5, 0)};
+    const Program p = read_dxf(data("lwpolyline.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    // Then it is the chord-length cubic through the vertices...
+    expect_same_spline(s, interpolate_cubic(vertices, 2), 0.0);
+    // ...which passes through each vertex at its chord-length parameter.
+    const auto t = chord_length_parameters(vertices);
+    for (std::size_t i = 0; i < vertices.size(); ++i) EXPECT_LE((s.eval(s.t_min() + t[i]) - vertices[i]).norm(), 1e-9);
+}
+
+TEST(Dxf, ConnectedLinesChainIntoOnePassAndADisconnectedLineStartsAnother) {
+    // Given lines.dxf: (0,0)-(10,0), (10,0)-(20,5), (20,5)-(30,5), then (50,50,1)-(60,50,2).
+    const Program p = read_dxf(data("lines.dxf"));
+    ASSERT_EQ(p.passes.size(), 2u);
+    const std::vector<Vec3> chain{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(20, 5, 0), Vec3(30, 5, 0)};
+    expect_same_spline(p.passes[0].path, interpolate_cubic(chain, 2), 0.0);
+    EXPECT_EQ(p.passes[0].source_line, 5u);  // 16 lines per LINE: lines 5-20, 21-36, 37-52
+    EXPECT_EQ(p.passes[0].source_line_end, 52u);
+    const BSpline& second = p.passes[1].path;
+    EXPECT_EQ(second.dimension(), 3);
+    EXPECT_LE((second.front() - Vec3(50, 50, 1)).norm(), 1e-12);
+    EXPECT_LE((second.back() - Vec3(60, 50, 2)).norm(), 1e-12);
+    EXPECT_EQ(p.passes[1].source_line, 53u);
+}
+
+TEST(Dxf, ThreeDimensionalPolylineWithVerticesIsInterpolatedThroughThem) {
+    const std::vector<Vec3> vertices{Vec3(0, 0, 0), Vec3(10, 0, 1), Vec3(10, 10, 2)};
+    const Program p = read_dxf(data("polyline_3d.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    expect_same_spline(p.passes[0].path, interpolate_cubic(vertices, 3), 0.0);
+    EXPECT_EQ(p.passes[0].source_line, 5u);
+    EXPECT_EQ(p.passes[0].source_line_end, 58u);  // the SEQEND entity's last line
+}
+
+TEST(Dxf, ClosedLwpolylineRepeatsItsFirstVertex) {
+    TempDir dir;
+    write_text(dir.file("c.dxf"),
+               "0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n90\n3\n70\n1\n10\n0\n20\n0\n10\n10\n20\n0\n10\n5\n20\n8\n"
+               "0\nENDSEC\n0\nEOF\n");
+    const Program p = read_dxf(dir.file("c.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    const std::vector<Vec3> loop{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(5, 8, 0), Vec3(0, 0, 0)};
+    expect_same_spline(p.passes[0].path, interpolate_cubic(loop, 2), 0.0);
+}
+
+TEST(Dxf, BulgeOfOneBecomesASemicircleWithinTheArcTolerance) {
+    // Given bulge.dxf: a line (-10,0)-(0,0), then bulge 1 to (10,0): sweep
+    // 4·atan(1) = 180° counter-clockwise, so the centre is (5,0), radius 5,
+    // and the arc runs below the chord through (5,-5).
+    const Program p = read_dxf(data("bulge.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_LE((s.front() - Vec3(-10, 0, 0)).norm(), 1e-12);
+    EXPECT_LE((s.back() - Vec3(10, 0, 0)).norm(), 1e-12);
+    double lowest = 0.0;
+    for (int i = 0; i <= 2000; ++i) {
+        const Vec3 q = s.eval(s.t_min() + (s.t_max() - s.t_min()) * i / 2000.0);
+        lowest = std::min(lowest, q.y());
+        if (q.x() <= 0.0) {
+            EXPECT_NEAR(q.y(), 0.0, 1e-12) << "line part at x = " << q.x();
+        } else {
+            EXPECT_NEAR((q - Vec3(5, 0, 0)).norm(), 5.0, tol::arc_to_cubic) << "arc part at x = " << q.x();
+            EXPECT_LE(q.y(), 1e-12);
+        }
+    }
+    EXPECT_NEAR(lowest, -5.0, tol::arc_to_cubic);
+}
+
+TEST(Dxf, ClosedPeriodicSplineWithUnclampedKnotsIsClampedExactly) {
+    // Given a uniform periodic cubic: knots 0..9, six control points, flags
+    // 1 | 2 | 8 (closed, periodic, planar). Its curve is the range [3, 6].
+    const std::vector<Vec3> P{Vec3(0, 0, 0), Vec3(4, -1, 0), Vec3(7, 3, 0), Vec3(4, 8, 0), Vec3(-1, 6, 0), Vec3(-3, 2, 0)};
+    std::string text = "0\nSECTION\n2\nENTITIES\n0\nSPLINE\n70\n11\n71\n3\n72\n10\n73\n6\n";
+    for (int k = 0; k <= 9; ++k) text += "40\n" + std::to_string(k) + "\n";
+    for (const Vec3& q : P) text += "10\n" + std::to_string(q.x()) + "\n20\n" + std::to_string(q.y()) + "\n30\n0\n";
+    text += "0\nENDSEC\n0\nEOF\n";
+    TempDir dir;
+    write_text(dir.file("periodic.dxf"), text);
+
+    const Program p = read_dxf(dir.file("periodic.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_EQ(s.knots(), (std::vector<double>{3, 3, 3, 3, 4, 5, 6, 6, 6, 6}));
+    // Then it matches the closed form of the uniform cubic B-spline on every
+    // span [j, j+1): C = sum of b_r(u) P[j-3+r] with the uniform basis.
+    for (int i = 0; i <= 60; ++i) {
+        const double t = 3.0 + 3.0 * i / 60.0;
+        const int j = std::min(5, static_cast<int>(std::floor(t)));
+        const double u = t - j;
+        const double b[4] = {std::pow(1 - u, 3) / 6, (3 * u * u * u - 6 * u * u + 4) / 6,
+                             (-3 * u * u * u + 3 * u * u + 3 * u + 1) / 6, u * u * u / 6};
+        Vec3 c = Vec3::Zero();
+        for (int r = 0; r < 4; ++r) c += b[r] * P[static_cast<std::size_t>(j - 3 + r)];
+        EXPECT_LE((s.eval(t) - c).norm(), 1e-12) << "t = " << t;
+    }
+}
+
+TEST(Dxf, EntitiesInsideBlocksAreNotPasses) {
+    TempDir dir;
+    write_text(dir.file("b.dxf"),
+               "0\nSECTION\n2\nBLOCKS\n0\nBLOCK\n2\nb\n0\nLINE\n10\n0\n20\n0\n11\n1\n21\n1\n0\nENDBLK\n0\nENDSEC\n"
+               "0\nSECTION\n2\nENTITIES\n0\nLINE\n10\n5\n20\n5\n11\n6\n21\n5\n0\nENDSEC\n0\nEOF\n");
+    const Program p = read_dxf(dir.file("b.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_LE((p.passes[0].path.front() - Vec3(5, 5, 0)).norm(), 1e-12);
+    EXPECT_EQ(p.passes[0].source_line, 27u);  // the group code 0 of the LINE in ENTITIES
+}
+
+TEST(Dxf, MissingFileIsAnIoError) { EXPECT_THROW(read_dxf(data("does_not_exist.dxf")), IoError); }
+
+// --------------------------------------------------------------- bad input
+
+struct BadCase {
+    const char* file;
+    int line;  // of the offending group code
+    const char* message;
+};
+
+TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
+    const BadCase cases[] = {
+        {"empty.dxf", 1, "empty file, expected DXF group code / value pairs ending with 0 EOF"},
+        {"truncated_mid_entity.dxf", 5,
+         "truncated file: it ends inside this SPLINE entity, expected the rest of the entity, 0 ENDSEC and 0 EOF"},
+        {"odd_lines.dxf", 41,
+         "truncated file: group code 10 has no value line, expected a value after every group code"},
+        {"no_eof.dxf", 65, "truncated file: no EOF marker, expected 0 EOF at the end"},
+        {"not_a_number.dxf", 41, "value 'abc' of group code 10 is not a number, expected a number"},
+        {"nan.dxf", 43, "value 'nan' of group code 20 is not finite, expected a finite number"},
+        {"inf.dxf", 25, "value 'inf' of group code 40 is not finite, expected a finite number"},
+        {"bad_group_code.dxf", 1,
+         "group code 'xx' is not a group code, expected an integer from 0 to 1071 (DXF alternates group code "
+         "lines and value lines)"},
+        {"rational.dxf", 49, "rational spline (weight 2.5 at control point 1), expected weights of 1"},
+        {"decreasing_knots.dxf", 5, "invalid SPLINE: knot 5 (0.3) < knot 4 (0.6), expected non-decreasing knots"},
+        {"unclamped_knots.dxf", 5,
+         "invalid SPLINE: knot 1 (1) differs from knot 0 (0), expected a clamped start (first 4 knots equal)"},
+        {"knot_count_declared.dxf", 13,
+         "SPLINE declares 10 knots (group code 72) but has 9 (group code 40), expected as many as declared"},
+        {"knot_count_wrong.dxf", 5,
+         "invalid SPLINE: 8 knots for 5 control points of degree 3, expected control points + degree + 1 = 9"},
+        {"degree_8.dxf", 5, "invalid SPLINE: degree 8, expected a degree from 1 to 7"},
+        {"no_paths.dxf", 1, "no SPLINE, LWPOLYLINE, POLYLINE or LINE entity, expected at least one path"},
+        {"insunits_miles.dxf", 7,
+         "$INSUNITS 3 is not a unit tpsmooth converts, expected 0 (unitless, read as mm), 1 (inch), 2 (foot), "
+         "4 (mm), 5 (cm), 6 (m), 8 (microinch), 9 (mil), 13 (micron) or 14 (decimetre)"},
+        {"lwpolyline_count.dxf", 9,
+         "LWPOLYLINE declares 5 vertices (group code 90) but has 2 (group code 10), expected as many as declared"},
+    };
+    for (const BadCase& c : cases) {
+        SCOPED_TRACE(c.file);
+        const std::string path = data(std::string("bad/") + c.file);
+        try {
+            read_dxf(path);
+            ADD_FAILURE() << "no ParseError";
+        } catch (const ParseError& e) {
+            EXPECT_EQ(e.message(), c.message);
+            EXPECT_EQ(e.line(), c.line);
+            EXPECT_EQ(e.column(), 1);
+            EXPECT_EQ(std::string(e.what()), path + ":" + std::to_string(c.line) + ":1: error: " + c.message);
+        }
+    }
+}
