@@ -100,10 +100,13 @@ TEST(ArcLength, ParabolaClosedForm) {
 }
 
 TEST(ArcLength, CuspIsIntegrated) {
-    // Given a quadratic whose speed vanishes mid-span (P0 = P2: out and back on a segment
-    // of length 1/2), then the length is 2 * 0.5 = 1 (hand computation).
-    const BSpline back(2, {0, 0, 0, 1, 1, 1}, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0)});
-    EXPECT_NEAR(arc_length(back), 1.0, 1e-9);
+    // Given the quadratic x(t) = 2t(1 - t) + 0.3 t^2 (control x 0, 1, 0.3), which runs out
+    // to x* = 1/1.7 at t* = 1/1.7 (x' = 2 - 3.4t = 0, off the span's midpoint, so no
+    // halving lands on the kink of |r'|) and back to 0.3, then its length is
+    // x* + (x* - 0.3) = 2/1.7 - 0.3 (hand computation).
+    const BSpline back(2, {0, 0, 0, 1, 1, 1}, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.3, 0, 0)});
+    const double expected = 2.0 / 1.7 - 0.3;
+    EXPECT_NEAR(arc_length(back), expected, 1e-9 * expected);
 }
 
 TEST(ArcLength, CubicArcMatchesRTheta) {
