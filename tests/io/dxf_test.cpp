@@ -124,7 +124,7 @@ TEST(Dxf, WriteThenReadKeepsDegreeKnotsAndControlPointsOfEveryDegreeAndDimension
 
 TEST(Dxf, WriteKeepsTinyAndHugeCoordinatesThatDxflibsRealFormatWouldLose) {
     // Given coordinates dxflib's "%.16f" turns into 0 (1e-20) or overflows on (1e250).
-    const BSpline s(1, {0, 0, 1, 1}, {Vec3(1e-20, -3e-17, 0), Vec3(1e250, 0.1, 0)});
+    const BSpline s(1, {0, 0, 1, 1}, {Vec3(1.2345678901234567e-20, -3e-17, 0), Vec3(9.876543210987654e250, 0.1, 0)});
     Program p;
     p.passes.emplace_back(s);
     TempDir dir;
@@ -232,6 +232,16 @@ TEST(Dxf, ThreeDimensionalPolylineWithVerticesIsInterpolatedThroughThem) {
     expect_same_spline(p.passes[0].path, interpolate_cubic(vertices, 3), 0.0);
     EXPECT_EQ(p.passes[0].source_line, 5u);
     EXPECT_EQ(p.passes[0].source_line_end, 58u);  // the SEQEND entity's last line
+}
+
+TEST(Dxf, LwpolylineWithMirroredExtrusionIsMappedFromItsObjectCoordinates) {
+    // Given extrusion (0,0,-1) and elevation 2.5: the arbitrary axis
+    // algorithm gives Ax = Wy x N = (-1,0,0), Ay = N x Ax = (0,1,0), so an
+    // object point (x, y, elevation) is (-x, y, -elevation) in world coordinates.
+    const Program p = read_dxf(data("lwpolyline_ocs_mirrored.dxf"));
+    ASSERT_EQ(p.passes.size(), 1u);
+    const std::vector<Vec3> world{Vec3(-1, 0, -2.5), Vec3(-2, 0, -2.5), Vec3(-3, 1, -2.5)};
+    expect_same_spline(p.passes[0].path, interpolate_cubic(world, 3), 1e-12);
 }
 
 TEST(Dxf, ClosedLwpolylineRepeatsItsFirstVertex) {
@@ -345,6 +355,10 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
         {"insunits_miles.dxf", 7,
          "$INSUNITS 3 is not a unit tpsmooth converts, expected 0 (unitless, read as mm), 1 (inch), 2 (foot), "
          "4 (mm), 5 (cm), 6 (m), 8 (microinch), 9 (mil), 13 (micron) or 14 (decimetre)"},
+        {"fit_points_only.dxf", 5,
+         "SPLINE defined by fit points only, expected control points (group code 10) and knots"},
+        {"polygon_mesh.dxf", 5,
+         "POLYLINE is a polygon or polyface mesh (flags 16), expected a 2-D or 3-D polyline"},
         {"lwpolyline_count.dxf", 9,
          "LWPOLYLINE declares 5 vertices (group code 90) but has 2 (group code 10), expected as many as declared"},
     };
