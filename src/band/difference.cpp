@@ -38,6 +38,53 @@ Vec3 halve(const Piece& c, std::size_t n, Piece& left, Piece& right) {
     return d[0];
 }
 
+// The blossom (polar form) of span k at (a^{p-i}, b^i): de Boor with a
+// different argument per level. f(t^p) is the point at t, and f(a^{p-i}, b^i)
+// the i-th Bezier point over [a, b] = [knots[k], knots[k+1]]. Streaming
+// the spans this way keeps max_norm_bound free of one allocation per segment
+// (to_bezier's vectors cost more than the bound itself at 10^6 spans).
+// The knot differences of span k are shared by every polar value: their
+// reciprocals are taken once per span (divisions dominated the sweep).
+class SpanBlossom {
+public:
+    SpanBlossom(const BSpline& s, std::size_t k) : s_(s), k_(k), p_(static_cast<std::size_t>(s.degree())) {
+        const auto& u = s.knots();
+        for (std::size_t r = 1; r <= p_; ++r)
+            for (std::size_t j = r; j <= p_; ++j) {
+                lo_[r][j] = u[j + k - p_];
+                inv_[r][j] = 1.0 / (u[j + 1 + k - r] - u[j + k - p_]);
+            }
+    }
+
+    Vec3 polar(std::size_t i, double a, double b) const {
+        const auto& pts = s_.control_points();
+        std::array<Vec3, max_degree + 1> d;
+        for (std::size_t j = 0; j <= p_; ++j) d[j] = pts[k_ - p_ + j];
+        for (std::size_t r = 1; r <= p_; ++r) {
+            const double x = r <= p_ - i ? a : b;  // polar arguments a^{p-i} b^i
+            for (std::size_t j = p_; j >= r; --j) {
+                const double alpha = (x - lo_[r][j]) * inv_[r][j];
+                d[j] = (1.0 - alpha) * d[j - 1] + alpha * d[j];
+            }
+        }
+        return d[p_];
+    }
+
+    void piece(Piece& out) const {
+        const double a = s_.knots()[k_];
+        const double b = s_.knots()[k_ + 1];
+        for (std::size_t i = 0; i <= p_; ++i) out.p[i] = polar(i, a, b);
+        out.depth = 0;
+    }
+
+private:
+    const BSpline& s_;
+    std::size_t k_;
+    std::size_t p_;
+    std::array<std::array<double, max_degree + 1>, max_degree + 1> lo_{};
+    std::array<std::array<double, max_degree + 1>, max_degree + 1> inv_{};
+};
+
 // The extra knots that take `own` to `target`, where both are sorted and
 // target holds every value of own at least as often (the union).
 std::vector<double> missing_knots(const std::vector<double>& own, const std::vector<double>& target) {
@@ -111,29 +158,32 @@ std::pair<BSpline, BSpline> common_basis(const BSpline& a, const BSpline& b) {
 }
 
 DeviationBound max_norm_bound(const BSpline& d, double slack, int max_depth) {
-    const std::vector<Bezier> segs = d.to_bezier();
     const auto n = static_cast<std::size_t>(d.degree());
+    const auto& knots = d.knots();
     DeviationBound out;
     // First pass: a lower bound of max |D| from every segment's ends and
-    // midpoint. A piece whose hull bound is below it cannot raise the result
-    // beyond (1 + slack) times a value |D| really reaches, so it needs no
-    // subdivision: this keeps the work O(segments).
-    for (const Bezier& b : segs) {
-        out.sampled = std::max({out.sampled, b.points.front().norm(), b.points.back().norm(), b.eval(0.5).norm()});
+    // midpoint. A piece whose hull bound is below (1 + slack) times it cannot
+    // raise the result beyond (1 + slack) times a value |D| really reaches, so
+    // it needs no subdivision: this keeps the work O(segments).
+    for (std::size_t k = n; k + 1 + n < knots.size(); ++k) {
+        if (!(knots[k + 1] > knots[k])) continue;
+        const SpanBlossom f(d, k);
+        const double m = 0.5 * (knots[k] + knots[k + 1]);
+        out.sampled = std::max({out.sampled, f.polar(0, knots[k], knots[k]).norm(), f.polar(0, m, m).norm()});
     }
+    out.sampled = std::max(out.sampled, d.back().norm());
     std::vector<Piece> stack;
     stack.reserve(static_cast<std::size_t>(2 * max_depth + 2));
-    for (const Bezier& b : segs) {
-        Piece root;
-        std::copy(b.points.begin(), b.points.end(), root.p.begin());
-        stack.push_back(root);
+    for (std::size_t k = n; k + 1 + n < knots.size(); ++k) {
+        if (!(knots[k + 1] > knots[k])) continue;
+        stack.emplace_back();
+        SpanBlossom(d, k).piece(stack.back());
         while (!stack.empty()) {
             const Piece c = stack.back();
             stack.pop_back();
             const double bound = hull_norm(c, n);
             // The piece's ends are points of D (end interpolation): samples too.
-            const double ends = std::max(c.p[0].norm(), c.p[n].norm());
-            out.sampled = std::max(out.sampled, ends);
+            out.sampled = std::max({out.sampled, c.p[0].norm(), c.p[n].norm()});
             if (bound <= (1.0 + slack) * out.sampled || c.depth >= max_depth) {
                 out.certified = std::max(out.certified, bound);
                 continue;
@@ -146,7 +196,8 @@ DeviationBound max_norm_bound(const BSpline& d, double slack, int max_depth) {
         }
     }
     // Each leaf's hull bounds its piece and the leaves cover D: certified is a
-    // proof; the samples are points of D, so sampled <= max |D| <= certified.
+    // proof; the samples are points of D, so sampled <= max |D| <= certified
+    // (the max only guards against the last-bit rounding of the samples).
     out.certified = std::max(out.certified, out.sampled);
     return out;
 }

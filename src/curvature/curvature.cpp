@@ -71,6 +71,44 @@ double bezier_curvature(const Local& pts, int degree, double length, double u) {
     return d1.cross(d2).norm() / (speed * speed * speed);
 }
 
+// One span's r'(u) and r''(u) in power form (u local in [0, 1]), for the
+// statistics sweep: Horner costs a few multiply-adds per sample where de
+// Casteljau costs O(n^2) (on [0, 1] and n <= 7 the power form loses at most
+// a few hundred ulps, far below what the statistics need).
+struct SpanCurve {
+    std::array<Vec3, max_degree> d1{};      // coefficients of B'(u), u^0 first
+    std::array<Vec3, max_degree - 1> d2{};  // coefficients of B''(u)
+    int degree = 0;
+    double length = 1.0;
+
+    SpanCurve(const Local& pts, int n, double len) : degree(n), length(len) {
+        // c_j = C(n, j) Delta^j P_0 are the power coefficients of B(u).
+        Local diff = pts;
+        std::array<Vec3, max_degree + 1> c;
+        double binom = 1.0;
+        const auto nn = static_cast<std::size_t>(n);
+        for (std::size_t j = 0; j <= nn; ++j) {
+            c[j] = binom * diff[0];
+            for (std::size_t i = 0; i + j < nn; ++i) diff[i] = diff[i + 1] - diff[i];
+            binom = binom * static_cast<double>(nn - j) / static_cast<double>(j + 1);
+        }
+        for (std::size_t j = 1; j <= nn; ++j) d1[j - 1] = static_cast<double>(j) * c[j];
+        for (std::size_t j = 2; j <= nn; ++j) d2[j - 2] = static_cast<double>(j * (j - 1)) * c[j];
+    }
+
+    double kappa(double u) const {
+        if (degree < 2) return 0.0;
+        const auto n = static_cast<std::size_t>(degree);
+        Vec3 v = d1[n - 1];
+        for (std::size_t j = n - 1; j-- > 0;) v = v * u + d1[j];
+        Vec3 w = d2[n - 2];
+        for (std::size_t j = n - 2; j-- > 0;) w = w * u + d2[j];
+        const double speed = v.norm();
+        if (speed / length < tol::tiny_speed) return 0.0;
+        return v.cross(w).norm() / (speed * speed * speed);
+    }
+};
+
 void check_precision(int precision) {
     if (precision < 1)
         throw Error(fmt::format("error: curvature precision {}, expected at least 1 sample per span", precision));
@@ -184,10 +222,9 @@ CurvatureStats curvature_stats(const BSpline& s, int precision) {
         const double a = knots[k];
         const double b = knots[k + 1];
         if (!(b > a)) continue;
-        const Local seg = span_bezier(s, k);
-        const double len = b - a;
+        const SpanCurve seg(span_bezier(s, k), p, b - a);
         for (int j = 0; j < precision; ++j) {
-            sum += bezier_curvature(seg, p, len, static_cast<double>(j) / prec);
+            sum += seg.kappa(static_cast<double>(j) / prec);
             ++count;
         }
         // Keep only the best sample of each span as a candidate: a single
@@ -195,7 +232,7 @@ CurvatureStats curvature_stats(const BSpline& s, int precision) {
         double span_best = -1.0;
         int span_i = 0;
         for (int i = 0; i <= dense; ++i) {
-            const double kappa = bezier_curvature(seg, p, len, static_cast<double>(i) / dense);
+            const double kappa = seg.kappa(static_cast<double>(i) / dense);
             if (kappa > span_best) {
                 span_best = kappa;
                 span_i = i;
@@ -203,7 +240,7 @@ CurvatureStats curvature_stats(const BSpline& s, int precision) {
         }
         offer(span_best, k, span_i);
         if (k + 2 + pp == knots.size()) {  // the last span: final end point once
-            sum += bezier_curvature(seg, p, len, 1.0);
+            sum += seg.kappa(1.0);
             ++count;
         }
     }
