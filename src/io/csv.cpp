@@ -88,6 +88,10 @@ Program read_csv(std::string_view text, const std::string& file) {
                              fmt::format("{} fields, expected {} like the first data line", fields.size(), dim));
         Vec3 p(0, 0, 0);
         for (std::size_t c = 0; c < dim; ++c) {
+            static constexpr const char* axis[] = {"x", "y", "z"};
+            if (fields[c].text.empty())
+                throw ParseError(file, line_no, fields[c].column,
+                                 fmt::format("missing {} coordinate, expected a number", axis[c]));
             const auto v = parse_number(fields[c].text);
             if (!v)
                 throw ParseError(file, line_no, fields[c].column,

@@ -29,6 +29,18 @@ public:
             // e.byte is 1-based and points just past the offending character.
             const auto pos = detail::position_of(text_, e.byte > 0 ? e.byte - 1 : 0);
             fail_at(pos, fmt::format("{}, expected valid JSON", parser_reason(e.what())));
+        } catch (const json::exception& e) {
+            // Number overflow (1e999) and the like carry no position: locate
+            // the quoted token the message names.
+            const std::string what = e.what();
+            const auto open = what.find('\'');
+            const auto close = open == std::string::npos ? open : what.find('\'', open + 1);
+            detail::TextPosition pos;
+            if (close != std::string::npos) {
+                const auto at = text_.find(what.substr(open + 1, close - open - 1));
+                if (at != std::string_view::npos) pos = detail::position_of(text_, at);
+            }
+            fail_at(pos, fmt::format("{}, expected a finite number", parser_reason(what)));
         }
         if (!doc.is_object()) fail_at({1, 1}, "top level is not an object, expected a tpsmooth-spline JSON object");
         check_header(doc);

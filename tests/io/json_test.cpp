@@ -93,10 +93,10 @@ TEST(Json, ErrorsAreLocatedAndSayWhatWasExpected) {
     // NaN is no JSON literal: the parser stops at it (line 2, column 1).
     EXPECT_EQ(expect_parse_error("{\"format\":\"tpsmooth-spline\",\n NaN}").substr(0, 12), "in.json:2:2:");
     const std::string head = R"({"format":"tpsmooth-spline","version":1,"units":"mm",)";
-    EXPECT_EQ(expect_parse_error(head + "\n\"degree\":3,\"knots\":[0,0,0,1,0.5,1,1,1],\"control_points\":[[0,0],[1,1],[2,0],[3,1],[4,0]]}"),
+    EXPECT_EQ(expect_parse_error(head + "\n\"degree\":3,\"knots\":[0,0,0,0,1,0.5,1,1,1],\"control_points\":[[0,0],[1,1],[2,0],[3,1],[4,0]]}"),
               "in.json:2:12: error: knot 5 (0.5) < knot 4 (1), expected non-decreasing knots");
-    EXPECT_NE(expect_parse_error(head + R"("degree":2,"knots":[0,0,1,1],"control_points":[[0,0],[1,1]]})")
-                  .find("expected control points + degree + 1"),
+    EXPECT_NE(expect_parse_error(head + R"("degree":2,"knots":[0,0,0,1,1],"control_points":[[0,0],[1,1],[2,0]]})")
+                  .find("5 knots for 3 control points of degree 2, expected control points + degree + 1 = 6"),
               std::string::npos);
     EXPECT_NE(expect_parse_error(head + R"("degree":9,"knots":[0,1],"control_points":[[0,0]]})")
                   .find("degree 9, expected an integer from 1 to 7"),
