@@ -185,6 +185,16 @@ TEST(Dxf, HandWrittenSplineGivesTheSplineOfItsGroupCodes) {
     EXPECT_EQ(p.passes[0].source_line_end, 80u);  // last value line before "0 ENDSEC" on line 81
 }
 
+TEST(Dxf, WindowsLineEndsReadTheSameAsUnixOnes) {
+    std::string text = read_text(data("spline_2d.dxf"));
+    std::string crlf;
+    for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    TempDir dir;
+    write_text(dir.file("crlf.dxf"), crlf);
+    expect_same_spline(read_dxf(dir.file("crlf.dxf")).passes.at(0).path,
+                       read_dxf(data("spline_2d.dxf")).passes.at(0).path, 0.0);
+}
+
 TEST(Dxf, InsunitsInchConvertsControlPointsToMillimetresAndKeepsKnots) {
     // Given spline_3d_inch.dxf: $INSUNITS 1, a 3-D quadratic with control
     // points (0,0,0) (1,0,1) (1,1,2) (0,1,3) inches.

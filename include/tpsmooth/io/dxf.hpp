@@ -1,6 +1,12 @@
 #pragma once
 // DXF through dxflib: SPLINE entities (exact), LWPOLYLINE / POLYLINE / LINE
 // chains (interpolated); writes SPLINE entities.
+// Units: $INSUNITS 1 (inch) is converted to mm, 0 or absent is read as mm;
+// the foot, cm, m, microinch, mil, micron and decimetre codes are converted
+// too, any other code is a ParseError. Polylines with bulges keep their
+// lines and arcs (arcs within tol::arc_to_cubic); without bulges they are
+// interpolated through their vertices. Entities inside BLOCKS are ignored.
+// Writing: R2000 (AC1015), $INSUNITS 4, numbers in shortest round-trip form.
 
 #include <string>
 
