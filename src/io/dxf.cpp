@@ -291,6 +291,7 @@ void check_spline(const std::string& file, const Entity& e, std::span<const Grou
     check_count(file, e, gs, 74, 11, "fit points");
     if (count_groups(gs, 10) == 0 && count_groups(gs, 11) > 0)
         fail(file, e.line, "SPLINE defined by fit points only, expected control points (group code 10) and knots");
+    if (e.in_blocks) return;  // not a pass: a rational block entity does not stop the file
     std::size_t index = 0;
     for (const Group& g : gs) {
         if (g.code != 41) continue;
