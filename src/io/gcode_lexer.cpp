@@ -76,6 +76,10 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
         std::size_t j = i + 1;
         while (j < n && is_space(text[j])) ++j;
         const std::size_t number_begin = j;
+        if (j < n && text[j] == '[') fail(j, "unsupported expression '[' (expressions), expected plain numbers");
+        if (j < n && text[j] == '#') {
+            fail(j, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
+        }
         std::string digits;
         if (j < n && (text[j] == '+' || text[j] == '-')) digits.push_back(text[j++]);
         while (j < n && is_space(text[j])) ++j;

@@ -1,0 +1,426 @@
+// G-code reader and writer (LinuxCNC dialect): passes, verbatim lines,
+// geometry, round trips and every bad-input message.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "support/run_cli.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/io/gcode.hpp"
+
+using tpsmooth::BSpline;
+using tpsmooth::ParseError;
+using tpsmooth::Vec3;
+using namespace tpsmooth::io;
+
+namespace {
+
+Program read(const std::string& text, const ReadOptions& options = {}) { return read_gcode(text, "t.ngc", options); }
+
+std::string write(const Program& p, const WriteOptions& options = {}) {
+    std::ostringstream out;
+    write_gcode(out, p, options);
+    return out.str();
+}
+
+std::vector<std::string> verbatim_lines(const Program& p) {
+    std::vector<std::string> out;
+    for (const auto& item : p.items) {
+        if (const auto* v = std::get_if<VerbatimLine>(&item)) {
+            out.push_back(v->text);
+        } else {
+            out.push_back("<pass " + std::to_string(std::get<PassRef>(item).index) + ">");
+        }
+    }
+    return out;
+}
+
+// Smallest distance from q to the curve: dense samples, then golden-section refinement.
+double distance_to(const BSpline& s, const Vec3& q) {
+    const int n = 2000;
+    double best_t = s.t_min();
+    double best = 1e300;
+    for (int k = 0; k <= n; ++k) {
+        const double t = s.t_min() + (s.t_max() - s.t_min()) * k / n;
+        const double d = (s.eval(t) - q).norm();
+        if (d < best) {
+            best = d;
+            best_t = t;
+        }
+    }
+    const double h = (s.t_max() - s.t_min()) / n;
+    double a = std::max(s.t_min(), best_t - h);
+    double b = std::min(s.t_max(), best_t + h);
+    for (int it = 0; it < 100; ++it) {
+        const double m1 = a + (b - a) * 0.382;
+        const double m2 = a + (b - a) * 0.618;
+        if ((s.eval(m1) - q).norm() < (s.eval(m2) - q).norm()) {
+            b = m2;
+        } else {
+            a = m1;
+        }
+    }
+    return std::min(best, (s.eval(0.5 * (a + b)) - q).norm());
+}
+
+// Given a program text, when it is read, then it throws ParseError with this message.
+void expect_error(const std::string& text, const std::string& what) {
+    try {
+        read(text);
+        ADD_FAILURE() << "no error for:\n" << text;
+    } catch (const ParseError& e) {
+        EXPECT_EQ(std::string(e.what()), what);
+    }
+}
+
+double max_control_point_difference(const BSpline& a, const BSpline& b) {
+    const auto pa = a.to_bezier();
+    const auto pb = b.to_bezier();
+    if (pa.size() != pb.size()) return 1e300;
+    double d = 0;
+    for (std::size_t k = 0; k < pa.size(); ++k) {
+        if (pa[k].points.size() != pb[k].points.size()) return 1e300;
+        for (std::size_t i = 0; i < pa[k].points.size(); ++i) d = std::max(d, (pa[k].points[i] - pb[k].points[i]).norm());
+    }
+    return d;
+}
+
+}  // namespace
+
+TEST(Gcode, G1RunBecomesCubicThroughItsPoints) {
+    // Given a run of G1 moves with gentle turns (< 30 degrees).
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nF600\nG1 X10 Y0\nX20 Y2\nX30 Y5\nX40 Y10\nG0 Z5\nM2\n");
+    // Then it is one cubic pass through every programmed point (chord-length
+    // parameters: the knot values are the cumulative chord lengths).
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_EQ(s.degree(), 3);
+    EXPECT_EQ(s.dimension(), 3);
+    EXPECT_TRUE(s.is_planar());
+    const std::vector<Vec3> pts = {{0, 0, 0}, {10, 0, 0}, {20, 2, 0}, {30, 5, 0}, {40, 10, 0}};
+    for (const Vec3& q : pts) EXPECT_LT(distance_to(s, q), 1e-9);
+    EXPECT_LT((s.front() - pts.front()).norm(), 1e-12);
+    EXPECT_LT((s.back() - pts.back()).norm(), 1e-12);
+    EXPECT_EQ(p.passes[0].source_line, 4u);
+    EXPECT_EQ(p.passes[0].source_line_end, 7u);
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90", "G0 X0 Y0 Z0", "F600", "<pass 0>", "G0 Z5", "M2"}));
+}
+
+TEST(Gcode, SharpCornersSplitPassesAndShareTheCorner) {
+    // Given a square: four 90-degree corners.
+    const std::string square = "G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX10 Y10\nX0 Y10\nX0 Y0\nM2\n";
+    const Program p = read(square);
+    // Then four straight passes, each starting where the previous one ends.
+    ASSERT_EQ(p.passes.size(), 4u);
+    for (std::size_t k = 1; k < 4; ++k) EXPECT_EQ(p.passes[k].path.front(), p.passes[k - 1].path.back());
+    EXPECT_EQ(p.passes[1].path.front(), Vec3(10, 0, 0));
+    EXPECT_TRUE(p.passes[0].gcode.feed_word_in_pass);
+    EXPECT_FALSE(p.passes[1].gcode.feed_word_in_pass);
+    // When the break angle exceeds 90 degrees, then the square is one pass.
+    EXPECT_EQ(read(square, ReadOptions{.break_angle_deg = 91.0}).passes.size(), 1u);
+}
+
+TEST(Gcode, RapidsPlungesAndStateLinesAreVerbatimAndSplitPasses) {
+    const Program p = read(
+        "G21 G90 G17\nG0 X0 Y0 Z5\nG1 Z-1 F200\nG1 X5 Y0 F800\nX10 Y1\nG1 Z2\nG1 Z-1\nX15 Y1\nM7\nX20 Y1\nS9000\nX25 "
+        "Y2\nF500\nX30 Y2\nG0 Z5\nM2\n");
+    EXPECT_EQ(verbatim_lines(p),
+              (std::vector<std::string>{"G21 G90 G17", "G0 X0 Y0 Z5", "G1 Z-1 F200", "<pass 0>", "G1 Z2", "G1 Z-1",
+                                        "<pass 1>", "M7", "<pass 2>", "S9000", "<pass 3>", "F500", "<pass 4>",
+                                        "G0 Z5", "M2"}));
+    EXPECT_EQ(p.passes[4].gcode.feed, 500.0);
+    EXPECT_EQ(p.passes[0].gcode.feed, 800.0);
+    EXPECT_EQ(p.passes[0].gcode.motion_after, 10);
+}
+
+TEST(Gcode, MixedLineKeepsItsOtherWordsBeforeThePass) {
+    // Given a move carrying a line number, coolant and a new feed.
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nN120 G1 X1 Y2 F900 M8\nN130 X2 Y4\nG0 Z5\nM2\n");
+    // Then "N120 M8" (RS274NGC runs M8 before the motion) precedes the pass,
+    // which carries the feed; the N130 of a pure pass line is dropped.
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90", "G0 X0 Y0 Z0", "N120 M8", "<pass 0>", "G0 Z5", "M2"}));
+    EXPECT_TRUE(p.passes[0].gcode.feed_word_in_pass);
+    EXPECT_EQ(p.passes[0].gcode.feed, 900.0);
+}
+
+TEST(Gcode, CommentsInsideAPassAreAbsorbedAfterItStayVerbatim) {
+    const Program p = read("G21\nG0 X0 Y0 Z0\nG1 X1 Y0 F100\n(inside)\n; also inside\n\nX2 Y0\n(after)\nG0 Z1\n(MSG, hi)\nM2\n");
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21", "G0 X0 Y0 Z0", "<pass 0>", "(after)", "G0 Z1", "(MSG, hi)", "M2"}));
+}
+
+TEST(Gcode, G5KeepsItsBezierExactlyAndMirrorsTheImplicitControlPoint) {
+    const Program p = read("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nG5 X20 Y0 P-2 Q2\nG0 Z5\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const auto b = p.passes[0].path.to_bezier();
+    ASSERT_EQ(b.size(), 2u);
+    // Hand values: P1 = start + (I, J), P2 = end + (P, Q); the second G5's
+    // first control point mirrors (P, Q) = (-3, -1) about (10, 10): (13, 11).
+    EXPECT_EQ(b[0].points, (std::vector<Vec3>{{0, 0, -1}, {3, 0, -1}, {7, 9, -1}, {10, 10, -1}}));
+    EXPECT_EQ(b[1].points, (std::vector<Vec3>{{10, 10, -1}, {13, 11, -1}, {18, 2, -1}, {20, 0, -1}}));
+}
+
+TEST(Gcode, G51IsAQuadraticBezier) {
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG5.1 X10 Y0 I5 J5 F100\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_EQ(p.passes[0].path.degree(), 2);
+    // Quadratic Bezier (0,0) (5,5) (10,0): at u = 1/2 the point is (5, 2.5).
+    EXPECT_LT((p.passes[0].path.eval(0.5 * (p.passes[0].path.t_min() + p.passes[0].path.t_max())) - Vec3(5, 2.5, 0)).norm(), 1e-12);
+}
+
+TEST(Gcode, G52NurbsGetsLinuxcncUniformClampedKnots) {
+    // Given a G5.2 block of order 4 with the start point and 4 more points (n = 4).
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    // Then knots as LinuxCNC's knot_vector_creator(n = 4, k = 4) builds them:
+    // 0 0 0 0 1 2 2 2 2.
+    EXPECT_EQ(s.degree(), 3);
+    EXPECT_EQ(s.knots(), (std::vector<double>{0, 0, 0, 0, 1, 2, 2, 2, 2}));
+    EXPECT_EQ(s.control_points().size(), 5u);
+    EXPECT_EQ(s.control_points()[2], Vec3(2, 0, 0));
+    EXPECT_EQ(p.passes[0].source_line, 4u);
+    EXPECT_EQ(p.passes[0].source_line_end, 8u);
+    EXPECT_EQ(p.passes[0].gcode.motion_after, -1);
+}
+
+TEST(Gcode, InchAndIncrementalProgramsBecomeAbsoluteMillimetres) {
+    const Program p = read("G20 G91\nG0 X1 Y1 Z0\nG1 X1 Y0 F10\nX1 Y0.1\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_EQ(p.units, "inch");
+    EXPECT_TRUE(p.passes[0].gcode.inch);
+    EXPECT_TRUE(p.passes[0].gcode.incremental);
+    // (1,1) + (1,0) + (1,0.1) inch = (3, 1.1) inch = (76.2, 27.94) mm.
+    EXPECT_LT((p.passes[0].path.front() - Vec3(25.4, 25.4, 0)).norm(), 1e-12);
+    EXPECT_LT((p.passes[0].path.back() - Vec3(76.2, 27.94, 0)).norm(), 1e-12);
+}
+
+TEST(Gcode, ArcsInIjAndRFormLieOnTheirCircle) {
+    // Quarter circles of radius 10 about (0, 10): IJ form, then R form back.
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG3 X10 Y10 I0 J10 F100\nG0 Z1\nG2 X0 Y0 R10\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    for (const Pass& pass : p.passes) {
+        const BSpline& s = pass.path;
+        for (int k = 0; k <= 50; ++k) {
+            const Vec3 q = s.eval(s.t_min() + (s.t_max() - s.t_min()) * k / 50.0);
+            // G3 from (0,0) to (10,10) with centre (0,10); G2 R10 from (10,10) to (0,0):
+            // small CW arc, centre (0,10) as well (right of the chord).
+            EXPECT_NEAR(std::hypot(q.x() - 0.0, q.y() - 10.0), 10.0, 1e-4);
+        }
+    }
+    EXPECT_EQ(p.passes[1].path.back(), Vec3(0, 0, 1));
+}
+
+TEST(Gcode, HelicalArcIsThreeDimensional) {
+    const Program p = read("G21 G90\nG0 X10 Y0 Z0\nG2 X10 Y0 Z-2 I-10 J0 F100\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_FALSE(p.passes[0].path.is_planar());
+    EXPECT_EQ(p.passes[0].path.back(), Vec3(10, 0, -2));
+}
+
+TEST(Gcode, CamStyleProgramFromCorpus) {
+    const std::string text = tpsmooth::test::slurp(TPSMOOTH_TEST_DATA "/gcode/cam_style.ngc");
+    const Program p = read_gcode(text, "cam_style.ngc");
+    // Expected from reading the file by hand: outline (line-arc-line..., all
+    // tangent: one pass), a plunge, a corner at the slot's end, retract.
+    ASSERT_EQ(p.passes.size(), 3u);
+    const auto v = verbatim_lines(p);
+    EXPECT_EQ(v.front(), "%");
+    EXPECT_EQ(v.back(), "%");
+    int passes_seen = 0;
+    for (const auto& line : v) passes_seen += line.rfind("<pass", 0) == 0;
+    EXPECT_EQ(passes_seen, 3);
+    EXPECT_NE(std::find(v.begin(), v.end(), "N40 T1 M6"), v.end());
+    EXPECT_NE(std::find(v.begin(), v.end(), "N60 G0 G43 H1 Z15."), v.end());
+}
+
+// ---- Writer ------------------------------------------------------------
+
+TEST(GcodeWriter, RoundTripKeepsPlanarGeometryTo1em9) {
+    const std::string text = tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/02_arcs_g5.ngc");
+    const Program a = read(text);
+    const std::string out = write(a);
+    const Program b = read(out);
+    ASSERT_EQ(a.passes.size(), b.passes.size());
+    for (std::size_t k = 0; k < a.passes.size(); ++k) {
+        EXPECT_LT(max_control_point_difference(a.passes[k].path, b.passes[k].path), 1e-9) << "pass " << k;
+    }
+    EXPECT_EQ(verbatim_lines(a), verbatim_lines(b));
+    // A second write is identical: the written form is a fixed point.
+    EXPECT_EQ(write(b), out);
+}
+
+TEST(GcodeWriter, InchIncrementalRoundTrip) {
+    const std::string src = "G20 G91\nG0 X1 Y1 Z0\nG1 X1 Y0 F10\nX1 Y0.1\nX1 Y0.3\nG0 Z1\nM2\n";
+    const Program a = read(src);
+    const std::string out = write(a);
+    // The pass is written absolute, in inches, wrapped in G90 ... G91.
+    EXPECT_NE(out.find("G90\nG5 X2 Y1 "), std::string::npos) << out;
+    EXPECT_NE(out.find("G91\nG0 Z1"), std::string::npos) << out;
+    const Program b = read(out);
+    ASSERT_EQ(b.passes.size(), 1u);
+    EXPECT_LT(max_control_point_difference(a.passes[0].path, b.passes[0].path), 1e-9);
+    // The wrap lines are verbatim lines of the reread program, whose pass is
+    // absolute: writing it again gives the same text.
+    EXPECT_EQ(verbatim_lines(b),
+              (std::vector<std::string>{"G20 G91", "G0 X1 Y1 Z0", "G90", "<pass 0>", "G91", "G0 Z1", "M2"}));
+    EXPECT_FALSE(b.passes[0].gcode.incremental);
+    EXPECT_EQ(write(b), out);
+}
+
+TEST(GcodeWriter, OneG5PerBezierSegmentWithExplicitIjpq) {
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y2\nX30 Y5\nM2\n");
+    const std::string out = write(p);
+    std::size_t g5 = 0;
+    for (std::size_t at = out.find("G5 "); at != std::string::npos; at = out.find("G5 ", at + 1)) ++g5;
+    EXPECT_EQ(g5, p.passes[0].path.span_count());
+    EXPECT_EQ(g5, 3u);  // three G1 moves: three interpolation spans
+    EXPECT_NE(out.find(" F100\n"), std::string::npos);
+}
+
+TEST(GcodeWriter, ThreeDPassIsAG1PolylineWithinChord) {
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 Z-1 F100\nX20 Y3 Z-1.5\nX30 Y5 Z-1.2\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const WriteOptions options{.chord = 0.001};
+    const std::string out = write(p, options);
+    EXPECT_EQ(out.find("G5"), std::string::npos);
+    // Every written point is on the spline; the spline is within chord of
+    // the polyline (midpoints of consecutive written points, checked densely).
+    const Program back = read(out, ReadOptions{.break_angle_deg = 180});
+    std::vector<Vec3> pts{Vec3(0, 0, 0)};  // the pass starts at the current point
+    std::istringstream lines(out);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.rfind("G1 X", 0) != 0) continue;
+        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
+        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
+    }
+    ASSERT_GT(pts.size(), 10u);
+    const BSpline& s = p.passes[0].path;
+    for (const Vec3& q : pts) EXPECT_LT(distance_to(s, q), 1e-9);
+    double worst = 0;
+    for (int k = 0; k <= 3000; ++k) {
+        const Vec3 c = s.eval(s.t_min() + (s.t_max() - s.t_min()) * k / 3000.0);
+        double d = 1e300;
+        for (std::size_t i = 1; i < pts.size(); ++i) {
+            const Vec3 e = pts[i] - pts[i - 1];
+            const double t = std::clamp((c - pts[i - 1]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+            d = std::min(d, (c - (pts[i - 1] + t * e)).norm());
+        }
+        worst = std::max(worst, d);
+    }
+    EXPECT_LE(worst, 0.001);
+    EXPECT_GT(worst, 0.0001);  // not needlessly dense: within a factor 10 of the chord
+    (void)back;
+}
+
+TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
+    // Given a pass followed by a modal (G1) retract "Z5".
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");
+    EXPECT_EQ(verbatim_lines(p).at(3), "Z5");
+    const std::string out = write(p);
+    // Then a bare G1 precedes it (the output was left in G5).
+    EXPECT_NE(out.find("\nG1\nZ5\n"), std::string::npos) << out;
+    // Without such a line nothing is added.
+    EXPECT_EQ(write(read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nG0 Z5\nM2\n")).find("\nG1\n"), std::string::npos);
+}
+
+TEST(GcodeWriter, ProgramWithoutItemsGetsHeaderFeedAndFooter) {
+    Program p;
+    p.passes.push_back(Pass{BSpline::line(Vec3(0, 0, 0), Vec3(10, 0, 0))});
+    const std::string out = write(p);
+    EXPECT_EQ(out, "(tpsmooth: 1 passes, mm)\nG21 G90 G17 G94\nF1000\nG0 X0 Y0\nG1 X10 Y0\nM2\n");
+}
+
+TEST(GcodeWriter, G52StyleWritesUniformSplinesAsOneBlock) {
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nM2\n");
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g5_2});
+    EXPECT_NE(out.find("G5.2 X1 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\n"), std::string::npos) << out;
+    const Program b = read(out);
+    EXPECT_EQ(b.passes[0].path.knots(), p.passes[0].path.knots());
+    EXPECT_EQ(b.passes[0].path.control_points(), p.passes[0].path.control_points());
+}
+
+TEST(GcodeWriter, NumbersAreFixedPointWithoutExponent) {
+    using tpsmooth::io::detail::format_number;
+    EXPECT_EQ(format_number(1e-12, 10), "0");
+    EXPECT_EQ(format_number(-1e-12, 10), "0");
+    EXPECT_EQ(format_number(1.5e-7, 10), "0.00000015");
+    EXPECT_EQ(format_number(12.5, 10), "12.5");
+    EXPECT_EQ(format_number(-3, 10), "-3");
+}
+
+// ---- Bad input -----------------------------------------------------------
+
+TEST(GcodeBadInput, MessagesNameTheProblemAndPosition) {
+    expect_error("", "t.ngc:1:1: error: empty file, expected G-code");
+    expect_error("G21\nG0 Xnan Y0\n", "t.ngc:2:4: error: number of X is not finite (nan), expected a finite decimal number");
+    expect_error("G21\nG0 X-inf\n", "t.ngc:2:4: error: number of X is not finite (inf), expected a finite decimal number");
+    expect_error("G21\nG0 X Y1\n", "t.ngc:2:4: error: missing number after X, expected a number such as X1.5");
+    expect_error("G0 X1e5\n", "t.ngc:1:4: error: exponent notation in X1e..., expected a plain decimal number");
+    expect_error("G21\nG81 X0 Y0 Z-1 R1\n",
+                 "t.ngc:2:1: error: unsupported G-code word G81 (canned cycle), expected one of G0 G1 G2 G3 G5 G5.1 "
+                 "G5.2 G5.3 or a non-motion word (G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 "
+                 "G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
+    EXPECT_THROW(read("G38.2 Z-5 F10\n"), ParseError);
+    expect_error("G21\n  G12.5 X1\n",
+                 "t.ngc:2:3: error: unknown G-code word G12.5, expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a "
+                 "non-motion word (G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 G61 G61.1 G64 G80 "
+                 "G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
+    expect_error("o100 sub\n", "t.ngc:1:1: error: unsupported O-word (subroutines and control flow), expected plain G-code words");
+    expect_error("#1 = 5\n", "t.ngc:1:1: error: unsupported parameter '#' (named or numbered parameters), expected plain numbers");
+    expect_error("G0 X[1+2]\n", "t.ngc:1:5: error: unsupported expression '[' (expressions), expected plain numbers");
+    expect_error("G0 A90\n", "t.ngc:1:4: error: unsupported axis word A (rotary and extra axes), expected X Y Z");
+    expect_error("G1 X1 F100 (open\n", "t.ngc:1:12: error: unclosed comment '(', expected ')' on the same line");
+    expect_error("X1 Y1\n", "t.ngc:1:1: error: axis words without a motion mode, expected G0, G1, G2, G3 or G5 first");
+}
+
+TEST(GcodeBadInput, Issue2ArcRadiusMismatch) {
+    // r1 = 10.015, r2 = 9.985: |r1 - r2| = 0.03 mm > 0.0283 mm and 0.3 % > 0.1 %:
+    // LinuxCNC 2.9's rs274 rejects this very line (checked by hand).
+    expect_error("G21 G90\nG0 X0 Y0 Z0\nG2 X20 Y0 I10.015 J0 F100\n",
+                 "t.ngc:3:1: error: radius to end of arc differs from radius to start (G2: r1=10.0150 r2=9.9850 mm), "
+                 "expected a difference within LinuxCNC's tolerance 0.0283 mm or 0.1%");
+    // 0.08 mm on r = 100 is 0.04 %: accepted, as rs274 accepts it.
+    EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG2 X200 Y0 I100.04 J0 F100\nM2\n").passes.size(), 1u);
+}
+
+TEST(GcodeBadInput, MissingCoordinates) {
+    expect_error("G21\nG0 X0 Y0 Z0\nG2 X10 Y0 F100\n",
+                 "t.ngc:3:1: error: missing arc centre for G2: none of I J R given, expected I and J (centre) or R (radius)");
+    expect_error("G21\nG0 X0 Y0 Z0\nG5 X10 Y0 I1 J0 F100\n",
+                 "t.ngc:3:1: error: missing P and Q of G5, expected G5 X Y I J P Q (P Q: second control point offset "
+                 "from the end)");
+    expect_error("G21\nG0 X0 Y0 Z0\nG1 X1 F100\nG5 X10 Y0 P-1 Q0\n",
+                 "t.ngc:4:1: error: missing I and J of G5 not right after another G5, expected G5 X Y I J P Q (I J: "
+                 "first control point offset from the start)");
+    expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 P1\nG5.3\n",
+                 "t.ngc:4:1: error: NURBS control point with only X, expected both X and Y");
+    expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 Y2 P1\n",
+                 "t.ngc:3:1: error: G5.2 NURBS block not closed, expected G5.3 after its control points");
+    expect_error("G21\nG18\nG0 X0 Y0 Z0\nG2 X10 Z0 I5 K0 F100\n",
+                 "t.ngc:4:1: error: unsupported G2 in plane G18 (arcs outside the XY plane), expected G17 arcs");
+}
+
+TEST(GcodeBadInput, RationalNurbs) {
+    expect_error("G21\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P0.5\nX3 Y1 P1\nG5.3\n",
+                 "t.ngc:5:7: error: rational NURBS (weight P0.5), expected weights of 1");
+}
+
+TEST(GcodeBadInput, CliExitsWithStatus2AndWritesNothing) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("tpsmooth-gcode-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    {
+        std::ofstream(dir / "bad.ngc") << "G21\nG0 X0 Y0 Z0\nG81 X1 Y1 Z-1 R1\nM2\n";
+    }
+    const auto r = tpsmooth::test::run_cli("convert bad.ngc out.ngc", dir.string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("bad.ngc:3:1: error: unsupported G-code word G81 (canned cycle)"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.ngc"));
+    fs::remove_all(dir);
+}
