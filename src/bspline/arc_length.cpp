@@ -25,30 +25,41 @@ constexpr std::array<double, 5> gl_weights{0.2955242247147529, 0.269266719309996
 constexpr int max_depth = 50;
 
 // The hodograph (first derivative, with respect to the spline parameter) of
-// one Bezier segment, as a degree q = p - 1 Bezier evaluated on a fixed array.
+// one Bezier segment, held in the power basis of the local parameter
+// u = (t - t0) / (t1 - t0): Horner is several times cheaper than de Casteljau,
+// and the speed is what every quadrature node costs. The conversion is
+// well conditioned for degree <= 6 on [0, 1].
 struct Hodograph {
-    std::array<Vec3, max_degree> d{};
+    std::array<Vec3, max_degree> c{};  // r'(t) = sum c_k u^k
     int q = 0;
     double t0 = 0.0;
     double t1 = 1.0;
 
     explicit Hodograph(const Bezier& b) : q(b.degree() - 1), t0(b.t0), t1(b.t1) {
         const double scale = b.degree() / (t1 - t0);
+        std::array<Vec3, max_degree> d{};
         for (int j = 0; j <= q; ++j) {
             const auto jj = static_cast<std::size_t>(j);
             d[jj] = scale * (b.points[jj + 1] - b.points[jj]);
+        }
+        // c_k = C(q, k) * (k-th forward difference of d at 0).
+        double binom = 1.0;  // C(q, k)
+        for (int k = 0; k <= q; ++k) {
+            const auto kk = static_cast<std::size_t>(k);
+            c[kk] = binom * d[0];
+            for (int j = 0; j + k < q; ++j) {
+                const auto jj = static_cast<std::size_t>(j);
+                d[jj] = d[jj + 1] - d[jj];
+            }
+            binom = binom * (q - k) / (k + 1);
         }
     }
 
     double speed(double t) const {
         const double u = (t - t0) / (t1 - t0);
-        std::array<Vec3, max_degree> w = d;
-        for (int r = 1; r <= q; ++r)
-            for (int j = 0; j + r <= q; ++j) {
-                const auto jj = static_cast<std::size_t>(j);
-                w[jj] = (1.0 - u) * w[jj] + u * w[jj + 1];
-            }
-        return w[0].norm();
+        Vec3 v = c[static_cast<std::size_t>(q)];
+        for (int k = q - 1; k >= 0; --k) v = v * u + c[static_cast<std::size_t>(k)];
+        return v.norm();
     }
 
     double gauss(double a, double b) const {
