@@ -1,0 +1,275 @@
+// Every G-code file tpsmooth writes must be accepted by LinuxCNC's own
+// interpreter (rs274 from Debian's linuxcnc-uspace), which must see exactly
+// the moves the writer meant, in order.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "support/run_cli.hpp"
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/io/gcode.hpp"
+
+using tpsmooth::BSpline;
+using tpsmooth::Vec3;
+using namespace tpsmooth::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* rs274 = "/usr/bin/rs274";
+
+struct Move {
+    std::string kind;  // STRAIGHT_FEED, STRAIGHT_TRAVERSE, ARC_FEED, NURBS_FEED
+    Vec3 end = Vec3::Zero();  // printed end point (not for NURBS_FEED), program units
+    int points = 0;           // NURBS_FEED control points
+    bool operator==(const Move& o) const { return kind == o.kind && points == o.points; }
+};
+
+std::ostream& operator<<(std::ostream& out, const Move& m) { return out << m.kind << "(" << m.points << ")"; }
+
+struct Rs274Result {
+    int status = -1;
+    std::string err;  // stderr without rs274's "executing" line
+    std::vector<Move> moves;
+};
+
+Rs274Result run_rs274(const std::string& program) {
+    static int counter = 0;
+    const fs::path dir = fs::temp_directory_path() /
+                         ("tpsmooth-rs274-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::create_directories(dir);
+    { std::ofstream(dir / "in.ngc") << program; }
+    // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
+    const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + rs274 +
+                            " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
+    const int raw = std::system(cmd.c_str());
+    Rs274Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::istringstream err(tpsmooth::test::slurp(dir / "stderr.txt"));
+    for (std::string line; std::getline(err, line);) {
+        if (line != "executing") r.err += line + "\n";
+    }
+    std::istringstream out(tpsmooth::test::slurp(dir / "out.txt"));
+    const std::regex call(R"((STRAIGHT_FEED|STRAIGHT_TRAVERSE|ARC_FEED|NURBS_FEED)\(([^)]*)\))");
+    for (std::string line; std::getline(out, line);) {
+        std::smatch m;
+        if (!std::regex_search(line, m, call)) continue;
+        Move move;
+        move.kind = m[1];
+        std::vector<double> v;
+        std::istringstream args(m[2].str());
+        for (std::string a; std::getline(args, a, ',');) v.push_back(std::atof(a.c_str()));
+        if (move.kind == "NURBS_FEED") {
+            move.points = static_cast<int>(v.at(0));
+        } else if (move.kind == "ARC_FEED") {
+            move.end = Vec3(v.at(0), v.at(1), v.at(5));
+        } else {
+            move.end = Vec3(v.at(0), v.at(1), v.at(2));
+        }
+        r.moves.push_back(move);
+    }
+    fs::remove_all(dir);
+    return r;
+}
+
+// The moves a written program means, line by line, from its text: G0 and
+// G1 one straight move each (a bare G1 too: LinuxCNC makes it a zero-length
+// feed), G2/G3 one arc, G5 one NURBS_FEED of 4 points, G5.1 of 3, a G5.2
+// block one NURBS_FEED of its points plus the start point.
+std::vector<Move> intended_moves(const std::string& program) {
+    std::vector<Move> out;
+    int mode = -1;
+    int nurbs_points = 0;
+    std::istringstream in(program);
+    for (std::string line; std::getline(in, line);) {
+        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
+        int explicit_mode = -1;
+        bool axes = false;
+        bool other_axis_use = false;
+        for (const auto& w : lexed.words) {
+            if (w.letter == 'G') {
+                const int c = tpsmooth::io::detail::code_times_ten(w.value);
+                if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53) explicit_mode = c;
+                if (c == 280 || c == 300) other_axis_use = true;
+            }
+            axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
+        }
+        if (explicit_mode == 53) {
+            out.push_back({"NURBS_FEED", Vec3::Zero(), nurbs_points + 1});
+            nurbs_points = 0;
+            mode = -1;
+            continue;
+        }
+        if (explicit_mode != -1) mode = explicit_mode;
+        if (other_axis_use || (explicit_mode == -1 && !axes)) continue;
+        switch (mode) {
+            case 0: out.push_back({"STRAIGHT_TRAVERSE"}); break;
+            case 10: out.push_back({"STRAIGHT_FEED"}); break;
+            case 20: case 30: out.push_back({"ARC_FEED"}); break;
+            case 50: out.push_back({"NURBS_FEED", Vec3::Zero(), 4}); break;
+            case 51: out.push_back({"NURBS_FEED", Vec3::Zero(), 3}); break;
+            case 52: ++nurbs_points; break;
+            default: break;
+        }
+    }
+    return out;
+}
+
+void require_rs274() {
+    ASSERT_TRUE(fs::exists(rs274)) << rs274 << " is missing: install Debian's linuxcnc-uspace (make test does: "
+                                   << "apt-get install --no-install-recommends linuxcnc-uspace)";
+}
+
+std::string written(const Program& p, const WriteOptions& options = {}) {
+    std::ostringstream out;
+    write_gcode(out, p, options);
+    return out.str();
+}
+
+// Given a written program, then rs274 accepts it and runs exactly the
+// intended moves; the printed end points of straight moves match the text.
+void check_accepted(const std::string& program, const std::string& what) {
+    const Rs274Result r = run_rs274(program);
+    EXPECT_EQ(r.status, 0) << what << ": " << r.err << "\n" << program;
+    EXPECT_EQ(r.err, "") << what;
+    const std::vector<Move> intended = intended_moves(program);
+    EXPECT_EQ(r.moves, intended) << what << "\n" << program;
+}
+
+// Distance from q to the curve (printed points have 4 decimals: compare within 1e-3).
+double distance_to(const BSpline& s, const Vec3& q) {
+    const int n = 2000;
+    double best = 1e300;
+    double best_t = s.t_min();
+    for (int k = 0; k <= n; ++k) {
+        const double t = s.t_min() + (s.t_max() - s.t_min()) * k / n;
+        const double d = (s.eval(t) - q).norm();
+        if (d < best) {
+            best = d;
+            best_t = t;
+        }
+    }
+    // Golden-section refinement around the best sample.
+    const double h = (s.t_max() - s.t_min()) / n;
+    double a = std::max(s.t_min(), best_t - h);
+    double b = std::min(s.t_max(), best_t + h);
+    for (int it = 0; it < 80; ++it) {
+        const double m1 = a + (b - a) * 0.382;
+        const double m2 = a + (b - a) * 0.618;
+        if ((s.eval(m1) - q).norm() < (s.eval(m2) - q).norm()) {
+            b = m2;
+        } else {
+            a = m1;
+        }
+    }
+    return std::min(best, (s.eval(0.5 * (a + b)) - q).norm());
+}
+
+std::vector<std::string> example_programs() {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(TPSMOOTH_SOURCE_DIR "/examples/programs")) {
+        if (e.path().extension() == ".ngc") out.push_back(e.path().string());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace
+
+TEST(Rs274, InterpreterIsInstalled) { require_rs274(); }
+
+TEST(Rs274, BundledExamplesAndTheirRewritesAreAccepted) {
+    require_rs274();
+    const auto files = example_programs();
+    ASSERT_GE(files.size(), 3u);
+    for (const std::string& file : files) {
+        const std::string text = tpsmooth::test::slurp(file);
+        check_accepted(text, file + " (as bundled)");
+        const Program p = read_gcode(text, file);
+        for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+            check_accepted(written(p, WriteOptions{.gcode_style = style}),
+                           file + " style " + std::to_string(static_cast<int>(style)));
+        }
+    }
+}
+
+TEST(Rs274, PlanarPassesBecomeOneNurbsFeedPerSegment) {
+    require_rs274();
+    const Program p = read_gcode(tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/01_contour_2d.ngc"),
+                                 "01_contour_2d.ngc");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const Rs274Result r = run_rs274(written(p));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::size_t nurbs = 0;
+    for (const Move& m : r.moves) nurbs += m.kind == "NURBS_FEED" && m.points == 4;
+    EXPECT_EQ(nurbs, p.passes[0].path.span_count());
+    // The retract after the pass starts where the pass ends: rs274's
+    // position after the last G5 is the spline's end (4 decimals).
+    const auto after = std::find_if(r.moves.begin(), r.moves.end(), [](const Move& m) { return m.kind == "NURBS_FEED"; });
+    ASSERT_NE(after, r.moves.end());
+    const auto last_nurbs = std::find_if(r.moves.rbegin(), r.moves.rend(), [](const Move& m) { return m.kind == "NURBS_FEED"; });
+    const Move& next = *(last_nurbs.base());
+    EXPECT_LT((Vec3(next.end.x(), next.end.y(), 0) - Vec3(p.passes[0].path.back().x(), p.passes[0].path.back().y(), 0)).norm(), 1e-3);
+}
+
+TEST(Rs274, ThreeDPassesBecomeG1PointsOnTheSpline) {
+    require_rs274();
+    const Program p = read_gcode(tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/03_raster_3d.ngc"),
+                                 "03_raster_3d.ngc");
+    ASSERT_GE(p.passes.size(), 4u);
+    const Rs274Result r = run_rs274(written(p));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::vector<Vec3> feeds;
+    for (const Move& m : r.moves) {
+        if (m.kind == "STRAIGHT_FEED") feeds.push_back(m.end);
+    }
+    // Every feed point is on one of the passes (or is the plunge / zero-length
+    // positioning move at the start of the raster).
+    std::size_t on_pass = 0;
+    for (const Vec3& q : feeds) {
+        double best = 1e300;
+        for (const Pass& pass : p.passes) best = std::min(best, distance_to(pass.path, q));
+        on_pass += best < 1e-3;
+    }
+    EXPECT_GE(on_pass + 2, feeds.size());
+    EXPECT_GT(feeds.size(), 84u);  // more points than programmed: the chord refinement added some
+}
+
+TEST(Rs274, GeneratedProgramsAreAccepted) {
+    require_rs274();
+    // Inch, incremental, a modal retract after the pass, G5 continuation, R arcs.
+    const std::string inch = "G20 G91 G17\nG0 X1 Y1 Z0.1\nG1 Z-0.2 F20\nG1 X1 Y0 F40\nX1 Y0.1\nX1 Y0.3\nG3 X1 Y1 R1\n"
+                             "G1 X1 Y0\nZ0.5\nG90\nG0 X0 Y0\nM2\n";
+    const Program a = read_gcode(inch, "inch.ngc");
+    ASSERT_GE(a.passes.size(), 1u);
+    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+        check_accepted(written(a, WriteOptions{.gcode_style = style}), "inch incremental");
+    }
+    // Programs without G-code state: a 2-D cubic, a 3-D cubic, a degree-5
+    // planar spline (G5.2 of order 6) and a polyline.
+    Program paths;
+    paths.passes.push_back(Pass{BSpline(3, {0, 0, 0, 0, 1, 2, 2, 2, 2}, {{0, 0, 0}, {5, 5, 0}, {10, 0, 0}, {15, 5, 0}, {20, 0, 0}}, 2)});
+    paths.passes.push_back(Pass{BSpline(3, {0, 0, 0, 0, 1, 1, 1, 1}, {{0, 10, -1}, {5, 15, -2}, {10, 10, -1}, {15, 15, 0}}, 3)});
+    paths.passes.push_back(Pass{BSpline(5, {0, 0, 0, 0, 0, 0, 0.3, 1, 1, 1, 1, 1, 1},
+                                        {{0, 20, 0}, {2, 24, 0}, {4, 20, 0}, {6, 24, 0}, {8, 20, 0}, {10, 24, 0}, {12, 20, 0}}, 2)});
+    paths.passes.push_back(Pass{BSpline(1, {0, 0, 1, 2, 2}, {{0, 30, 0}, {10, 30, 0}, {10, 40, 0}}, 2)});
+    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+        check_accepted(written(paths, WriteOptions{.gcode_style = style}), "paths");
+    }
+}
+
+TEST(Rs274, BadProgramIsRejectedByRs274Too) {
+    require_rs274();
+    // A check that the harness can fail: the arc tpsmooth rejects, rs274 rejects.
+    const Rs274Result r = run_rs274("G21 G90\nG0 X0 Y0 Z0\nG2 X20 Y0 I10.015 J0 F100\nM2\n");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("Radius to end of arc differs from radius to start"), std::string::npos) << r.err;
+}
