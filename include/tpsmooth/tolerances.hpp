@@ -40,4 +40,17 @@ inline constexpr double gcode_arc_radius_rel = 0.001;
 inline constexpr double gcode_r_form_mm = 0.00005 * 25.4;
 inline constexpr double gcode_r_form_inch = 0.00005;
 
+// The paper's smoother: a control polygon turns at a point only when
+// |a x b| > this * |a| |b| for its two legs a, b (the sine of the turning
+// angle); below it the point is straight (collinear within rounding).
+inline constexpr double straight_turn = 1e-9;
+
+// Feed planning: a curvature peak between vlim samples is located to this
+// width in the local parameter of its Bezier span (golden-section search).
+inline constexpr double feed_peak_u = 1e-10;
+
+// Feed planning: the planned speed may exceed vlim at a sample by this
+// relative amount (rounding of the closed-form S-curves), no more.
+inline constexpr double feed_vlim_rel = 1e-12;
+
 }  // namespace tpsmooth::tol
