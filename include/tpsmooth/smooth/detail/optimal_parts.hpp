@@ -1,0 +1,139 @@
+#pragma once
+// Internals of smooth_optimal, exposed for tests: the banded energy, the
+// Bezier constraint rows of D and the banded LDL^T. Not a public API.
+
+#include <cstddef>
+#include <vector>
+
+#include "tpsmooth/bspline/bspline.hpp"
+
+namespace tpsmooth::smooth::detail {
+
+// A symmetric banded matrix, lower band stored row-wise:
+// at(i, k) = A(i, i - k), k = 0..bw.
+struct BandMatrix {
+    std::size_t n = 0;
+    std::size_t bw = 0;
+    std::vector<double> a;
+    BandMatrix() = default;
+    BandMatrix(std::size_t n_, std::size_t bw_) : n(n_), bw(bw_), a(n_ * (bw_ + 1), 0.0) {}
+    double& at(std::size_t i, std::size_t k) { return a[i * (bw + 1) + k]; }
+    double at(std::size_t i, std::size_t k) const { return a[i * (bw + 1) + k]; }
+    // A(i, j) += v for |i - j| <= bw (symmetric: the lower entry).
+    void add(std::size_t i, std::size_t j, double v) {
+        if (i < j) std::swap(i, j);
+        at(i, i - j) += v;
+    }
+    // y = A x for `dim` interleaved coordinates (x[i * dim + c]).
+    void multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const;
+};
+
+// A = L D L^T in band storage (no pivoting: A must be positive definite;
+// throws InvalidSpline naming the pivot otherwise). O(n bw^2).
+class BandLdlt {
+public:
+    explicit BandLdlt(BandMatrix a);
+    // Solves A x = b in place for `dim` interleaved coordinates. O(n bw dim).
+    void solve(std::vector<double>& b, std::size_t dim) const;
+
+private:
+    BandMatrix l_;  // unit lower factor below the diagonal, D on it
+};
+
+// Span table of a spline: the index k of each non-empty span (knots[k] <
+// knots[k+1]); its local control points are k - p .. k.
+std::vector<std::size_t> nonempty_spans(const BSpline& s);
+
+// Bezier extraction of span k: row i holds the weights of the local control
+// points k-p..k in the i-th Bezier point (blossom f(a^{p-i} b^i)).
+// (p+1) x (p+1), row-major.
+std::vector<double> bezier_extraction(const BSpline& s, std::size_t k);
+
+// Control points of the piece [j/M, (j+1)/M] of a degree-p Bezier as weights
+// of its p+1 points: table[(j * (p+1) + i) * (p+1) + l]. M >= 1.
+std::vector<double> subdivision_table(int p, int pieces);
+
+// Local Gram matrices of integral over span k of N_a^(r)(t) N_b^(r)(t) dt,
+// r = min(2, p), exact (Gauss-Legendre with p - r + 1 nodes): (p+1)^2.
+std::vector<double> span_energy(const BSpline& s, std::size_t k);
+
+// The energy integral |Q^(r)|^2 dt of a spline, by the same quadrature
+// (r = min(2, p)): the objective the optimizer reports.
+double bending_energy(const BSpline& s);
+
+}  // namespace tpsmooth::smooth::detail
+
+namespace tpsmooth::smooth::detail {
+
+// The linear map Delta -> control points of D's Bezier segments, span s cut
+// into pieces[s] uniform pieces (shared ends counted once inside a span; the
+// last point of a span is the first of the next). Row r is a point of D.
+class ConstraintRows {
+public:
+    ConstraintRows(const BSpline& basis, std::vector<int> pieces);
+    std::size_t rows() const { return offset_.back(); }
+    std::size_t spans() const { return spans_.size(); }
+    std::size_t span_begin(std::size_t s) const { return offset_[s]; }
+    std::size_t span_end(std::size_t s) const { return offset_[s + 1]; }
+    int pieces(std::size_t s) const { return pieces_[s]; }
+    const std::vector<int>& all_pieces() const { return pieces_; }
+    std::size_t knot_index(std::size_t s) const { return spans_[s]; }
+    // Bezier points of span s of the spline with control points x (dim-interleaved).
+    void bezier_points(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const;
+    // y = A x (rows * dim), out = A^T y (vars * dim).
+    void apply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const;
+    void apply_transpose(const std::vector<double>& y, std::vector<double>& out, std::size_t dim) const;
+    // m += rho * A^T A (band p).
+    void add_gram(BandMatrix& m, double rho) const;
+
+private:
+    // Weights of the local control points in row l of span s.
+    void row_weights(std::size_t s, std::size_t l, double* w) const;
+    const std::vector<double>& table(int m) const;
+
+    std::size_t p_;
+    std::size_t vars_;
+    std::vector<std::size_t> spans_;
+    std::vector<int> pieces_;
+    std::vector<std::size_t> offset_;
+    std::vector<double> extraction_;  // per span, (p+1)^2
+    std::vector<std::vector<double>> tables_;  // index log2(M)
+};
+
+}  // namespace tpsmooth::smooth::detail
+
+namespace tpsmooth::smooth::detail {
+
+struct AdmmSettings {
+    double radius = 0.0;       // R: every row of A x in the ball |.| <= R
+    int max_iterations = 1000;
+    double eps_primal = 1e-3;  // max_r |A_r x - z_r| <= eps_primal * R
+    double eps_dual = 1e-3;    // |rho A^T (z - z_prev)|_inf <= eps_dual * scale of the gradient
+    double eps_energy = 1e-3;  // or: relative change of the energy between two checks <= this
+    double energy_offset = 0.0;  // P^T H P, so that the energy reported is that of Q
+    int check_every = 10;      // residuals and rho balancing every this many iterations
+};
+
+struct AdmmState {  // warm start: carried from one call to the next
+    std::vector<double> x, z, u;  // vars*dim, rows*dim, rows*dim (u scaled by 1/rho)
+    double rho = 0.0;              // 0: chosen from the traces of H and A^T A
+};
+
+struct AdmmOutcome {
+    int iterations = 0;
+    double primal = 0.0;  // max row residual (mm)
+    double dual = 0.0;    // relative dual residual
+    double energy = 0.0;  // (P + x)^T H (P + x) at the last check
+    bool converged = false;
+};
+
+// Stops when the primal residual is small and either the dual residual or
+// the relative change of the energy between checks is.
+// min 1/2 x^T H x + g^T x  s.t. |A_r x| <= R for every row, x_i = 0 where
+// fixed[i]; one coordinate block per dimension sharing H and A. ADMM with
+// over-relaxation 1.6 and residual balancing (a refactorization, O(n), only
+// when rho changes). Deterministic: a fixed order of floating operations.
+AdmmOutcome admm_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                       const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings, AdmmState& state);
+
+}  // namespace tpsmooth::smooth::detail

@@ -1,0 +1,61 @@
+#pragma once
+// The optimizing smoother (issue 5): moves the control points to minimize a
+// curvature energy while the difference spline D = Q - P stays within R,
+// and proves the band with the convex hull bound. Works in 2-D and 3-D.
+//
+// Formulation (see src/smooth/optimal.cpp for the why):
+//   variables   Delta_i = Q_i - P_i on P's knots (after `refine` extra knots
+//               per span, inserted into P first, eq. 2.5 needs one basis);
+//   objective   sum_s w_s * integral over span s of |Q''(t)|^2 dt: an exact
+//               banded quadratic form (Gauss quadrature per span); round 0
+//               has w = 1, later rounds reweight toward the curvature peaks
+//               that set the feedrate (IRLS);
+//   constraint  every control point of D's Bezier segments, each split into
+//               M_s uniform pieces, lies in the ball |c| <= R (linear in
+//               Delta); M_s doubles where the constraint is active and the
+//               hull is loose. Feasible => |D(t)| <= R by the convex hull
+//               property;
+//   solver      ADMM, x-step by one banded LDL^T (O(n) per iteration);
+//   certificate max_norm_bound(D) <= R, else Delta is scaled toward 0
+//               (D is linear in Delta) until it holds.
+
+#include <string>
+
+#include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/smooth/result.hpp"
+
+namespace tpsmooth::smooth {
+
+struct OptimalOptions {
+    double tolerance = 0.0;       // R (mm), > 0
+    int refine = 0;               // extra knots per span (uniform in the span)
+    bool fix_tangents = false;    // keep the first and last legs (end tangents)
+    bool fix_ends = true;         // keep the first and last control points
+    int max_iterations = 1000;    // ADMM iterations per round, at most
+    double accuracy = 0.01;       // stopping rule, relative (see optimal.cpp)
+    int precision = 5;            // curvature samples per span for reweighting and reports
+    int peak_rounds = 3;          // reweighting rounds after the plain energy (0 = plain)
+    double peak_exponent = 1.0;   // w_s = (kappa_s / kappa_mean)^exponent, clamped
+    // Feed and jerk limits (mm/s, mm/s^3; the paper's) of the time estimate
+    // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).
+    double feed = 400.0;
+    double jerk = 20000.0;
+};
+
+// SmoothResult (path, iterations = ADMM iterations over every round,
+// deviations, curvature averages at `precision`, reverted, note) plus the
+// optimizer's own figures.
+struct OptimalResult : SmoothResult {
+    double energy_before = 0.0;  // integral |P''|^2 dt on the refined input
+    double energy_after = 0.0;   // integral |Q''|^2 dt
+    double scale = 1.0;          // back-off factor applied to Delta (1 = none)
+    int rounds = 0;              // objective rounds run (1 + reweightings)
+    int best_round = -1;         // the round kept (-1: none, reverted)
+};
+
+// Throws InvalidSpline when tolerance <= 0 or not finite, or when an option
+// is out of range ("refine -1, expected >= 0"). Degree 1 paths minimize
+// integral |Q'|^2 instead (Q'' is 0 on every span).
+OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& options);
+
+}  // namespace tpsmooth::smooth

@@ -1,0 +1,333 @@
+// smooth_optimal: the driver. Why this formulation:
+// - Energy integral |Q''|^2 dt is convex and an exact banded quadratic form
+//   in the control points (bandwidth p), so each solve is O(n).
+// - The feedrate is set by curvature peaks (v ~ kappa^(-2/3) where the jerk
+//   limit binds, DESIGN.md), which the plain energy does not target. Later
+//   rounds reweight the energy per span by (kappa_s / kappa_mean)^exponent
+//   (iteratively reweighted least squares toward an L^q norm, q > 2) and the
+//   round with the lowest estimated machining time is kept.
+// - Constraint on the curve D, not on its B-spline control points: Bezier
+//   points of D, each span cut into M_s pieces, converge to the curve as
+//   M_s^-2, so the optimizer may use nearly all of the band (DESIGN.md,
+//   "Certifying the band"). M_s doubles where the constraint is active and
+//   its hull still leaves a gap to the sampled curve.
+// - ADMM leaves a small constraint residual: the final certificate is
+//   max_norm_bound(D), and if it exceeds R, Delta is scaled by < 1. D is
+//   linear in Delta, so the scaled D is exactly the scaled bound, and by
+//   convexity the energy stays below the input's.
+#include "tpsmooth/smooth/optimal.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "tpsmooth/tolerances.hpp"
+
+namespace tpsmooth::smooth {
+namespace {
+
+using detail::AdmmSettings;
+using detail::AdmmState;
+using detail::BandMatrix;
+using detail::ConstraintRows;
+
+constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
+constexpr int max_pieces = 64;
+// A span is active when its hull reaches this fraction of R; its pieces are
+// doubled while hull - sampled max of D exceeds refine_gap * R.
+constexpr double active_fraction = 0.95;
+constexpr double refine_gap = 0.005;
+constexpr double max_weight = 1e4;  // reweighting: largest weight ratio between spans
+
+void check_options(const BSpline& in, const OptimalOptions& o) {
+    if (!std::isfinite(o.tolerance) || o.tolerance <= 0.0)
+        throw InvalidSpline(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
+    if (o.refine < 0 || o.refine > 64) throw InvalidSpline(fmt::format("refine {}, expected 0..64", o.refine));
+    if (o.max_iterations < 1)
+        throw InvalidSpline(fmt::format("max-iterations {}, expected >= 1", o.max_iterations));
+    if (!(o.accuracy > 0.0 && o.accuracy < 1.0))
+        throw InvalidSpline(fmt::format("accuracy {}, expected 0 < accuracy < 1", o.accuracy));
+    if (o.precision < 1) throw InvalidSpline(fmt::format("precision {}, expected >= 1", o.precision));
+    if (o.peak_rounds < 0 || o.peak_rounds > 20)
+        throw InvalidSpline(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
+    if (!(o.peak_exponent >= 0.0 && o.peak_exponent <= 4.0))
+        throw InvalidSpline(fmt::format("peak exponent {}, expected 0..4", o.peak_exponent));
+    if (!(o.feed > 0.0) || !(o.jerk > 0.0))
+        throw InvalidSpline(fmt::format("feed {} and jerk {}, expected both > 0", o.feed, o.jerk));
+    (void)in;
+}
+
+BSpline refined(const BSpline& s, int k) {
+    if (k == 0) return s;
+    std::vector<double> extra;
+    const auto b = s.breakpoints();
+    for (std::size_t i = 0; i + 1 < b.size(); ++i)
+        for (int j = 1; j <= k; ++j) extra.push_back(b[i] + (b[i + 1] - b[i]) * j / (k + 1));
+    return s.refine(extra);
+}
+
+std::vector<double> flatten(const BSpline& s, std::size_t dim) {
+    std::vector<double> v(s.size() * dim);
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t c = 0; c < dim; ++c) v[i * dim + c] = s.control_points()[i][static_cast<long>(c)];
+    return v;
+}
+
+// Point, first and second derivative of a Bezier (local u) by de Casteljau.
+std::array<Vec3, 3> bezier_d2(const double* b, std::size_t p, std::size_t dim, double u) {
+    std::array<Vec3, max_p1> d;
+    for (std::size_t i = 0; i <= p; ++i) {
+        d[i] = Vec3::Zero();
+        for (std::size_t c = 0; c < dim; ++c) d[i][static_cast<long>(c)] = b[i * dim + c];
+    }
+    Vec3 d1 = Vec3::Zero(), d2 = Vec3::Zero();
+    for (std::size_t r = 1; r <= p; ++r) {
+        if (r == p - 1 && p >= 2) d2 = static_cast<double>(p * (p - 1)) * (d[2] - 2.0 * d[1] + d[0]);
+        if (r == p) d1 = static_cast<double>(p) * (d[1] - d[0]);
+        for (std::size_t i = 0; i + r <= p; ++i) d[i] = (1.0 - u) * d[i] + u * d[i + 1];
+    }
+    return {d[0], d1, d2};
+}
+
+double kappa(const Vec3& d1, const Vec3& d2) {
+    const double sp = d1.norm();
+    return sp < tol::tiny_speed ? 0.0 : d1.cross(d2).norm() / (sp * sp * sp);
+}
+
+struct PathMeasure {
+    std::vector<double> span_kappa;  // max kappa over each span's samples
+    double time = 0.0;               // sum ds / min(F, cbrt(J / kappa^2)) (s)
+    double kappa_mean = 0.0;
+};
+
+// Curvature per span and the steady-state time estimate, from Bezier points
+// of the spline with control points x: O(spans * precision).
+PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, std::size_t p, std::size_t dim,
+                    const OptimalOptions& o) {
+    PathMeasure m;
+    m.span_kappa.resize(rows.spans());
+    std::array<double, max_p1 * 3> b{};
+    const int q = std::max(o.precision, 4);
+    double ksum = 0.0;
+    for (std::size_t s = 0; s < rows.spans(); ++s) {
+        rows.bezier_points(s, x, dim, b.data());
+        double kmax = 0.0;
+        for (int j = 0; j <= q; ++j) {
+            const double u = static_cast<double>(j) / q;
+            const auto d = bezier_d2(b.data(), p, dim, u);
+            const double k = p >= 2 ? kappa(d[1], d[2]) : 0.0;
+            kmax = std::max(kmax, k);
+            if (j < q) {
+                // Midpoint rule on [u, u + 1/q] for the time estimate.
+                const auto dm = bezier_d2(b.data(), p, dim, u + 0.5 / q);
+                const double km = p >= 2 ? kappa(dm[1], dm[2]) : 0.0;
+                const double v = std::min(o.feed, std::cbrt(o.jerk / std::max(km * km, 1e-300)));
+                m.time += dm[1].norm() / q / v;
+                ksum += k;
+            }
+        }
+        m.span_kappa[s] = kmax;
+    }
+    m.kappa_mean = rows.spans() > 0 ? ksum / (static_cast<double>(rows.spans()) * q) : 0.0;
+    return m;
+}
+
+// The energy matrix sum_s w_s H_s (band p).
+BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const std::vector<double>& w) {
+    const auto p = static_cast<std::size_t>(basis.degree());
+    BandMatrix h(basis.size(), p);
+    for (std::size_t s = 0; s < rows.spans(); ++s) {
+        const std::size_t k = rows.knot_index(s);
+        const auto hs = detail::span_energy(basis, k);
+        for (std::size_t a = 0; a <= p; ++a)
+            for (std::size_t c = 0; c <= a; ++c) h.at(k - p + a, a - c) += w[s] * hs[a * (p + 1) + c];
+    }
+    return h;
+}
+
+// More pieces where the constraint is active and the hull is loose; returns
+// the new piece counts (equal to the old ones when nothing changes).
+std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, std::size_t p,
+                              std::size_t dim, double radius) {
+    std::vector<int> pieces = rows.all_pieces();
+    std::vector<double> ax;
+    rows.apply(delta, ax, dim);
+    std::array<double, max_p1 * 3> b{};
+    for (std::size_t s = 0; s < rows.spans(); ++s) {
+        if (pieces[s] >= max_pieces) continue;
+        double hull = 0.0;
+        for (std::size_t r = rows.span_begin(s); r < rows.span_end(s); ++r) {
+            double nn = 0.0;
+            for (std::size_t c = 0; c < dim; ++c) nn += ax[r * dim + c] * ax[r * dim + c];
+            hull = std::max(hull, std::sqrt(nn));
+        }
+        // The shared first point of the next span is not in this span's rows.
+        if (hull < active_fraction * radius) continue;
+        rows.bezier_points(s, delta, dim, b.data());
+        const int q = 8 * pieces[s];
+        double curve = 0.0;
+        for (int j = 0; j <= q; ++j) curve = std::max(curve, bezier_d2(b.data(), p, dim, static_cast<double>(j) / q)[0].norm());
+        if (hull - curve > refine_gap * radius) pieces[s] *= 2;
+    }
+    return pieces;
+}
+
+// z and u of the spans whose pieces did not change carry over; the others
+// restart from the projection of A x.
+void transfer(const ConstraintRows& from, const ConstraintRows& to, AdmmState& st, std::size_t dim, double radius) {
+    std::vector<double> z, u(to.rows() * dim, 0.0);
+    to.apply(st.x, z, dim);
+    for (std::size_t r = 0; r < to.rows(); ++r) {
+        double nn = 0.0;
+        for (std::size_t c = 0; c < dim; ++c) nn += z[r * dim + c] * z[r * dim + c];
+        if (nn > radius * radius)
+            for (std::size_t c = 0; c < dim; ++c) z[r * dim + c] *= radius / std::sqrt(nn);
+    }
+    for (std::size_t s = 0; s < to.spans(); ++s) {
+        if (from.pieces(s) != to.pieces(s)) continue;
+        const std::size_t a = from.span_begin(s) * dim, b = to.span_begin(s) * dim;
+        const std::size_t len = (to.span_end(s) - to.span_begin(s)) * dim;
+        std::copy_n(st.z.begin() + static_cast<long>(a), len, z.begin() + static_cast<long>(b));
+        std::copy_n(st.u.begin() + static_cast<long>(a), len, u.begin() + static_cast<long>(b));
+    }
+    st.z = std::move(z);
+    st.u = std::move(u);
+}
+
+}  // namespace
+
+OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
+    check_options(input, o);
+    const BSpline basis = refined(input, o.refine);
+    const auto p = static_cast<std::size_t>(basis.degree());
+    const auto dim = static_cast<std::size_t>(basis.dimension());
+    const std::size_t n = basis.size();
+    const double radius = o.tolerance;
+
+    OptimalResult res{{basis, 0, 0.0, 0.0, 0.0, 0.0, false, ""}, 0.0, 0.0, 1.0, 0, -1};
+    res.curvature_avg_before = curvature_stats(basis, o.precision).average;
+    res.curvature_avg_after = res.curvature_avg_before;
+    res.energy_before = detail::bending_energy(basis);
+    res.energy_after = res.energy_before;
+
+    std::vector<char> fixed(n, 0);
+    if (o.fix_ends) fixed.front() = fixed.back() = 1;
+    if (o.fix_tangents && n >= 2) fixed[1] = fixed[n - 2] = 1;
+    if (std::all_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; })) {
+        res.note = "every control point is fixed: nothing to optimize";
+        return res;
+    }
+
+    const std::vector<double> pv = flatten(basis, dim);
+    ConstraintRows rows(basis, std::vector<int>(detail::nonempty_spans(basis).size(), 2));
+    std::vector<double> weights(rows.spans(), 1.0);
+    AdmmState state;
+    AdmmSettings settings;
+    settings.radius = radius;
+    settings.max_iterations = o.max_iterations;
+    settings.eps_primal = 0.1 * o.accuracy;
+    settings.eps_dual = 0.1 * o.accuracy;
+    settings.eps_energy = 0.1 * o.accuracy;
+
+    const PathMeasure before = measure(rows, pv, p, dim, o);
+    std::vector<double> best_delta(n * dim, 0.0);
+    double best_time = before.time;
+    int best_round = -1;
+    bool all_converged = true;
+
+    for (int round = 0; round <= o.peak_rounds; ++round) {
+        const BandMatrix h = energy_matrix(basis, rows, weights);
+        std::vector<double> g;
+        h.multiply(pv, g, dim);
+        settings.energy_offset = 0.0;
+        for (std::size_t i = 0; i < pv.size(); ++i) settings.energy_offset += pv[i] * g[i];
+        for (int adapt = 0; adapt < 6; ++adapt) {
+            const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
+            res.iterations += out.iterations;
+            all_converged = all_converged && out.converged;
+            const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+            if (pieces == rows.all_pieces()) break;
+            ConstraintRows next(basis, pieces);
+            transfer(rows, next, state, dim, radius);
+            rows = std::move(next);
+        }
+        ++res.rounds;
+        std::vector<double> q(pv);
+        for (std::size_t i = 0; i < q.size(); ++i) q[i] += state.x[i];
+        const PathMeasure after = measure(rows, q, p, dim, o);
+        if (after.time < best_time) {
+            best_time = after.time;
+            best_delta = state.x;
+            best_round = round;
+        }
+        if (round == o.peak_rounds || o.peak_exponent == 0.0) break;
+        // IRLS toward the curvature peaks: the weight of a span follows the
+        // largest curvature of it and its neighbours, relative to the mean.
+        const double kref = std::max(after.kappa_mean, 1e-12);
+        for (std::size_t s = 0; s < rows.spans(); ++s) {
+            double k = after.span_kappa[s];
+            if (s > 0) k = std::max(k, after.span_kappa[s - 1]);
+            if (s + 1 < rows.spans()) k = std::max(k, after.span_kappa[s + 1]);
+            weights[s] = std::clamp(std::pow(k / kref, o.peak_exponent), 1.0, max_weight);
+        }
+    }
+
+    if (best_round < 0) {
+        res.reverted = true;
+        res.note = "no round lowered the estimated machining time: input returned unchanged";
+        const auto b = max_norm_bound(difference(basis, basis));
+        res.deviation_certified = b.certified;
+        res.deviation_sampled = b.sampled;
+        return res;
+    }
+
+    // Certificate and back-off: D(lambda Delta) = lambda D(Delta).
+    std::vector<Vec3> qpts(n);
+    auto build = [&](double lambda) {
+        for (std::size_t i = 0; i < n; ++i) {
+            Vec3 v = basis.control_points()[i];
+            for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += lambda * best_delta[i * dim + c];
+            qpts[i] = v;
+        }
+        return basis.with_control_points(qpts);
+    };
+    double lambda = 1.0;
+    BSpline q = build(lambda);
+    DeviationBound bound = max_norm_bound(difference(q, basis));
+    for (int k = 0; k < 8 && bound.certified > radius; ++k) {
+        lambda *= radius / bound.certified * (1.0 - 1e-9);
+        q = build(lambda);
+        bound = max_norm_bound(difference(q, basis));
+    }
+    if (bound.certified > radius) {
+        res.reverted = true;
+        res.note = "the certificate did not reach the tolerance after back-off: input returned unchanged";
+        return res;
+    }
+    const double e_after = detail::bending_energy(q);
+    if (e_after > res.energy_before) {
+        res.reverted = true;
+        res.note = "the energy rose above the input's: input returned unchanged";
+        return res;
+    }
+    res.path = std::move(q);
+    res.energy_after = e_after;
+    res.deviation_certified = bound.certified;
+    res.deviation_sampled = bound.sampled;
+    res.scale = lambda;
+    res.best_round = best_round;
+    res.curvature_avg_after = curvature_stats(res.path, o.precision).average;
+    res.note = fmt::format("{} after {} rounds (best {}), {} ADMM iterations{}",
+                           all_converged ? "converged" : "iteration limit reached", res.rounds, best_round,
+                           res.iterations, lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");
+    return res;
+}
+
+}  // namespace tpsmooth::smooth

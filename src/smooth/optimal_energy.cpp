@@ -1,0 +1,255 @@
+// The bending energy of a B-spline as an exact banded quadratic form in its
+// control points, and the banded LDL^T that solves with it.
+#include <array>
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+
+namespace tpsmooth::smooth::detail {
+namespace {
+
+constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
+
+// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_q; q <= 8).
+struct Gauss {
+    std::array<double, 8> x{};
+    std::array<double, 8> w{};
+    int q = 0;
+};
+
+Gauss gauss_legendre(int q) {
+    Gauss g;
+    g.q = q;
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < q; ++i) {
+        double x = std::cos(pi * (i + 0.75) / (q + 0.5));
+        double dp = 1.0;
+        for (int it = 0; it < 100; ++it) {
+            double p0 = 1.0, p1 = x;
+            for (int k = 2; k <= q; ++k) {
+                const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = q * (x * p1 - p0) / (x * x - 1.0);
+            const double dx = p1 / dp;
+            x -= dx;
+            if (std::abs(dx) < 1e-16) break;
+        }
+        // Final derivative at the converged node for the weight.
+        double p0 = 1.0, p1 = x;
+        for (int k = 2; k <= q; ++k) {
+            const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+            p0 = p1;
+            p1 = p2;
+        }
+        dp = q * (x * p1 - p0) / (x * x - 1.0);
+        g.x[static_cast<std::size_t>(i)] = x;
+        g.w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
+    }
+    return g;
+}
+
+// The r-th derivatives of the p+1 basis functions N_{k-p..k} at t in span k
+// (The NURBS Book, algorithm A2.3).
+std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::size_t k, std::size_t p,
+                                             double t, std::size_t r) {
+    std::array<std::array<double, max_p1>, max_p1> ndu{};
+    std::array<double, max_p1> left{}, right{};
+    ndu[0][0] = 1.0;
+    for (std::size_t j = 1; j <= p; ++j) {
+        left[j] = t - u[k + 1 - j];
+        right[j] = u[k + j] - t;
+        double saved = 0.0;
+        for (std::size_t s = 0; s < j; ++s) {
+            ndu[j][s] = right[s + 1] + left[j - s];
+            const double temp = ndu[s][j - 1] / ndu[j][s];
+            ndu[s][j] = saved + right[s + 1] * temp;
+            saved = left[j - s] * temp;
+        }
+        ndu[j][j] = saved;
+    }
+    std::array<double, max_p1> out{};
+    if (r == 0) {
+        for (std::size_t j = 0; j <= p; ++j) out[j] = ndu[j][p];
+        return out;
+    }
+    std::array<std::array<double, max_p1>, 2> a{};
+    for (std::size_t s = 0; s <= p; ++s) {
+        const long ls = static_cast<long>(s);
+        const long lp = static_cast<long>(p);
+        std::size_t s1 = 0, s2 = 1;
+        a = {};
+        a[0][0] = 1.0;
+        double d = 0.0;
+        for (std::size_t kk = 1; kk <= r; ++kk) {
+            d = 0.0;
+            const long rk = ls - static_cast<long>(kk);
+            const long pk = lp - static_cast<long>(kk);
+            if (ls >= static_cast<long>(kk)) {
+                a[s2][0] = a[s1][0] / ndu[static_cast<std::size_t>(pk + 1)][static_cast<std::size_t>(rk)];
+                d = a[s2][0] * ndu[static_cast<std::size_t>(rk)][static_cast<std::size_t>(pk)];
+            }
+            const long j1 = rk >= -1 ? 1 : -rk;
+            const long j2 = (ls - 1 <= pk) ? static_cast<long>(kk) - 1 : lp - ls;
+            for (long j = j1; j <= j2; ++j) {
+                const auto uj = static_cast<std::size_t>(j);
+                a[s2][uj] = (a[s1][uj] - a[s1][uj - 1]) /
+                            ndu[static_cast<std::size_t>(pk + 1)][static_cast<std::size_t>(rk + j)];
+                d += a[s2][uj] * ndu[static_cast<std::size_t>(rk + j)][static_cast<std::size_t>(pk)];
+            }
+            if (ls <= pk) {
+                a[s2][kk] = -a[s1][kk - 1] / ndu[static_cast<std::size_t>(pk + 1)][s];
+                d += a[s2][kk] * ndu[s][static_cast<std::size_t>(pk)];
+            }
+            std::swap(s1, s2);
+        }
+        out[s] = d;
+    }
+    double f = static_cast<double>(p);
+    for (std::size_t kk = 1; kk < r; ++kk) f *= static_cast<double>(p - kk);
+    for (std::size_t j = 0; j <= p; ++j) out[j] *= f;
+    return out;
+}
+
+}  // namespace
+
+void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
+    y.assign(n * dim, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t c = 0; c < dim; ++c) y[i * dim + c] += at(i, 0) * x[i * dim + c];
+        for (std::size_t k = 1; k <= bw && k <= i; ++k) {
+            const double v = at(i, k);
+            const std::size_t j = i - k;
+            for (std::size_t c = 0; c < dim; ++c) {
+                y[i * dim + c] += v * x[j * dim + c];
+                y[j * dim + c] += v * x[i * dim + c];
+            }
+        }
+    }
+}
+
+BandLdlt::BandLdlt(BandMatrix a) : l_(std::move(a)) {
+    const std::size_t bw = l_.bw;
+    for (std::size_t j = 0; j < l_.n; ++j) {
+        // Row j of L against the rows above it (only within the band).
+        for (std::size_t k = std::min(bw, j); k >= 1; --k) {
+            const std::size_t c = j - k;  // column
+            double v = l_.at(j, k);
+            for (std::size_t m = k + 1; m <= bw && m <= j; ++m) {
+                const std::size_t col = j - m;  // shared column: L(j,col) L(c,col) D(col)
+                if (c - col > bw) continue;
+                v -= l_.at(j, m) * l_.at(c, c - col) * l_.at(col, 0);
+            }
+            l_.at(j, k) = v / l_.at(c, 0);
+        }
+        double d = l_.at(j, 0);
+        for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l_.at(j, k) * l_.at(j, k) * l_.at(j - k, 0);
+        if (!(d > 0.0))
+            throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
+        l_.at(j, 0) = d;
+    }
+}
+
+void BandLdlt::solve(std::vector<double>& b, std::size_t dim) const {
+    const std::size_t n = l_.n, bw = l_.bw;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 1; k <= bw && k <= i; ++k)
+            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l_.at(i, k) * b[(i - k) * dim + c];
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] /= l_.at(i, 0);
+    for (std::size_t i = n; i-- > 0;)
+        for (std::size_t k = 1; k <= bw && i + k < n; ++k)
+            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l_.at(i + k, k) * b[(i + k) * dim + c];
+}
+
+std::vector<std::size_t> nonempty_spans(const BSpline& s) {
+    const auto& u = s.knots();
+    const auto p = static_cast<std::size_t>(s.degree());
+    std::vector<std::size_t> out;
+    out.reserve(s.size());
+    for (std::size_t k = p; k < s.size(); ++k)
+        if (u[k + 1] > u[k]) out.push_back(k);
+    return out;
+}
+
+std::vector<double> span_energy(const BSpline& s, std::size_t k) {
+    const auto p = static_cast<std::size_t>(s.degree());
+    const std::size_t r = std::min<std::size_t>(2, p);
+    const auto& u = s.knots();
+    const double a = u[k], b = u[k + 1];
+    // Q^(r) has degree p - r on the span; its square 2(p - r): exact with
+    // p - r + 1 Gauss nodes.
+    const Gauss g = gauss_legendre(static_cast<int>(p - r + 1));
+    std::vector<double> h((p + 1) * (p + 1), 0.0);
+    for (int q = 0; q < g.q; ++q) {
+        const auto uq = static_cast<std::size_t>(q);
+        const double t = 0.5 * (a + b) + 0.5 * (b - a) * g.x[uq];
+        const double w = 0.5 * (b - a) * g.w[uq];
+        const auto d = basis_derivatives(u, k, p, t, r);
+        for (std::size_t i = 0; i <= p; ++i)
+            for (std::size_t j = 0; j <= p; ++j) h[i * (p + 1) + j] += w * d[i] * d[j];
+    }
+    return h;
+}
+
+double bending_energy(const BSpline& s) {
+    const auto p = static_cast<std::size_t>(s.degree());
+    const auto& pts = s.control_points();
+    double e = 0.0;
+    for (const std::size_t k : nonempty_spans(s)) {
+        const auto h = span_energy(s, k);
+        for (std::size_t i = 0; i <= p; ++i)
+            for (std::size_t j = 0; j <= p; ++j) e += h[i * (p + 1) + j] * pts[k - p + i].dot(pts[k - p + j]);
+    }
+    return e;
+}
+
+std::vector<double> bezier_extraction(const BSpline& s, std::size_t k) {
+    const auto p = static_cast<std::size_t>(s.degree());
+    const auto& u = s.knots();
+    const double a = u[k], b = u[k + 1];
+    std::vector<double> out((p + 1) * (p + 1), 0.0);
+    // De Boor on coefficient vectors: the blossom f(a^{p-i} b^i) as weights.
+    for (std::size_t i = 0; i <= p; ++i) {
+        std::array<std::array<double, max_p1>, max_p1> d{};
+        for (std::size_t j = 0; j <= p; ++j) d[j][j] = 1.0;
+        for (std::size_t r = 1; r <= p; ++r) {
+            const double x = r <= p - i ? a : b;
+            for (std::size_t j = p; j >= r; --j) {
+                const double lo = u[j + k - p];
+                const double alpha = (x - lo) / (u[j + 1 + k - r] - lo);
+                for (std::size_t c = 0; c <= p; ++c) d[j][c] = (1.0 - alpha) * d[j - 1][c] + alpha * d[j][c];
+            }
+        }
+        for (std::size_t c = 0; c <= p; ++c) out[i * (p + 1) + c] = d[p][c];
+    }
+    return out;
+}
+
+std::vector<double> subdivision_table(int degree, int pieces) {
+    const auto p = static_cast<std::size_t>(degree);
+    const auto m = static_cast<std::size_t>(pieces);
+    std::vector<double> out(m * (p + 1) * (p + 1), 0.0);
+    for (std::size_t j = 0; j < m; ++j) {
+        const double a = static_cast<double>(j) / static_cast<double>(m);
+        const double b = static_cast<double>(j + 1) / static_cast<double>(m);
+        for (std::size_t i = 0; i <= p; ++i) {
+            // Bezier blossom f(a^{p-i} b^i) by de Casteljau with varying arguments.
+            std::array<std::array<double, max_p1>, max_p1> d{};
+            for (std::size_t l = 0; l <= p; ++l) d[l][l] = 1.0;
+            for (std::size_t r = 1; r <= p; ++r) {
+                const double x = r <= p - i ? a : b;
+                for (std::size_t l = 0; l + r <= p; ++l)
+                    for (std::size_t c = 0; c <= p; ++c) d[l][c] = (1.0 - x) * d[l][c] + x * d[l + 1][c];
+            }
+            for (std::size_t c = 0; c <= p; ++c) out[(j * (p + 1) + i) * (p + 1) + c] = d[0][c];
+        }
+    }
+    return out;
+}
+
+}  // namespace tpsmooth::smooth::detail
