@@ -8,13 +8,13 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 OUT=${DEMO_OUT:-build/demo}
 mkdir -p "$OUT"
 
-echo "== tpsmooth info examples/programs/contour.ngc"
-"$TPSMOOTH" info "$HERE/programs/contour.ngc"
+echo "== tpsmooth info examples/programs/01_contour_2d.ngc"
+"$TPSMOOTH" info "$HERE/programs/01_contour_2d.ngc"
 echo
 echo "== tpsmooth convert: G-code -> JSON, DXF, CSV, and back to G-code (LinuxCNC G5)"
-"$TPSMOOTH" convert "$HERE/programs/contour.ngc" "$OUT/contour.json"
-"$TPSMOOTH" convert "$HERE/programs/contour.ngc" "$OUT/contour.dxf"
-"$TPSMOOTH" convert "$HERE/programs/contour.ngc" "$OUT/contour.csv"
+"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.json"
+"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.dxf"
+"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.csv"
 "$TPSMOOTH" convert "$OUT/contour.json" "$OUT/contour-g5.ngc"
 echo
 echo "== tpsmooth eval (first 4 of 11 samples)"

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <regex>
 
+#include <fmt/core.h>
+
 #include "support/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -37,8 +39,8 @@ std::vector<BadCase> load_cases() {
 
 TEST(BadInput, TableHasCasesForEveryFormat) {
     const auto cases = load_cases();
-    EXPECT_GE(cases.size(), 10u);
-    for (const char* ext : {".json", ".csv"}) {
+    EXPECT_GE(cases.size(), 20u);
+    for (const char* ext : {".json", ".csv", ".ngc", ".dxf"}) {
         EXPECT_TRUE(std::any_of(cases.begin(), cases.end(),
                                 [&](const BadCase& c) { return fs::path(c.file).extension() == ext; }))
             << ext;
@@ -58,7 +60,7 @@ TEST(BadInput, EveryCaseGivesItsMessageStatusAndNoOutput) {
         const std::string in = std::string(TPSMOOTH_TEST_DATA) + "/bad/" + c.file;
         const fs::path dir = tpsmooth::test::scratch_dir("bad-" + c.file);
         const fs::path out = dir / "out.json";
-        for (const std::string& cmd : {"info '" + in + "'", "convert '" + in + "' '" + out.string() + "'"}) {
+        for (const std::string& cmd : {fmt::format("info '{}'", in), fmt::format("convert '{}' '{}'", in, out.string())}) {
             const auto r = run_cli(cmd);
             EXPECT_EQ(r.status, c.status) << cmd << "\n" << r.err;
             const std::regex located("^" + std::regex_replace(in, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +

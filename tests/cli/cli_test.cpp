@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <fmt/core.h>
+
 #include "support/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -14,7 +16,7 @@ using tpsmooth::test::scratch_dir;
 
 namespace {
 const std::string data = TPSMOOTH_TEST_DATA;
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 }  // namespace
 
 TEST(Cli, InfoJsonHasTheIssuesKeysPerPass) {
