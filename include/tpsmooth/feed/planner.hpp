@@ -1,0 +1,77 @@
+#pragma once
+// The jerk-limited feed planner (paper section 4, after Red 2000): S-curves
+// between the extremes of the velocity limit curve, rest to rest, checked
+// against vlim at every sample. Units mm, s.
+
+#include <cstddef>
+#include <vector>
+
+#include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/feed/limits.hpp"
+#include "tpsmooth/feed/scurve.hpp"
+#include "tpsmooth/feed/velocity_limit.hpp"
+
+namespace tpsmooth::feed {
+
+struct PlanOptions {
+    Resolution sampling;       // how finely vlim is sampled
+    int max_iterations = 64;   // check-and-repair rounds before the fallback
+};
+
+// A sample of the planned motion at time t.
+struct ProfileSample {
+    double t = 0.0;
+    MotionState state;  // s, v, a, j along the path
+};
+
+// The planned motion: consecutive segments with a = 0 at every node.
+class Plan {
+public:
+    Plan() = default;
+    Plan(std::vector<Segment> segments, std::vector<double> node_s);
+
+    double time() const { return start_time_.empty() ? 0.0 : start_time_.back(); }
+    double length() const { return node_s_.empty() ? 0.0 : node_s_.back(); }
+    const std::vector<Segment>& segments() const { return segments_; }
+    const std::vector<double>& node_s() const { return node_s_; }  // segments.size() + 1 values
+
+    // State at time t (clamped to [0, time()]).
+    MotionState at(double t) const;
+    // Speed where the path position is s (clamped to [0, length()]).
+    double speed_at(double s) const;
+    // Samples at t = 0, dt, 2 dt, ... and a last one at time() exactly.
+    std::vector<ProfileSample> sample(double dt) const;
+
+private:
+    std::vector<Segment> segments_;
+    std::vector<double> node_s_;
+    std::vector<double> start_time_;  // segments.size() + 1 values
+};
+
+struct PlanResult {
+    Plan plan;
+    VelocityLimitCurve vlim;  // the samples the plan was checked against
+    double length = 0.0;      // mm
+    double time = 0.0;        // s
+    double feedrate_avg = 0.0;  // length / time, mm/s
+    double vlim_min = 0.0;      // smallest vlim sample, mm/s
+    double vlim_min_s = 0.0;    // its arc length, mm
+    double vlim_min_t = 0.0;    // its spline parameter
+    int iterations = 0;         // repair rounds used
+    std::size_t nodes = 0;      // segment end points in the final plan
+};
+
+// Plans `path` rest to rest. Throws Error on invalid limits.
+PlanResult plan(const BSpline& path, const FeedLimits& limits, const PlanOptions& options = {});
+// Plans against a given vlim curve (for tests and for callers that sample once).
+Plan plan_velocity_limit(const VelocityLimitCurve& curve, const FeedLimits& limits,
+                         const PlanOptions& options = {}, int* iterations = nullptr);
+
+// The acceleration-only lower bound on the time (no jerk limit): forward and
+// backward passes with |a| <= A under vlim at the samples, v = 0 at both ends;
+// between samples full acceleration then full braking (v^2 piecewise linear
+// in s, the largest speed the constraints allow). Any valid planner takes at
+// least this long.
+double acceleration_only_time(const VelocityLimitCurve& curve, const FeedLimits& limits);
+
+}  // namespace tpsmooth::feed

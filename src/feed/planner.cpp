@@ -1,0 +1,283 @@
+#include "tpsmooth/feed/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/tolerances.hpp"
+
+namespace tpsmooth::feed {
+
+Plan::Plan(std::vector<Segment> segments, std::vector<double> node_s)
+    : segments_(std::move(segments)), node_s_(std::move(node_s)) {
+    start_time_.reserve(segments_.size() + 1);
+    start_time_.push_back(0.0);
+    for (const Segment& g : segments_) start_time_.push_back(start_time_.back() + g.duration());
+}
+
+MotionState Plan::at(double t) const {
+    if (segments_.empty()) return {};
+    t = std::clamp(t, 0.0, time());
+    auto it = std::upper_bound(start_time_.begin(), start_time_.end(), t);
+    std::size_t k = static_cast<std::size_t>(it - start_time_.begin());
+    k = std::min(k == 0 ? 0 : k - 1, segments_.size() - 1);
+    MotionState m = segments_[k].at(t - start_time_[k]);
+    m.s = std::min(m.s + node_s_[k], node_s_[k + 1]);
+    return m;
+}
+
+double Plan::speed_at(double s) const {
+    if (segments_.empty()) return 0.0;
+    s = std::clamp(s, 0.0, length());
+    auto it = std::upper_bound(node_s_.begin(), node_s_.end(), s);
+    std::size_t k = static_cast<std::size_t>(it - node_s_.begin());
+    k = std::min(k == 0 ? 0 : k - 1, segments_.size() - 1);
+    return segments_[k].speed_at_distance(s - node_s_[k]);
+}
+
+std::vector<ProfileSample> Plan::sample(double dt) const {
+    if (!(dt > 0.0) || !std::isfinite(dt)) throw Error(fmt::format("error: sampling period {} s, expected a positive finite number", dt));
+    std::vector<ProfileSample> out;
+    const double total = time();
+    const auto steps = static_cast<std::size_t>(std::floor(total / dt));
+    out.reserve(steps + 2);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i <= steps; ++i) {
+        const double t = static_cast<double>(i) * dt;
+        if (t >= total && i > 0) break;
+        while (k + 1 < segments_.size() && start_time_[k + 1] <= t) ++k;
+        ProfileSample p{t, {}};
+        if (!segments_.empty()) {
+            p.state = segments_[k].at(t - start_time_[k]);
+            p.state.s = std::min(p.state.s + node_s_[k], node_s_[k + 1]);
+        }
+        out.push_back(p);
+    }
+    // The end, exactly: at rest at the path's end.
+    MotionState end;
+    end.s = length();
+    out.push_back({total, end});
+    return out;
+}
+
+namespace {
+
+// The nodes of the plan: sample indices with a = 0, their speeds, and the
+// cap (largest allowed peak speed) of the segment after each.
+struct Nodes {
+    std::vector<std::size_t> idx;
+    std::vector<double> v;
+    std::vector<double> cap;  // idx.size() - 1 values
+};
+
+// Speeds the S-curves can join: each node no faster than its segments' caps,
+// and every pair of neighbours within one ramp of each other (forward then
+// backward pass; the test "ramp fits the distance" is symmetric, so two
+// passes reach the fixed point).
+void propagate(Nodes& n, const VelocityLimitCurve& c, const FeedLimits& limits) {
+    const std::size_t m = n.idx.size();
+    for (std::size_t k = 0; k < m; ++k) {
+        if (k > 0) n.v[k] = std::min(n.v[k], n.cap[k - 1]);
+        if (k + 1 < m) n.v[k] = std::min(n.v[k], n.cap[k]);
+    }
+    for (std::size_t k = 0; k + 1 < m; ++k)
+        n.v[k + 1] = std::min(n.v[k + 1], reach(n.v[k], c.s[n.idx[k + 1]] - c.s[n.idx[k]], limits));
+    for (std::size_t k = m - 1; k > 0; --k)
+        n.v[k - 1] = std::min(n.v[k - 1], reach(n.v[k], c.s[n.idx[k]] - c.s[n.idx[k - 1]], limits));
+}
+
+double max_vlim(const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
+    return *std::max_element(c.vlim.begin() + static_cast<std::ptrdiff_t>(a),
+                             c.vlim.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+}
+double min_vlim(const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
+    return *std::min_element(c.vlim.begin() + static_cast<std::ptrdiff_t>(a),
+                             c.vlim.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+}
+
+struct Violation {
+    std::size_t sample = 0;
+    double ratio = 1.0;  // vlim / v at the worst sample, < 1
+};
+
+// The worst sample of a segment above vlim, if any.
+std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
+    std::optional<Violation> worst;
+    for (std::size_t m = a + 1; m < b; ++m) {
+        const double v = g.speed_at_distance(c.s[m] - c.s[a]);
+        if (v > c.vlim[m] * (1.0 + tol::feed_vlim_rel)) {
+            const double r = c.vlim[m] / v;
+            if (!worst || r < worst->ratio) worst = Violation{m, r};
+        }
+    }
+    return worst;
+}
+
+}  // namespace
+
+Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, const PlanOptions& options,
+                         int* iterations) {
+    validate(limits);
+    const std::size_t n = c.s.size();
+    if (n < 2) return {};
+    Nodes nodes;
+    // Paper: keep the local minima of vlim (both ends of a flat minimum), the
+    // maxima become the caps of the segments between them. Rest to rest.
+    nodes.idx.push_back(0);
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+        const double v = c.vlim[k];
+        const bool le = v <= c.vlim[k - 1] && v <= c.vlim[k + 1];
+        const bool strict = v < c.vlim[k - 1] || v < c.vlim[k + 1];
+        if (le && strict) nodes.idx.push_back(k);
+    }
+    nodes.idx.push_back(n - 1);
+    for (std::size_t k = 0; k < nodes.idx.size(); ++k) nodes.v.push_back(c.vlim[nodes.idx[k]]);
+    nodes.v.front() = 0.0;
+    nodes.v.back() = 0.0;
+    for (std::size_t k = 0; k + 1 < nodes.idx.size(); ++k) nodes.cap.push_back(max_vlim(c, nodes.idx[k], nodes.idx[k + 1]));
+
+    std::vector<Segment> segs;
+    std::vector<char> dirty;
+    std::vector<double> prev_v0, prev_v1, prev_cap;
+    int round = 0;
+    for (;; ++round) {
+        propagate(nodes, c, limits);
+        const std::size_t m = nodes.idx.size() - 1;
+        // Only segments whose ends or cap changed need a new check.
+        if (round == 0) {
+            segs.resize(m);
+            prev_v0.assign(m, -1.0);
+            prev_v1.assign(m, -1.0);
+            prev_cap.assign(m, -1.0);
+        }
+        dirty.assign(m, 0);
+        for (std::size_t k = 0; k < m; ++k) {
+            if (prev_v0[k] == nodes.v[k] && prev_v1[k] == nodes.v[k + 1] && prev_cap[k] == nodes.cap[k])
+                continue;
+            prev_v0[k] = nodes.v[k];
+            prev_v1[k] = nodes.v[k + 1];
+            prev_cap[k] = nodes.cap[k];
+            segs[k] = Segment::make(nodes.v[k], nodes.v[k + 1], c.s[nodes.idx[k + 1]] - c.s[nodes.idx[k]],
+                                    nodes.cap[k], limits);
+            dirty[k] = 1;
+        }
+        const bool fallback = round >= options.max_iterations;
+        bool any = false;
+        std::vector<std::size_t> inserts;  // new node samples, ascending
+        for (std::size_t k = 0; k < m; ++k) {
+            if (!dirty[k]) continue;
+            const std::size_t a = nodes.idx[k], b = nodes.idx[k + 1];
+            const auto bad = check(segs[k], c, a, b);
+            if (!bad) continue;
+            any = true;
+            prev_v0[k] = -1.0;  // checked again next round, whatever the repair
+            const Segment& g = segs[k];
+            if (fallback) {
+                // Guaranteed: no speed of the segment exceeds its cap.
+                nodes.cap[k] = std::min(nodes.cap[k], min_vlim(c, a, b));
+                continue;
+            }
+            const double x = c.s[bad->sample] - c.s[a];
+            if (x < g.up.distance()) {
+                if (bad->sample - a >= 2)
+                    inserts.push_back(bad->sample);  // the crossing becomes a node
+                else
+                    nodes.v[k] *= bad->ratio * (1.0 - 1e-9);
+            } else if (x > g.up.distance() + g.cruise) {
+                if (b - bad->sample >= 2)
+                    inserts.push_back(bad->sample);
+                else
+                    nodes.v[k + 1] *= bad->ratio * (1.0 - 1e-9);
+            } else {
+                nodes.cap[k] = std::min(nodes.cap[k], c.vlim[bad->sample]);
+            }
+        }
+        if (!any) break;
+        if (!inserts.empty()) {
+            // Split the segments that got new nodes; the others keep their
+            // checked state so that a round costs only what changed.
+            Nodes next;
+            std::vector<Segment> next_segs;
+            std::vector<double> n_v0, n_v1, n_cap;
+            std::size_t j = 0;
+            for (std::size_t k = 0; k < nodes.idx.size(); ++k) {
+                next.idx.push_back(nodes.idx[k]);
+                next.v.push_back(nodes.v[k]);
+                if (k + 1 == nodes.idx.size()) break;
+                const double cap = nodes.cap[k];
+                std::size_t from = nodes.idx[k];
+                const bool split = j < inserts.size() && inserts[j] < nodes.idx[k + 1];
+                while (j < inserts.size() && inserts[j] < nodes.idx[k + 1]) {
+                    const std::size_t at = inserts[j++];
+                    next.cap.push_back(std::min(cap, max_vlim(c, from, at)));
+                    next.idx.push_back(at);
+                    next.v.push_back(std::min(cap, c.vlim[at]));
+                    next_segs.emplace_back();
+                    n_v0.push_back(-1.0), n_v1.push_back(-1.0), n_cap.push_back(-1.0);
+                    from = at;
+                }
+                next.cap.push_back(split ? std::min(cap, max_vlim(c, from, nodes.idx[k + 1])) : cap);
+                next_segs.push_back(split ? Segment{} : segs[k]);
+                n_v0.push_back(split ? -1.0 : prev_v0[k]);
+                n_v1.push_back(split ? -1.0 : prev_v1[k]);
+                n_cap.push_back(split ? -1.0 : prev_cap[k]);
+            }
+            nodes = std::move(next);
+            segs = std::move(next_segs);
+            prev_v0 = std::move(n_v0);
+            prev_v1 = std::move(n_v1);
+            prev_cap = std::move(n_cap);
+        }
+    }
+    if (iterations) *iterations = round;
+    std::vector<double> node_s;
+    node_s.reserve(nodes.idx.size());
+    for (std::size_t i : nodes.idx) node_s.push_back(c.s[i]);
+    return Plan(std::move(segs), std::move(node_s));
+}
+
+PlanResult plan(const BSpline& path, const FeedLimits& limits, const PlanOptions& options) {
+    validate(limits);
+    PlanResult r;
+    r.vlim = sample_velocity_limit(path, limits, options.sampling);
+    r.plan = plan_velocity_limit(r.vlim, limits, options, &r.iterations);
+    r.length = r.vlim.length();
+    r.time = r.plan.time();
+    r.feedrate_avg = r.time > 0.0 ? r.length / r.time : 0.0;
+    const auto it = std::min_element(r.vlim.vlim.begin(), r.vlim.vlim.end());
+    if (it != r.vlim.vlim.end()) {
+        const auto i = static_cast<std::size_t>(it - r.vlim.vlim.begin());
+        r.vlim_min = *it;
+        r.vlim_min_s = r.vlim.s[i];
+        r.vlim_min_t = r.vlim.t[i];
+    }
+    r.nodes = r.plan.node_s().size();
+    return r;
+}
+
+double acceleration_only_time(const VelocityLimitCurve& c, const FeedLimits& limits) {
+    const std::size_t n = c.s.size();
+    if (n < 2) return 0.0;
+    const double A = limits.accel;
+    std::vector<double> u(c.vlim);
+    u.front() = 0.0;
+    u.back() = 0.0;
+    for (std::size_t k = 0; k + 1 < n; ++k)
+        u[k + 1] = std::min(u[k + 1], std::sqrt(u[k] * u[k] + 2.0 * A * (c.s[k + 1] - c.s[k])));
+    for (std::size_t k = n - 1; k > 0; --k)
+        u[k - 1] = std::min(u[k - 1], std::sqrt(u[k] * u[k] + 2.0 * A * (c.s[k] - c.s[k - 1])));
+    double t = 0.0;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        // Full acceleration from u[k] meets full braking to u[k+1] at speed vc.
+        const double ds = c.s[k + 1] - c.s[k];
+        const double vc = std::sqrt(0.5 * (u[k] * u[k] + u[k + 1] * u[k + 1]) + A * ds);
+        t += (2.0 * vc - u[k] - u[k + 1]) / A;
+    }
+    return t;
+}
+
+}  // namespace tpsmooth::feed
