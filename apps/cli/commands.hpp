@@ -14,5 +14,7 @@ using Action = std::function<int()>;
 void register_info(CLI::App& app, Action& action);
 void register_eval(CLI::App& app, Action& action);
 void register_convert(CLI::App& app, Action& action);
+void register_analyze(CLI::App& app, Action& action);
+void register_profile(CLI::App& app, Action& action);
 
 }  // namespace tpsmooth::cli

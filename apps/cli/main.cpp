@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
     tpsmooth::cli::register_info(app, action);
     tpsmooth::cli::register_eval(app, action);
     tpsmooth::cli::register_convert(app, action);
+    tpsmooth::cli::register_analyze(app, action);
+    tpsmooth::cli::register_profile(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,116 @@
+// tpsmooth analyze FILE [--feed F --accel A --jerk J] [--json]: length,
+// curvature, machining time and average feedrate per pass (issue 4).
+#include <algorithm>
+#include <iostream>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "input.hpp"
+#include "limits_options.hpp"
+#include "tpsmooth/bspline/arc_length.hpp"
+#include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/feed/planner.hpp"
+
+namespace tpsmooth::cli {
+namespace {
+
+struct AnalyzeArgs {
+    std::string file;
+    InputOptions input;
+    feed::FeedLimits limits;
+    feed::PlanOptions plan;
+    bool json = false;
+    int precision = 5;
+};
+
+struct PassFigures {
+    double length, curvature_avg, curvature_max, time, feedrate_avg, vlim_min, vlim_min_s;
+    std::size_t curvature_samples;
+};
+
+nlohmann::json to_json(const PassFigures& f) {
+    return {{"length", f.length},     {"curvature_avg", f.curvature_avg}, {"curvature_max", f.curvature_max},
+            {"time", f.time},         {"feedrate_avg", f.feedrate_avg},   {"vlim_min", f.vlim_min},
+            {"vlim_min_s", f.vlim_min_s}};
+}
+
+int run_analyze(const AnalyzeArgs& args) {
+    feed::validate(args.limits);
+    const io::Program program = load(args.file, args.input);
+    std::vector<PassFigures> figures;
+    for (const io::Pass& pass : program.passes) {
+        const BSpline& s = pass.path;
+        const CurvatureStats k = curvature_stats(s, args.precision);
+        const feed::PlanResult r = feed::plan(s, args.limits, args.plan);
+        const double length = arc_length(s);
+        figures.push_back({length, k.average, k.maximum, r.time, r.time > 0.0 ? length / r.time : 0.0, r.vlim_min,
+                           r.vlim_min_s, static_cast<std::size_t>(args.precision) * s.span_count() + 1});
+    }
+    // The whole program: sums, the largest curvature, the mean over every
+    // curvature sample of every pass, and the slowest point.
+    PassFigures total{0, 0, 0, 0, 0, figures.empty() ? 0.0 : figures[0].vlim_min, 0, 0};
+    std::size_t slowest = 0;
+    for (std::size_t i = 0; i < figures.size(); ++i) {
+        const PassFigures& f = figures[i];
+        total.length += f.length;
+        total.time += f.time;
+        total.curvature_max = std::max(total.curvature_max, f.curvature_max);
+        total.curvature_avg += f.curvature_avg * static_cast<double>(f.curvature_samples);
+        total.curvature_samples += f.curvature_samples;
+        if (f.vlim_min < total.vlim_min) slowest = i;
+        total.vlim_min = std::min(total.vlim_min, f.vlim_min);
+    }
+    if (total.curvature_samples > 0) total.curvature_avg /= static_cast<double>(total.curvature_samples);
+    total.feedrate_avg = total.time > 0.0 ? total.length / total.time : 0.0;
+    if (!figures.empty()) total.vlim_min_s = figures[slowest].vlim_min_s;
+
+    if (args.json) {
+        nlohmann::json out;
+        if (figures.size() == 1) {
+            out = to_json(figures[0]);
+        } else {
+            nlohmann::json passes = nlohmann::json::array();
+            for (const PassFigures& f : figures) passes.push_back(to_json(f));
+            nlohmann::json t = to_json(total);
+            t["vlim_min_pass"] = slowest + 1;
+            out = {{"passes", passes}, {"total", t}};
+        }
+        std::cout << out.dump(2) << '\n';
+        return 0;
+    }
+    fmt::print("{}: {} pass{}, limits F {} mm/s, A {} mm/s^2, J {} mm/s^3\n", args.file, figures.size(),
+               figures.size() == 1 ? "" : "es", args.limits.feed, args.limits.accel, args.limits.jerk);
+    for (std::size_t i = 0; i < figures.size(); ++i) {
+        const PassFigures& f = figures[i];
+        const std::size_t line = program.passes[i].source_line;
+        fmt::print("pass {}{}: length {:.6f} mm, curvature avg {:.6g} /mm, max {:.6g} /mm, time {:.6f} s, "
+                   "feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s at s = {:.4f} mm\n",
+                   i + 1, line ? fmt::format(" (line {})", line) : "", f.length, f.curvature_avg, f.curvature_max,
+                   f.time, f.feedrate_avg, f.vlim_min, f.vlim_min_s);
+    }
+    if (figures.size() > 1)
+        fmt::print("total: length {:.6f} mm, time {:.6f} s, feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s "
+                   "(pass {})\n",
+                   total.length, total.time, total.feedrate_avg, total.vlim_min, slowest + 1);
+    return 0;
+}
+
+}  // namespace
+
+void register_analyze(CLI::App& app, Action& action) {
+    auto args = std::make_shared<AnalyzeArgs>();
+    CLI::App* cmd = app.add_subcommand("analyze", "Length, curvature, machining time and average feedrate per pass");
+    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required();
+    add_input_options(*cmd, args->input);
+    add_limits_options(*cmd, args->limits);
+    add_plan_options(*cmd, args->plan);
+    cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
+    cmd->add_option("--precision", args->precision, "Curvature samples per knot span for the average")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->callback([args, &action] { action = [args] { return run_analyze(*args); }; });
+}
+
+}  // namespace tpsmooth::cli
