@@ -117,6 +117,32 @@ std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, st
     return worst;
 }
 
+// True when the segment stays under vlim at samples [from, to] (offsets from a).
+bool fits(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t from, std::size_t to) {
+    for (std::size_t m = from; m <= to; ++m)
+        if (g.speed_at_distance(c.s[m] - c.s[a]) > c.vlim[m] * (1.0 + tol::feed_vlim_rel)) return false;
+    return true;
+}
+
+// The highest speed for one end node of segment [a, b] (the other end and
+// the cap fixed) under which the samples [from, to] are not exceeded:
+// bisection, since a slower end only lowers the ramp out of it.
+double fitting_end_speed(bool at_start, double v_this, double v_other, double cap, const VelocityLimitCurve& c,
+                         std::size_t a, std::size_t b, std::size_t from, std::size_t to, const FeedLimits& limits) {
+    const double D = c.s[b] - c.s[a];
+    auto ok = [&](double v) {
+        const Segment g = at_start ? Segment::make(v, v_other, D, cap, limits) : Segment::make(v_other, v, D, cap, limits);
+        return fits(g, c, a, from, to);
+    };
+    double lo = 0.0, hi = v_this;
+    if (ok(hi)) return hi;
+    for (int k = 0; k < 50 && hi - lo > 1e-12 * v_this; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (ok(mid) ? lo : hi) = mid;
+    }
+    return lo;
+}
+
 }  // namespace
 
 Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, const PlanOptions& options,
@@ -124,22 +150,16 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
     validate(limits);
     const std::size_t n = c.s.size();
     if (n < 2) return {};
+    // Start from the ends alone, at rest, with the cap the largest vlim; the
+    // local minima of vlim that the motion would cross become nodes below,
+    // one per offending segment per round. (The paper keeps every local
+    // extreme, but with a = 0 at each node the many shallow minima of a real
+    // path, down to the wobble of an arc's cubic approximation, would stop
+    // the acceleration every span.)
     Nodes nodes;
-    // Paper: keep the local minima of vlim (both ends of a flat minimum), the
-    // maxima become the caps of the segments between them. Rest to rest.
-    nodes.idx.push_back(0);
-    for (std::size_t k = 1; k + 1 < n; ++k) {
-        const double v = c.vlim[k];
-        const bool le = v <= c.vlim[k - 1] && v <= c.vlim[k + 1];
-        const bool strict = v < c.vlim[k - 1] || v < c.vlim[k + 1];
-        if (le && strict) nodes.idx.push_back(k);
-    }
-    nodes.idx.push_back(n - 1);
-    for (std::size_t k = 0; k < nodes.idx.size(); ++k) nodes.v.push_back(c.vlim[nodes.idx[k]]);
-    nodes.v.front() = 0.0;
-    nodes.v.back() = 0.0;
-    for (std::size_t k = 0; k + 1 < nodes.idx.size(); ++k) nodes.cap.push_back(max_vlim(c, nodes.idx[k], nodes.idx[k + 1]));
-
+    nodes.idx = {0, n - 1};
+    nodes.v = {0.0, 0.0};
+    nodes.cap = {max_vlim(c, 0, n - 1)};
     std::vector<Segment> segs;
     std::vector<char> dirty;
     std::vector<double> prev_v0, prev_v1, prev_cap;
@@ -181,19 +201,39 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
                 nodes.cap[k] = std::min(nodes.cap[k], min_vlim(c, a, b));
                 continue;
             }
-            const double x = c.s[bad->sample] - c.s[a];
-            if (x < g.up.distance()) {
-                if (bad->sample - a >= 2)
-                    inserts.push_back(bad->sample);  // the crossing becomes a node
+            // Walk downhill in vlim from the worst sample to the local
+            // minimum that causes it.
+            std::size_t j = bad->sample;
+            for (;;) {
+                const double here = c.vlim[j];
+                if (j - 1 > a && c.vlim[j - 1] < here && (j + 1 >= b || c.vlim[j - 1] <= c.vlim[j + 1]))
+                    --j;
+                else if (j + 1 < b && c.vlim[j + 1] < here)
+                    ++j;
                 else
-                    nodes.v[k] *= bad->ratio * (1.0 - 1e-9);
-            } else if (x > g.up.distance() + g.cruise) {
-                if (b - bad->sample >= 2)
-                    inserts.push_back(bad->sample);
-                else
-                    nodes.v[k + 1] *= bad->ratio * (1.0 - 1e-9);
+                    break;
+            }
+            const bool drains_to_a = j == a + 1 && c.vlim[a] < c.vlim[j];
+            const bool drains_to_b = j + 1 == b && c.vlim[b] < c.vlim[j];
+            const double lower = bad->ratio * (1.0 - 1e-9);
+            if (!drains_to_a && !drains_to_b) {
+                inserts.push_back(j);  // the minimum becomes a node, a = 0 there (paper)
+            } else if (drains_to_a && nodes.v[k] > 0.0) {
+                // The ramp out of node a outruns vlim on the rise after a
+                // (a = 0 at a): lower a just enough for that rise.
+                std::size_t top = a + 1;
+                while (top + 1 < b && c.vlim[top + 1] >= c.vlim[top]) ++top;
+                nodes.v[k] = std::min(nodes.v[k] * lower, fitting_end_speed(true, nodes.v[k], nodes.v[k + 1], nodes.cap[k], c, a, b, a + 1, top, limits));
+            } else if (drains_to_b && nodes.v[k + 1] > 0.0) {
+                std::size_t top = b - 1;
+                while (top - 1 > a && c.vlim[top - 1] >= c.vlim[top]) --top;
+                nodes.v[k + 1] = std::min(nodes.v[k + 1] * lower, fitting_end_speed(false, nodes.v[k + 1], nodes.v[k], nodes.cap[k], c, a, b, top, b - 1, limits));
             } else {
-                nodes.cap[k] = std::min(nodes.cap[k], c.vlim[bad->sample]);
+                const double x = c.s[bad->sample] - c.s[a];
+                if (x >= g.up.distance() && x <= g.up.distance() + g.cruise)
+                    nodes.cap[k] = std::min(nodes.cap[k], c.vlim[bad->sample]);
+                else
+                    inserts.push_back(bad->sample);
             }
         }
         if (!any) break;

@@ -2,6 +2,35 @@
 // The jerk-limited feed planner (paper section 4, after Red 2000): S-curves
 // between the extremes of the velocity limit curve, rest to rest, checked
 // against vlim at every sample. Units mm, s.
+//
+// Algorithm. Nodes have a = 0 (as the paper's extremes). Start with the two
+// ends at rest and one segment capped by the largest vlim. Each round:
+//  1. node speeds <= the caps of their segments; forward and backward passes
+//     lower a node until its neighbour is reachable within the distance
+//     (closed-form `reach`, symmetric, so two passes suffice);
+//  2. each changed segment becomes the fastest accelerate-cruise-decelerate
+//     S-curve under its cap (the paper's "lower the maxima until each S-curve
+//     fits"), and is checked against vlim at every vlim sample inside it;
+//  3. at the worst crossing, walk downhill in vlim to the local minimum that
+//     causes it: an interior minimum becomes a node at vlim (the paper's
+//     minima, added only where they bind); a rise straight out of (into) a
+//     node lowers that node just enough (bisection) for the rise; a crossing
+//     in a cruise lowers the cap.
+// Rounds split every offending segment at once, so their number grows with
+// the log of the number of binding minima; each round re-checks only the
+// segments that changed. After `max_iterations` rounds a still-offending
+// segment gets the smallest vlim inside it as its cap, which no speed of the
+// segment can exceed (never needed in the tests).
+//
+// Limits and how they combine. Along the path |a_t| <= A and |j_t| <= J by
+// construction (7-phase ramps). Across it, vlim keeps the steady centripetal
+// acceleration kappa v^2 <= A and normal jerk kappa^2 v^3 <= J. The two
+// acceleration components are limited separately, not as a vector sum (the
+// paper's remark in section 3): where the tool accelerates at A on a curve
+// taken at sqrt(A/kappa) the total is up to sqrt(2) A. The jerk terms that
+// mix them (3 kappa v a_t, kappa' v^3) are not limited. The guarantee on
+// vlim holds at the vlim samples; between them vlim is linear to within the
+// sampling's relative change (Resolution::rel_change).
 
 #include <cstddef>
 #include <vector>
