@@ -52,11 +52,19 @@
 //  Cost per iteration: O(n p precision).
 //
 // Departures from the paper, each stated:
-//  - moves of eq. 3.4/3.5 points (endpoints, ripple points, single apexes)
-//    are capped at half the distance, along the direction, to the line they
-//    head for: the neighbours move towards it in the same iteration, and a
-//    full move makes a saw-tooth flip over instead of flattening (the paper
-//    reverses endpoint directions after such overshoots, section 3.3.1);
+//  - every move is capped at half the distance, along its direction, to the
+//    line through the point's two neighbours (endpoints: the next two
+//    points), the line the paper says each point heads for ("the direction
+//    that the control point will move to form a straight line with its
+//    neighboring control points", 3.3). Half, because the neighbours move in
+//    the same iteration: a full move flips a saw-tooth over instead of
+//    flattening it. Without the cap, nearly straight stretches (smooth
+//    groups of tiny turns) are driven all the way to the band and gain
+//    waves: on the noisy line (tests/smooth) the reduction at rho = 0.025,
+//    0.125, 0.25 mm is 8.9, 21, 58 % after 1000 iterations without the cap,
+//    27, 72, 99 % in 96..211 iterations with it (Table 1: 10, 50, 94 %);
+//  - the step also stalls when no sample of the spline moved by more than
+//    detail::stall_move * rho in an iteration;
 //  - the endpoint direction is perpendicular to the *input* polygon's end
 //    leg (the tube's end, "always forced to be perpendicular to the tolerance
 //    tube", 3.3.1), so the end point stays on the band's end normal;
