@@ -34,7 +34,7 @@ struct OptimalOptions {
     int max_iterations = 1000;    // ADMM iterations per round, at most
     double accuracy = 0.01;       // stopping rule, relative (see optimal.cpp)
     int precision = 5;            // curvature samples per span for reweighting and reports
-    int peak_rounds = 3;          // reweighting rounds after the plain energy (0 = plain)
+    int peak_rounds = 0;          // reweighting rounds after the plain energy (0 = plain; see optimal.cpp)
     double peak_exponent = 1.0;   // w_s = (kappa_s / kappa_mean)^exponent, clamped
     // Feed and jerk limits (mm/s, mm/s^3; the paper's) of the time estimate
     // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).

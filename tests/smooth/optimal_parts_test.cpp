@@ -1,0 +1,162 @@
+// The optimizer's building blocks against second methods: the banded energy
+// against dense quadrature of |Q''|^2, the Bezier extraction against
+// to_bezier(), the subdivision table against Bezier::split, the banded LDL^T
+// against Eigen's dense LDL^T, and the constraint map against its transpose.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "tpsmooth/bspline/knots.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+
+namespace {
+
+using namespace tpsmooth;
+using namespace tpsmooth::smooth::detail;
+
+BSpline random_spline(int degree, std::size_t n, unsigned seed, int dim = 2) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> c(-2.0, 2.0), gap(0.3, 2.0);
+    std::vector<double> interior;
+    double t = 0.0;
+    for (std::size_t i = 0; i + static_cast<std::size_t>(degree) + 1 < n; ++i) interior.push_back(t += gap(rng));
+    std::vector<Vec3> pts(n);
+    for (auto& p : pts) p = Vec3(c(rng), c(rng), dim == 3 ? c(rng) : 0.0);
+    return BSpline(degree, clamped_knots(degree, -0.5, t + gap(rng), interior), pts, dim);
+}
+
+// Composite Simpson with 400 panels per span of |Q^(r)(t)|^2: a second method.
+double dense_energy(const BSpline& s) {
+    const int r = std::min(2, s.degree());
+    const auto b = s.breakpoints();
+    double e = 0.0;
+    for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+        const int m = 400;
+        const double h = (b[i + 1] - b[i]) / m;
+        for (int j = 0; j <= m; ++j) {
+            // Inside the span: derivatives are one-sided at the knots.
+            const double t = std::clamp(b[i] + j * h, b[i] + 1e-12, b[i + 1] - 1e-12);
+            const double w = (j == 0 || j == m) ? 1.0 : (j % 2 ? 4.0 : 2.0);
+            e += w * h / 3.0 * s.derivative_at(t, r).squaredNorm();
+        }
+    }
+    return e;
+}
+
+TEST(OptimalParts, EnergyIsExactQuadrature) {
+    for (int degree = 1; degree <= 5; ++degree) {
+        // Given random splines of every degree; when the energy is taken by
+        // Gauss nodes; then it equals dense Simpson (Simpson error ~ h^4, well below 1e-7 here).
+        const BSpline s = random_spline(degree, 9, 10u + static_cast<unsigned>(degree));
+        const double exact = bending_energy(s);
+        EXPECT_NEAR(exact, dense_energy(s), 1e-7 * exact) << "degree " << degree;
+    }
+}
+
+TEST(OptimalParts, ExtractionMatchesToBezier) {
+    const BSpline s = random_spline(3, 10, 3);
+    const auto segs = s.to_bezier();
+    const auto spans = nonempty_spans(s);
+    ASSERT_EQ(spans.size(), segs.size());
+    for (std::size_t q = 0; q < spans.size(); ++q) {
+        const auto e = bezier_extraction(s, spans[q]);
+        for (std::size_t i = 0; i <= 3; ++i) {
+            Vec3 v = Vec3::Zero();
+            for (std::size_t j = 0; j <= 3; ++j) v += e[i * 4 + j] * s.control_points()[spans[q] - 3 + j];
+            EXPECT_LT((v - segs[q].points[i]).norm(), 1e-12);
+        }
+    }
+}
+
+TEST(OptimalParts, SubdivisionTableMatchesSplit) {
+    // Given a quartic Bezier; when cut into 4 pieces by the table and by two
+    // rounds of split(0.5); then the control points agree.
+    Bezier b{{Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, -1, 0), Vec3(4, 1, 0), Vec3(5, 0, 0)}, 0.0, 1.0};
+    const auto t = subdivision_table(4, 4);
+    const auto [l, r] = b.split(0.5);
+    const auto [ll, lr] = l.split(0.5);
+    const auto [rl, rr] = r.split(0.5);
+    const Bezier pieces[4] = {ll, lr, rl, rr};
+    for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i <= 4; ++i) {
+            Vec3 v = Vec3::Zero();
+            for (std::size_t c = 0; c <= 4; ++c) v += t[(j * 5 + i) * 5 + c] * b.points[c];
+            EXPECT_LT((v - pieces[j].points[i]).norm(), 1e-13) << j << " " << i;
+        }
+}
+
+TEST(OptimalParts, BandLdltSolvesLikeDense) {
+    const std::size_t n = 30, bw = 3;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> v(-1.0, 1.0);
+    BandMatrix a(n, bw);
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(static_cast<long>(n), static_cast<long>(n));
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 1; k <= bw && k <= i; ++k) {
+            const double x = v(rng);
+            a.at(i, k) = x;
+            dense(static_cast<long>(i), static_cast<long>(i - k)) = dense(static_cast<long>(i - k), static_cast<long>(i)) = x;
+        }
+    for (std::size_t i = 0; i < n; ++i) a.at(i, 0) = dense(static_cast<long>(i), static_cast<long>(i)) = 8.0;  // diagonally dominant
+    std::vector<double> b(n * 2);
+    for (double& x : b) x = v(rng);
+    std::vector<double> ax;
+    a.multiply(b, ax, 2);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>> bm(b.data(), static_cast<long>(n), 2);
+    Eigen::MatrixXd dense_ax = dense * bm;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < 2; ++c) EXPECT_NEAR(ax[i * 2 + c], dense_ax(static_cast<long>(i), static_cast<long>(c)), 1e-12);
+    Eigen::MatrixXd want = dense.ldlt().solve(Eigen::MatrixXd(bm));
+    BandLdlt(a).solve(b, 2);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < 2; ++c) EXPECT_NEAR(b[i * 2 + c], want(static_cast<long>(i), static_cast<long>(c)), 1e-12);
+}
+
+TEST(OptimalParts, BandLdltRejectsIndefinite) {
+    BandMatrix a(2, 1);
+    a.at(0, 0) = 1.0;
+    a.at(1, 0) = 1.0;
+    a.at(1, 1) = 2.0;  // det = 1 - 4 < 0
+    EXPECT_THROW(BandLdlt{a}, InvalidSpline);
+}
+
+TEST(OptimalParts, ConstraintRowsArePointsOfDAndTransposeIsAdjoint) {
+    const BSpline d = random_spline(3, 12, 8, 3);
+    const std::size_t spans = nonempty_spans(d).size();
+    std::vector<int> pieces(spans, 2);
+    pieces[3] = 8;
+    const ConstraintRows rows(d, pieces);
+    EXPECT_EQ(rows.rows(), (spans - 1) * 6 + 24 + 1);  // M p per span, the last point once more
+    std::vector<double> x(d.size() * 3), y;
+    for (std::size_t i = 0; i < d.size(); ++i)
+        for (std::size_t c = 0; c < 3; ++c) x[i * 3 + c] = d.control_points()[i][static_cast<long>(c)];
+    rows.apply(x, y, 3);
+    // Row 0 of every span is D at the span's start (end interpolation of Bezier pieces).
+    const auto& u = d.knots();
+    for (std::size_t s = 0; s < spans; ++s) {
+        const Vec3 p = d.eval(u[rows.knot_index(s)]);
+        const std::size_t r = rows.span_begin(s);
+        EXPECT_LT((Vec3(y[r * 3], y[r * 3 + 1], y[r * 3 + 2]) - p).norm(), 1e-12);
+    }
+    // <A x, w> = <x, A^T w> for a random w.
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> v(-1.0, 1.0);
+    std::vector<double> w(y.size()), atw;
+    for (double& e : w) e = v(rng);
+    rows.apply_transpose(w, atw, 3);
+    double lhs = 0.0, rhs = 0.0;
+    for (std::size_t i = 0; i < y.size(); ++i) lhs += y[i] * w[i];
+    for (std::size_t i = 0; i < x.size(); ++i) rhs += x[i] * atw[i];
+    EXPECT_NEAR(lhs, rhs, 1e-11 * std::abs(lhs) + 1e-12);
+    // A^T A in band form equals the sum of outer products of the rows.
+    BandMatrix ata(d.size(), 3);
+    rows.add_gram(ata, 1.0);
+    std::vector<double> atax, atay;
+    ata.multiply(x, atax, 3);
+    rows.apply_transpose(y, atay, 3);
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(atax[i], atay[i], 1e-10 * (1.0 + std::abs(atay[i])));
+}
+
+}  // namespace

@@ -1,0 +1,165 @@
+// smooth_optimal on named cases: the noisy line of issue 5, the tightness of
+// the certificate, end conditions, 3-D passes and bad options.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/bspline/interpolate.hpp"
+#include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "tpsmooth/smooth/optimal.hpp"
+
+namespace {
+
+using namespace tpsmooth;
+using smooth::OptimalOptions;
+using smooth::smooth_optimal;
+
+// Issue 5's noisy line: a cubic through 39 points 1 mm apart on the x axis,
+// two adjacent ones lifted by 0.3 mm (41 control points).
+BSpline noisy_line() {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 39; ++i) pts.emplace_back(1.0 * i, (i == 13 || i == 14) ? 0.3 : 0.0, 0.0);
+    return interpolate_cubic(pts);
+}
+
+double reduction(const BSpline& before, const BSpline& after) {
+    return 1.0 - curvature_stats(after).average / curvature_stats(before).average;
+}
+
+TEST(SmoothOptimal, NoisyLineIssue5Reductions) {
+    // Given the noisy line; when smoothed with the plain energy and fixed
+    // ends; then the average curvature falls as issue 5 measured with the
+    // constraint on D's curve (98.9 % at R = 0.25), and it grows with R.
+    const BSpline in = noisy_line();
+    ASSERT_EQ(in.size(), 41u);
+    double last = 0.0;
+    for (const double r : {0.025, 0.125, 0.25}) {
+        const auto res = smooth_optimal(in, {.tolerance = r});
+        EXPECT_FALSE(res.reverted) << res.note;
+        EXPECT_LE(res.deviation_certified, r);
+        const double red = reduction(in, res.path);
+        EXPECT_GT(red, last);
+        last = red;
+    }
+    EXPECT_GE(last, 0.988);  // issue 5: 98.9 % with dense samples of D
+}
+
+TEST(SmoothOptimal, NoisyLineBeatsControlPointDiscs) {
+    // Issue 5: discs on D's control points (|Delta_i| <= R) reach only 69 %.
+    // The curve constraint must do clearly better at R = 0.25.
+    const auto res = smooth_optimal(noisy_line(), {.tolerance = 0.25});
+    EXPECT_GT(reduction(noisy_line(), res.path), 0.9);
+    // And the band is really used: the D's control points exceed R somewhere
+    // (what the disc constraint would forbid), the curve D does not.
+    double max_cp = 0.0;
+    const BSpline d = difference(res.path, noisy_line());
+    for (const auto& p : d.control_points()) max_cp = std::max(max_cp, p.norm());
+    EXPECT_GT(max_cp, 0.25);
+    EXPECT_LE(max_norm_bound(d).certified, 0.25);
+}
+
+TEST(SmoothOptimal, LineWithOneBumpUsesTheBand) {
+    // Given a straight line with one 0.5 mm bump and R = 0.1; then the bump
+    // cannot be removed, so the optimum touches the band: the sampled
+    // deviation reaches at least 90 % of R (issue 5's tightness test).
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 21; ++i) pts.emplace_back(2.0 * i, i == 10 ? 0.5 : 0.0, 0.0);
+    const BSpline in = interpolate_cubic(pts);
+    const double r = 0.1;
+    const auto res = smooth_optimal(in, {.tolerance = r});
+    EXPECT_LE(res.deviation_certified, r);
+    // An independent dense sample of |Q(t) - P(t)|.
+    double dense = 0.0;
+    for (int j = 0; j <= 20000; ++j) {
+        const double t = in.t_min() + (in.t_max() - in.t_min()) * j / 20000.0;
+        dense = std::max(dense, (res.path.eval(t) - in.eval(t)).norm());
+    }
+    EXPECT_GE(dense, 0.9 * r);
+    EXPECT_LE(dense, res.deviation_certified * (1.0 + 1e-12));
+}
+
+TEST(SmoothOptimal, EndsFixedTangentsFreeByDefault) {
+    const BSpline in = noisy_line();
+    const auto res = smooth_optimal(in, {.tolerance = 0.25});
+    const auto& q = res.path.control_points();
+    const auto& p = in.control_points();
+    EXPECT_EQ(q.front(), p.front());
+    EXPECT_EQ(q.back(), p.back());
+    // The second point moved (tangent free): the input's first leg is bent by the noise.
+    EXPECT_GT((q[1] - p[1]).norm(), 0.0);
+    const auto fixed = smooth_optimal(in, {.tolerance = 0.25, .fix_tangents = true});
+    EXPECT_EQ(fixed.path.control_points()[1], p[1]);
+    EXPECT_EQ(fixed.path.control_points()[p.size() - 2], p[p.size() - 2]);
+}
+
+TEST(SmoothOptimal, FreeEndsMayMove) {
+    const auto res = smooth_optimal(noisy_line(), {.tolerance = 0.25, .fix_ends = false});
+    EXPECT_LE(res.deviation_certified, 0.25);
+    EXPECT_LE(res.energy_after, res.energy_before);
+}
+
+TEST(SmoothOptimal, RefineInsertsKnotsIntoBoth) {
+    const BSpline in = noisy_line();
+    const auto res = smooth_optimal(in, {.tolerance = 0.125, .refine = 1});
+    // 38 spans, one extra knot each: 38 more control points.
+    EXPECT_EQ(res.path.size(), in.size() + 38);
+    EXPECT_LE(deviation_bound(res.path, in).certified, 0.125 * (1.0 + 1e-9));
+    // More freedom cannot make the optimum worse (up to solver accuracy).
+    const auto plain = smooth_optimal(in, {.tolerance = 0.125});
+    EXPECT_LT(res.energy_after, plain.energy_after * 1.02);
+}
+
+TEST(SmoothOptimal, ThreeDimensionalHelixPass) {
+    // A helix-like 3-D pass with noise in z: works unchanged, stays 3-D.
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 40; ++i) {
+        const double a = 0.3 * i;
+        pts.emplace_back(10 * std::cos(a), 10 * std::sin(a), 0.2 * i + (i % 7 == 3 ? 0.2 : 0.0));
+    }
+    const BSpline in = interpolate_cubic(pts, 3);
+    const auto res = smooth_optimal(in, {.tolerance = 0.05});
+    EXPECT_EQ(res.path.dimension(), 3);
+    EXPECT_LE(res.deviation_certified, 0.05);
+    EXPECT_LE(deviation_bound(res.path, in).certified, 0.05 * (1.0 + 1e-9));
+    EXPECT_LT(res.curvature_avg_after, res.curvature_avg_before);
+}
+
+TEST(SmoothOptimal, ReportsEnergyAndCurvature) {
+    const BSpline in = noisy_line();
+    const auto res = smooth_optimal(in, {.tolerance = 0.125});
+    EXPECT_DOUBLE_EQ(res.energy_before, smooth::detail::bending_energy(in));
+    EXPECT_DOUBLE_EQ(res.energy_after, smooth::detail::bending_energy(res.path));
+    EXPECT_DOUBLE_EQ(res.curvature_avg_before, curvature_stats(in).average);
+    EXPECT_DOUBLE_EQ(res.curvature_avg_after, curvature_stats(res.path).average);
+    EXPECT_GT(res.iterations, 0);
+    EXPECT_FALSE(res.note.empty());
+}
+
+TEST(SmoothOptimal, BadOptionsThrowWithMessages) {
+    const BSpline in = noisy_line();
+    auto message = [&](const OptimalOptions& o) {
+        try {
+            (void)smooth_optimal(in, o);
+        } catch (const InvalidSpline& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message({.tolerance = 0.0}).find("tolerance 0, expected a finite value > 0"), std::string::npos);
+    EXPECT_NE(message({.tolerance = 0.1, .refine = -1}).find("refine -1, expected 0..64"), std::string::npos);
+    EXPECT_NE(message({.tolerance = 0.1, .max_iterations = 0}).find("max-iterations 0, expected >= 1"),
+              std::string::npos);
+    EXPECT_NE(message({.tolerance = 0.1, .accuracy = 2.0}).find("accuracy 2, expected"), std::string::npos);
+}
+
+TEST(SmoothOptimal, EveryPointFixedReturnsInput) {
+    const BSpline in = interpolate_cubic(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 1, 0)});
+    const auto res = smooth_optimal(in, {.tolerance = 0.1, .fix_tangents = true});
+    EXPECT_EQ(res.path.control_points(), in.control_points());
+    EXPECT_EQ(res.deviation_certified, 0.0);
+}
+
+}  // namespace
