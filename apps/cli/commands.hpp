@@ -16,5 +16,8 @@ void register_eval(CLI::App& app, Action& action);
 void register_convert(CLI::App& app, Action& action);
 void register_analyze(CLI::App& app, Action& action);
 void register_profile(CLI::App& app, Action& action);
+void register_smooth(CLI::App& app, Action& action);
+void register_cases(CLI::App& app, Action& action);
+void register_bench(CLI::App& app, Action& action);
 
 }  // namespace tpsmooth::cli

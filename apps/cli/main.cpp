@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
     tpsmooth::cli::register_convert(app, action);
     tpsmooth::cli::register_analyze(app, action);
     tpsmooth::cli::register_profile(app, action);
+    tpsmooth::cli::register_smooth(app, action);
+    tpsmooth::cli::register_cases(app, action);
+    tpsmooth::cli::register_bench(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

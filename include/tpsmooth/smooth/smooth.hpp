@@ -1,0 +1,35 @@
+#pragma once
+// One entry point for every smoothing method, so that commands choose the
+// method by name.
+
+#include <optional>
+#include <string>
+
+#include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/smooth/result.hpp"
+
+namespace tpsmooth::smooth {
+
+enum class Method { paper, optimal };
+
+// "paper" or "optimal"; std::nullopt otherwise.
+std::optional<Method> method_from_name(const std::string& name);
+std::string method_name(Method m);
+
+struct SmoothOptions {
+    double tolerance = 0.0;      // R, mm (> 0, finite)
+    double alpha = 9.5;          // paper: eq. 3.7
+    double accuracy = 0.01;      // both: stop within accuracy * R of the band / relative change
+    int max_iterations = 1000;
+    int precision = 5;           // samples per knot span
+    std::optional<bool> fix_ends;  // default: paper moves them (eq. 3.4), optimal keeps them
+    int refine = 0;              // optimal: extra knots per span
+    bool fix_tangents = false;   // optimal: keep the end tangents
+};
+
+// Throws Error for a tolerance that is not positive and finite, Unsupported
+// when the method cannot take the path (the paper's method on a non-planar
+// 3-D pass).
+SmoothResult smooth_path(const BSpline& input, Method method, const SmoothOptions& options);
+
+}  // namespace tpsmooth::smooth
