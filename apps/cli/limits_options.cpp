@@ -15,7 +15,7 @@ void add_limits_options(CLI::App& cmd, feed::FeedLimits& limits) {
 void add_plan_options(CLI::App& cmd, feed::PlanOptions& options) {
     cmd.add_option("--resolution", options.sampling.resolution,
                    "Largest arc-length step between vlim samples (mm); steps are also halved while vlim "
-                   "changes by more than 0.5 % across them")
+                   "leaves its chord by more than 1 %")
         ->check(positive_finite)
         ->capture_default_str();
 }

@@ -87,7 +87,7 @@ public:
         const double left = span_.length(ua, um), right = span_.length(um, ub);
         const double vmax = std::max({va, vb, vm});
         const bool split = depth < 48 && len > res_.min_step &&
-                           (len > res_.resolution || std::abs(va - vb) > 10.0 * res_.rel_change * vmax ||
+                           (len > res_.resolution ||
                             std::abs(vm - 0.5 * (va + vb)) > res_.rel_change * vmax);
         if (split) {
             emit(out, ua, va, um, vm, sa, left, depth + 1);

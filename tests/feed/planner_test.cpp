@@ -105,14 +105,14 @@ TEST(FeedPlanner, RandomPathsStayUnderVlimAccelJerk) {
 
 TEST(FeedPlanner, VlimHoldsBetweenSamplesToTheSamplingResolution) {
     // Second method: the true vlim (kernel curvature through the arc-length map) at every servo
-    // sample; between vlim samples the guarantee is the sampling's 0.5 % relative change.
+    // sample; between vlim samples the guarantee is the sampling's 1 % chord tolerance.
     const BSpline s = random_path(7, 25, 1.5);
     const PlanResult r = plan(s, paper);
     const ArcLengthMap map(s);
     double worst = 0.0;
     for (const ProfileSample& p : r.plan.sample(1e-3))
         worst = std::max(worst, p.state.v / velocity_limit(curvature(s, map.t_at(p.state.s)), paper));
-    EXPECT_LE(worst, 1.0 + 0.005);
+    EXPECT_LE(worst, 1.0 + 0.01);
 }
 
 TEST(FeedPlanner, ProfileIsContinuousMonotoneAndEndsAtRest) {

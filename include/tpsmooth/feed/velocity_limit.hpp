@@ -13,13 +13,13 @@ namespace tpsmooth::feed {
 // How finely vlim is sampled. Every knot span gets at least 8 intervals
 // (4 uniform in the parameter, each halved once to test it); an interval is
 // halved again while it is longer than `resolution` in arc length or while
-// vlim changes across it (or its midpoint leaves the chord of vlim) by more
-// than `rel_change` of the larger end value, down to `min_step`. Each interior
+// vlim at its midpoint is off the chord of its ends by more than
+// `rel_change` of the largest of the three values, down to `min_step`. Each interior
 // local minimum of the samples (a curvature peak) is then located inside its
 // span by golden-section search on kappa and added as a sample.
 struct Resolution {
     double resolution = 0.5;   // largest arc-length step, mm
-    double rel_change = 0.005; // largest relative change of vlim per step
+    double rel_change = 0.01;  // largest distance of vlim from its chord, relative
     double min_step = 1e-6;    // no halving below this arc length, mm
 };
 
