@@ -1,6 +1,8 @@
 // analyze and profile through the real binary (issue 4, section 2).
 #include <gtest/gtest.h>
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,7 @@ using tpsmooth::test::slurp;
 
 namespace {
 const std::string data = TPSMOOTH_TEST_DATA;
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 // A single straight pass of length L along x, as JSON.
 fs::path line_file(const fs::path& dir, double L) {
