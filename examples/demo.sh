@@ -1,23 +1,21 @@
 #!/usr/bin/env bash
 # The main job of tpsmooth on bundled examples; run by `make demo`.
-# Until the smoothers land (issues 3 and 5) the main job is reading a CAM
-# program, reporting its passes, and writing it back out in every format.
 set -euo pipefail
 TPSMOOTH=${1:-build/bin/tpsmooth}
 HERE=$(cd "$(dirname "$0")" && pwd)
 OUT=${DEMO_OUT:-build/demo}
 mkdir -p "$OUT"
 
-echo "== tpsmooth info examples/programs/01_contour_2d.ngc"
-"$TPSMOOTH" info "$HERE/programs/01_contour_2d.ngc"
+echo "== tpsmooth smooth: the noisy line (test case 5) inside R = 0.25 mm, the paper's method"
+"$TPSMOOTH" smooth "$HERE/cases/case5-line.json" -o "$OUT/case5-line-paper.json" --tolerance 0.25 --method paper
 echo
-echo "== tpsmooth convert: G-code -> JSON, DXF, CSV, and back to G-code (LinuxCNC G5)"
-"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.json"
-"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.dxf"
-"$TPSMOOTH" convert "$HERE/programs/01_contour_2d.ngc" "$OUT/contour.csv"
-"$TPSMOOTH" convert "$OUT/contour.json" "$OUT/contour-g5.ngc"
+echo "== the same with the optimizing method"
+"$TPSMOOTH" smooth "$HERE/cases/case5-line.json" -o "$OUT/case5-line-optimal.json" --tolerance 0.25 --method optimal
 echo
-echo "== tpsmooth eval (first 4 of 11 samples)"
-"$TPSMOOTH" eval "$OUT/contour.json" --samples 11 | head -5
+echo "== a CAM program: every pass of examples/programs/01_contour_2d.ngc inside R = 0.05 mm, written as LinuxCNC G5"
+"$TPSMOOTH" smooth "$HERE/programs/01_contour_2d.ngc" -o "$OUT/01_contour_2d-smoothed.ngc" --tolerance 0.05
+echo
+echo "== tpsmooth bench: the paper's experiment on the five test cases (Tables 1 and 2)"
+"$TPSMOOTH" bench --json "$OUT/bench.json"
 echo
 echo "Demo output is in $OUT/"
