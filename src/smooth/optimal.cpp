@@ -232,7 +232,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     }
 
     const std::vector<double> pv = flatten(basis, dim);
-    ConstraintRows rows(basis, std::vector<int>(detail::nonempty_spans(basis).size(), 2));
+    ConstraintRows rows(basis, std::vector<int>(detail::nonempty_spans(basis).size(), 4));
     std::vector<double> weights(rows.spans(), 1.0);
     AdmmState state;
     AdmmSettings settings;
@@ -247,20 +247,27 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     int best_round = -1;
     bool all_converged = true;
 
+    double barrier_t = 0.0;
     for (int round = 0; round <= o.peak_rounds; ++round) {
         const BandMatrix h = energy_matrix(basis, rows, weights);
+        barrier_t = 0.0;  // a new objective: start the barrier path again
         std::vector<double> g;
         h.multiply(pv, g, dim);
         settings.energy_offset = 0.0;
         for (std::size_t i = 0; i < pv.size(); ++i) settings.energy_offset += pv[i] * g[i];
         for (int adapt = 0; adapt < 6; ++adapt) {
-            const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
+            const auto out = o.solver == OptimalSolver::admm
+                                 ? detail::admm_solve(h, g, fixed, rows, dim, settings, state)
+                                 : detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t);
             res.iterations += out.iterations;
             all_converged = all_converged && out.converged;
             const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
             if (pieces == rows.all_pieces()) break;
             ConstraintRows next(basis, pieces);
-            transfer(rows, next, state, dim, radius);
+            if (o.solver == OptimalSolver::admm) transfer(rows, next, state, dim, radius);
+            // Finer pieces' points are convex combinations of the coarser
+            // ones: x stays strictly feasible; re-centre from a smaller t.
+            barrier_t /= 100.0;
             rows = std::move(next);
         }
         ++res.rounds;
@@ -323,9 +330,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     res.scale = lambda;
     res.best_round = best_round;
     res.curvature_avg_after = curvature_stats(res.path, o.precision).average;
-    res.note = fmt::format("{} after {} rounds (best {}), {} ADMM iterations{}",
+    res.note = fmt::format("{} after {} rounds (best {}), {} {}{}",
                            all_converged ? "converged" : "iteration limit reached", res.rounds, best_round,
-                           res.iterations, lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");
+                           res.iterations, o.solver == OptimalSolver::admm ? "ADMM iterations" : "Newton steps", lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");
     return res;
 }
 

@@ -132,7 +132,7 @@ void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, 
     }
 }
 
-BandLdlt::BandLdlt(BandMatrix a) : l_(std::move(a)) {
+BandLdlt::BandLdlt(BandMatrix a, bool clamp_pivots) : l_(std::move(a)) {
     const std::size_t bw = l_.bw;
     for (std::size_t j = 0; j < l_.n; ++j) {
         // Row j of L against the rows above it (only within the band).
@@ -146,8 +146,10 @@ BandLdlt::BandLdlt(BandMatrix a) : l_(std::move(a)) {
             }
             l_.at(j, k) = v / l_.at(c, 0);
         }
-        double d = l_.at(j, 0);
+        const double diag = l_.at(j, 0);
+        double d = diag;
         for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l_.at(j, k) * l_.at(j, k) * l_.at(j - k, 0);
+        if (clamp_pivots && diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
         if (!(d > 0.0))
             throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
         l_.at(j, 0) = d;

@@ -138,6 +138,17 @@ TEST(SmoothOptimal, ReportsEnergyAndCurvature) {
     EXPECT_FALSE(res.note.empty());
 }
 
+TEST(SmoothOptimal, BarrierAndAdmmReachTheSameOptimum) {
+    // Two solvers of one convex problem: their energies agree to the
+    // stopping accuracy (0.1 * accuracy = 1e-3 relative, a few times over).
+    for (const double r : {0.025, 0.25}) {
+        const auto b = smooth_optimal(noisy_line(), {.tolerance = r});
+        const auto a = smooth_optimal(noisy_line(), {.tolerance = r, .solver = smooth::OptimalSolver::admm});
+        EXPECT_NEAR(a.energy_after, b.energy_after, 0.01 * b.energy_after) << "R " << r;
+        EXPECT_LE(a.deviation_certified, r);
+    }
+}
+
 TEST(SmoothOptimal, BadOptionsThrowWithMessages) {
     const BSpline in = noisy_line();
     auto message = [&](const OptimalOptions& o) {

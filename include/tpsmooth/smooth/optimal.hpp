@@ -15,7 +15,8 @@
 //               Delta); M_s doubles where the constraint is active and the
 //               hull is loose. Feasible => |D(t)| <= R by the convex hull
 //               property;
-//   solver      ADMM, x-step by one banded LDL^T (O(n) per iteration);
+//   solver      log-barrier Newton (block-banded LDL^T) or ADMM (one
+//               banded LDL^T), O(n) per iteration either way;
 //   certificate max_norm_bound(D) <= R, else Delta is scaled toward 0
 //               (D is linear in Delta) until it holds.
 
@@ -26,12 +27,17 @@
 
 namespace tpsmooth::smooth {
 
+enum class OptimalSolver {
+    barrier,  // log-barrier Newton on the block-banded Hessian (default: ~50 O(n) steps)
+    admm,     // ADMM with one banded factorization (cheap steps, ~10^3 of them)
+};
+
 struct OptimalOptions {
     double tolerance = 0.0;       // R (mm), > 0
     int refine = 0;               // extra knots per span (uniform in the span)
     bool fix_tangents = false;    // keep the first and last legs (end tangents)
     bool fix_ends = true;         // keep the first and last control points
-    int max_iterations = 1000;    // ADMM iterations per round, at most
+    int max_iterations = 1000;    // solver iterations (Newton steps or ADMM iterations) per solve, at most
     double accuracy = 0.01;       // stopping rule, relative (see optimal.cpp)
     int precision = 5;            // curvature samples per span for reweighting and reports
     int peak_rounds = 0;          // reweighting rounds after the plain energy (0 = plain; see optimal.cpp)
@@ -40,6 +46,7 @@ struct OptimalOptions {
     // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).
     double feed = 400.0;
     double jerk = 20000.0;
+    OptimalSolver solver = OptimalSolver::barrier;
 };
 
 // SmoothResult (path, iterations = ADMM iterations over every round,

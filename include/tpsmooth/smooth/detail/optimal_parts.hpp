@@ -32,7 +32,10 @@ struct BandMatrix {
 // throws InvalidSpline naming the pivot otherwise). O(n bw^2).
 class BandLdlt {
 public:
-    explicit BandLdlt(BandMatrix a);
+    // clamp_pivots: a pivot below 1e-14 of its diagonal entry is raised to
+    // that (modified Cholesky), for systems PD in exact arithmetic whose
+    // rounding is not (the barrier Hessian near the boundary).
+    explicit BandLdlt(BandMatrix a, bool clamp_pivots = false);
     // Solves A x = b in place for `dim` interleaved coordinates. O(n bw dim).
     void solve(std::vector<double>& b, std::size_t dim) const;
 
@@ -86,9 +89,12 @@ public:
     // m += rho * A^T A (band p).
     void add_gram(BandMatrix& m, double rho) const;
 
-private:
-    // Weights of the local control points in row l of span s.
+    // Weights of the local control points knot_index(s)-p .. knot_index(s)
+    // in row span_begin(s) + l.
     void row_weights(std::size_t s, std::size_t l, double* w) const;
+    std::size_t degree() const { return p_; }
+
+private:
     const std::vector<double>& table(int m) const;
 
     std::size_t p_;
@@ -135,5 +141,17 @@ struct AdmmOutcome {
 // when rho changes). Deterministic: a fixed order of floating operations.
 AdmmOutcome admm_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                        const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings, AdmmState& state);
+
+// The same problem by a primal log-barrier interior point method:
+// minimize t f(x) - sum_r log(R^2 - |A_r x|^2) for t growing by 10, each by
+// damped Newton steps on the block-banded Hessian (bandwidth dim (p+1) - 1,
+// coordinates interleaved). Every iterate is strictly feasible, so the rows
+// hold at the end without back-off; some 30-60 Newton steps independent of n,
+// each O(n). x must enter strictly feasible (x = 0 is). Stops when the gap
+// bound 2 m / t on the energy falls below eps_energy * max(E, 1e-8 E(0)),
+// or after max_iterations Newton steps.
+AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
+                          std::vector<double>& x, double& t);
 
 }  // namespace tpsmooth::smooth::detail
