@@ -3,6 +3,8 @@
 // reversal, concatenation) keeps the curve; derivatives against differences.
 #include <gtest/gtest.h>
 
+#include "support/random_spline.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,30 +22,7 @@ namespace {
 constexpr unsigned kSeed = 1234;
 constexpr int kPerDegree = 25;  // random splines per degree (adjustable)
 
-// Random clamped spline: spans 0.2..1 long, some interior knots repeated up
-// to the degree, points in [-10, 10]^dim.
-BSpline random_spline(std::mt19937& rng, int degree, int dim) {
-    std::uniform_int_distribution<int> extra(0, 8);
-    std::uniform_real_distribution<double> len(0.2, 1.0), coord(-10.0, 10.0), coin(0.0, 1.0);
-    const int n = degree + 1 + extra(rng);
-    std::vector<double> interior;
-    double t = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
-    const double t0 = t;
-    int run = 0;
-    while (static_cast<int>(interior.size()) < n - degree - 1) {
-        if (!interior.empty() && run < degree && coin(rng) < 0.2) {
-            interior.push_back(interior.back());
-            ++run;
-        } else {
-            interior.push_back(t += len(rng));
-            run = 1;
-        }
-    }
-    const double t1 = t + len(rng);
-    std::vector<Vec3> pts(static_cast<std::size_t>(n));
-    for (auto& p : pts) p = Vec3(coord(rng), coord(rng), dim == 3 ? coord(rng) : 0.0);
-    return BSpline(degree, tpsmooth::clamped_knots(degree, t0, t1, interior), pts, dim);
-}
+using tpsmooth::test::random_spline;
 
 // Largest |a(t) - b(t)| over 201 parameter-uniform samples (and every knot).
 double max_gap(const BSpline& a, const BSpline& b) {

@@ -2,6 +2,8 @@
 // the 'precision' samples and the statistics over them.
 #include <gtest/gtest.h>
 
+#include "support/random_spline.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -18,31 +20,7 @@ namespace {
 
 constexpr unsigned kSeed = 20080513;  // fixed: failures must reproduce
 
-// A random clamped spline with spans of length 0.2..1 (some interior knots
-// repeated up to the degree when `repeats`) and points in [-10, 10]^dim.
-BSpline random_spline(std::mt19937& rng, int degree, int dim, bool repeats = true) {
-    std::uniform_int_distribution<int> extra(0, 8);
-    std::uniform_real_distribution<double> len(0.2, 1.0), coord(-10.0, 10.0), coin(0.0, 1.0);
-    const int n = degree + 1 + extra(rng);
-    std::vector<double> interior;
-    double t = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
-    const double t0 = t;
-    int run = 0;
-    while (static_cast<int>(interior.size()) < n - degree - 1) {
-        if (repeats && !interior.empty() && run < degree && coin(rng) < 0.2) {
-            interior.push_back(interior.back());
-            ++run;
-        } else {
-            t += len(rng);
-            interior.push_back(t);
-            run = 1;
-        }
-    }
-    const double t1 = t + len(rng);
-    std::vector<Vec3> pts(static_cast<std::size_t>(n));
-    for (auto& p : pts) p = Vec3(coord(rng), coord(rng), dim == 3 ? coord(rng) : 0.0);
-    return BSpline(degree, tpsmooth::clamped_knots(degree, t0, t1, interior), pts, dim);
-}
+using tpsmooth::test::random_spline;
 
 // The quadratic Bezier of the parabola y = a x^2 over [x0, x1]: its middle
 // point is where the end tangents meet, (xm, a x0 x1), and x is linear in t.

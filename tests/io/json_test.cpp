@@ -7,22 +7,14 @@
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/json.hpp"
+#include "support/random_spline.hpp"
 
 using namespace tpsmooth;
 using namespace tpsmooth::io;
+using tpsmooth::test::random_spline;
 
 namespace {
 
-BSpline random_spline(std::mt19937& rng, int degree, int dimension) {
-    std::uniform_real_distribution<double> u(-100, 100);
-    const int n = degree + 1 + static_cast<int>(rng() % 6);
-    std::vector<double> interior;
-    for (int i = 0; i < n - degree - 1; ++i) interior.push_back(std::uniform_real_distribution<double>(0.1, 9.9)(rng));
-    std::sort(interior.begin(), interior.end());
-    std::vector<Vec3> pts;
-    for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), dimension == 3 ? u(rng) : 0.0);
-    return BSpline(degree, clamped_knots(degree, 0.0, 10.0, interior), pts, dimension);
-}
 
 std::string expect_parse_error(const std::string& text) {
     try {
