@@ -25,18 +25,11 @@ fs::path temporary_name_for(const fs::path& target) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+void write_path_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
     const fs::path target(path);
     const fs::path tmp = temporary_name_for(target);
     try {
-        {
-            std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-            if (!out) throw IoError(path, fmt::format("cannot create a temporary file in its folder ({})",
-                                                      std::strerror(errno)));
-            write(out);
-            out.flush();
-            if (!out) throw IoError(path, "write failed, expected a writable file");
-        }
+        write(tmp.string());
         std::error_code ec;
         fs::rename(tmp, target, ec);
         if (ec) throw IoError(path, fmt::format("cannot rename the temporary file into place ({})", ec.message()));
@@ -45,6 +38,17 @@ void write_file_atomically(const std::string& path, const std::function<void(std
         fs::remove(tmp, ignored);
         throw;
     }
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+    write_path_atomically(path, [&](const std::string& tmp) {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+            throw IoError(path, fmt::format("cannot create a temporary file in its folder ({})", std::strerror(errno)));
+        write(out);
+        out.flush();
+        if (!out) throw IoError(path, "write failed, expected a writable file");
+    });
 }
 
 std::string read_file(const std::string& path) {

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <random>
 #include <span>
 #include <sstream>
 #include <string_view>
@@ -20,6 +19,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/bspline/arc.hpp"
+#include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
@@ -745,13 +745,10 @@ Program read_dxf(const std::string& path, const ReadOptions&) {
 
 void write_dxf(const std::string& path, const Program& program) {
     using namespace detail;
-    const fs::path target(path);
-    std::random_device rd;
-    const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), rd());
-    try {
+    write_path_atomically(path, [&](const std::string& tmp) {
         {
             DL_Dxf dxf;
-            std::unique_ptr<DL_WriterA> dw(dxf.out(tmp.string().c_str(), DL_Codes::AC1015));
+            std::unique_ptr<DL_WriterA> dw(dxf.out(tmp.c_str(), DL_Codes::AC1015));
             if (!dw) throw IoError(path, "cannot create a temporary file in its folder, expected a writable folder");
             write_document(dxf, *dw, program);
             dw->close();
@@ -765,16 +762,9 @@ void write_dxf(const std::string& path, const Program& program) {
             check.seekg(size - 4);
             check.read(tail.data(), 4);
         }
-        if (!check || tail != "EOF\n") throw IoError(path, "writing the temporary file failed, expected a complete DXF file");
-        check.close();
-        std::error_code ec;
-        fs::rename(tmp, target, ec);
-        if (ec) throw IoError(path, fmt::format("cannot rename the temporary file into place ({})", ec.message()));
-    } catch (...) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        throw;
-    }
+        if (!check || tail != "EOF\n")
+            throw IoError(path, "writing the temporary file failed, expected a complete DXF file");
+    });
 }
 
 }  // namespace tpsmooth::io
