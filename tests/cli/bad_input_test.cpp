@@ -63,8 +63,8 @@ TEST(BadInput, EveryCaseGivesItsMessageStatusAndNoOutput) {
         for (const std::string& cmd : {fmt::format("info '{}'", in), fmt::format("convert '{}' '{}'", in, out.string())}) {
             const auto r = run_cli(cmd);
             EXPECT_EQ(r.status, c.status) << cmd << "\n" << r.err;
-            const std::regex located("^" + std::regex_replace(in, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
-                                     R"(:\d+:\d+: error: )");
+            const std::string escaped = std::regex_replace(in, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
+            const std::regex located(fmt::format(R"(^{}:\d+:\d+: error: )", escaped));
             EXPECT_TRUE(std::regex_search(r.err, located)) << r.err;
             EXPECT_TRUE(std::regex_search(r.err, std::regex(c.pattern))) << "pattern: " << c.pattern << "\n" << r.err;
             EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
