@@ -12,8 +12,9 @@ TPSMOOTH  := $(BUILD_DIR)/bin/tpsmooth
 BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev \
                   libcli11-dev libdxflib-dev libgtest-dev libgmock-dev libbenchmark-dev
 # Debian packages only the tests need: LinuxCNC's rs274 interpreter judges our
-# G-code. Installed without recommends, which would pull a real-time kernel.
-TEST_PACKAGES := linuxcnc-uspace
+# G-code; headless Chromium renders the HTML report. Installed without
+# recommends, which would pull a real-time kernel.
+TEST_PACKAGES := linuxcnc-uspace chromium
 
 .PHONY: all deps deps-test configure build demo test bench clean
 

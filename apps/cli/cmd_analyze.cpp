@@ -12,6 +12,7 @@
 #include "tpsmooth/bspline/arc_length.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/feed/planner.hpp"
+#include "tpsmooth/report/html.hpp"
 
 namespace tpsmooth::cli {
 namespace {
@@ -23,6 +24,8 @@ struct AnalyzeArgs {
     feed::PlanOptions plan;
     bool json = false;
     int precision = 5;
+    std::string report;   // --report FILE.html
+    std::string svg_dir;  // --svg DIR
 };
 
 struct PassFigures {
@@ -65,6 +68,16 @@ int run_analyze(const AnalyzeArgs& args) {
     if (total.curvature_samples > 0) total.curvature_avg /= static_cast<double>(total.curvature_samples);
     total.feedrate_avg = total.time > 0.0 ? total.length / total.time : 0.0;
     if (!figures.empty()) total.vlim_min_s = figures[slowest].vlim_min_s;
+    if (!args.report.empty() || !args.svg_dir.empty()) {
+        report::ReportData visual{"analyze", args.file, "", args.limits, args.plan, args.precision, {}, {}};
+        for (std::size_t i = 0; i < program.passes.size(); ++i) {
+            const std::size_t line = program.passes[i].source_line;
+            visual.passes.push_back({line ? fmt::format("pass {} (line {})", i + 1, line) : fmt::format("pass {}", i + 1),
+                                     program.passes[i].path, std::nullopt, 0.0, 0.0, 0.0, 0.0, 0, ""});
+        }
+        if (!args.report.empty()) report::write_html(args.report, visual);
+        if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);
+    }
 
     if (args.json) {
         nlohmann::json out;
@@ -107,6 +120,8 @@ void register_analyze(CLI::App& app, Action& action) {
     add_limits_options(*cmd, args->limits);
     add_plan_options(*cmd, args->plan);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
+    cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
+    cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");
     cmd->add_option("--precision", args->precision, "Curvature samples per knot span for the average")
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();

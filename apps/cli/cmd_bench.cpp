@@ -14,6 +14,7 @@
 #include "tpsmooth/cases/paper_tables.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
+#include "tpsmooth/report/html.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
 
 namespace tpsmooth::cli {
@@ -24,6 +25,8 @@ struct BenchArgs {
     std::vector<std::string> methods{"paper", "optimal"};
     std::vector<double> tolerances{0.025, 0.125, 0.25};
     analysis::MetricsOptions metrics;
+    std::string report;   // --report FILE.html
+    std::string svg_dir;  // --svg DIR
 };
 
 struct Row {
@@ -126,6 +129,24 @@ int run_bench(const BenchArgs& args) {
                    r.feedrate_pct, paper_pct(r.paper, true), r.m.time, r.time_saved_pct);
     }
 
+    if (!args.report.empty() || !args.svg_dir.empty()) {
+        report::ReportData visual{"bench", "Tables 1 and 2 on the five test cases", "", args.metrics.limits,
+                                  args.metrics.plan, options.precision, {}, {}};
+        for (const Row& r : rows) {
+            report::BenchRow b{r.title, r.method, r.tolerance, r.m.curvature_avg, r.curvature_pct, r.m.feedrate_avg,
+                               r.feedrate_pct, r.m.time, r.time_saved_pct, r.deviation_certified, r.cpu_seconds,
+                               {}, {}, {}, {}};
+            if (r.paper) {
+                b.paper_curvature_avg = r.paper->curvature_avg;
+                b.paper_curvature_pct = r.paper->curvature_pct;
+                b.paper_feedrate_avg = r.paper->feedrate_avg;
+                b.paper_feedrate_pct = r.paper->feedrate_pct;
+            }
+            visual.bench.push_back(b);
+        }
+        if (!args.report.empty()) report::write_html(args.report, visual);
+        if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);
+    }
     if (args.json_file) {
         nlohmann::json jrows = nlohmann::json::array();
         for (const Row& r : rows) {
@@ -169,6 +190,8 @@ void register_bench(CLI::App& app, Action& action) {
         ->delimiter(',')
         ->check(CLI::IsMember({"paper", "optimal"}))
         ->capture_default_str();
+    cmd->add_option("--report", args->report, "Also write a self-contained HTML report (tables, charts) to this file");
+    cmd->add_option("--svg", args->svg_dir, "Also write the report's charts as SVG files into this folder");
     cmd->add_option("--tolerances", args->tolerances, "Tolerances R (mm)")->delimiter(',')->capture_default_str();
     add_limits_options(*cmd, args->metrics.limits);
     add_plan_options(*cmd, args->metrics.plan);

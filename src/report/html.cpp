@@ -142,6 +142,8 @@ PassPlots pass_plots(const PassData& pass, std::size_t number, const ReportData&
     PlanView view;
     view.id = "plan-" + n;
     view.title = fmt::format("Plan view, {}", out.name);
+    view.width = 1290;  // two plots and their gap: a row of its own
+    view.height = 640;
     view.lines.push_back(plan_line("original", b.samples.x, b.samples.y, "#000000", 2 * max_points, 1.2));
     if (pass.smoothed && pass.tolerance > 0) {
         std::vector<double> px, py, mx, my;
@@ -421,7 +423,7 @@ const char* const script = R"(
     var outer = inner.ownerSVGElement, bar = outer.querySelector('.scale-bar');
     if (!bar) return;
     var iw = +inner.getAttribute('width'), ih = +inner.getAttribute('height');
-    var scale = Math.min(iw / v[2], ih / v[3]), len = nice(v[2] / 5);
+    var scale = Math.min(iw / v[2], ih / v[3]), len = nice(v[2] / 8);
     var line = bar.querySelector('line'), text = bar.querySelector('text');
     var x1 = +line.getAttribute('x1');
     line.setAttribute('x2', x1 + len * scale);

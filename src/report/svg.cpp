@@ -332,12 +332,16 @@ std::string plan_view_svg(const PlanView& view) {
     const double m = 0.04 * span;
     const double vx = x0 - m, vy = -y1 - m, vw = std::max(x1 - x0, 1e-6 * span) + 2 * m,
                  vh = std::max(y1 - y0, 1e-6 * span) + 2 * m;
-    const double ix = 10, iy = 28, iw = view.width - 20, ih = view.height - 64;
+    // The height follows the path's aspect ratio (within limits), so a long
+    // flat part does not leave most of the view empty.
+    const double ix = 10, iy = 28, iw = view.width - 20;
+    const double height = view.fit_height ? std::clamp(iw * vh / vw + 64, 240.0, view.height) : view.height;
+    const double ih = height - 64;
 
     std::string out = fmt::format(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{}\" class=\"plot plan-view\" width=\"{:.0f}\" "
         "height=\"{:.0f}\" viewBox=\"0 0 {:.0f} {:.0f}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-        xml_escape(view.id), view.width, view.height, view.width, view.height);
+        xml_escape(view.id), view.width, height, view.width, height);
     out += fmt::format("<text x=\"{:.1f}\" y=\"18\" font-size=\"14\" font-weight=\"bold\" {}>{}</text>\n", ix, font,
                        xml_escape(view.title));
     out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fcfcfc\" "
@@ -357,22 +361,26 @@ std::string plan_view_svg(const PlanView& view) {
         out += "\"/>\n";
     }
     out += "</svg>\n";
-    // Scale bar for the initial view: a nice length near a fifth of the width.
     const double scale = std::min(iw / vw, ih / vh);  // px per mm ("meet")
-    const auto ticks = nice_ticks(0, vw / 5, 1);
-    const double len = ticks.size() > 1 ? ticks[1] : vw / 5;
-    const double by = view.height - 12;
+    // Scale bar: the largest 1, 2 or 5 times a power of ten up to an eighth
+    // of the view (the report's script does the same on zoom).
+    const double eighth = vw / 8, p10 = std::pow(10.0, std::floor(std::log10(eighth)));
+    const double len = (eighth / p10 >= 5 ? 5 : eighth / p10 >= 2 ? 2 : 1) * p10;
+    const double by = height - 14;
+    const double bx = ix + iw - iw / 8 - 90;  // room for the longest bar and its text
     out += fmt::format("<g class=\"scale-bar\"><line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" "
-                       "stroke=\"#000\" stroke-width=\"3\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" "
-                       "{}>{} mm</text></g>\n",
-                       ix, by, ix + len * scale, by, ix + len * scale + 8, by + 4, font, tick_label(len));
+                       "stroke=\"#000\" stroke-width=\"2\"/><line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" "
+                       "y2=\"{:.1f}\" stroke=\"#000\" stroke-width=\"2\"/><text x=\"{:.1f}\" y=\"{:.1f}\" "
+                       "font-size=\"12\" {}>{} mm</text></g>\n",
+                       bx, by, bx + len * scale, by, bx, by - 5, bx, by + 5, bx + len * scale + 8, by + 4, font,
+                       tick_label(len));
     std::vector<std::pair<std::string, std::string>> items;
     std::vector<bool> dashed;
     for (const PlanLine& l : view.lines) {
         items.emplace_back(l.name, l.color);
         dashed.push_back(l.dashed);
     }
-    legend(out, items, dashed, ix + 300, by + 4);
+    legend(out, items, dashed, ix, by + 4);
     out += "</svg>\n";
     return out;
 }

@@ -90,7 +90,8 @@ struct PlanView {
     std::string id;
     std::string title;
     std::vector<PlanLine> lines;
-    double width = 900, height = 520;
+    double width = 900, height = 520;  // px; height is the largest when fit_height
+    bool fit_height = true;            // shrink the height to the path's aspect ratio
 };
 
 // The inner <svg class="plan-data"> has a viewBox in millimetres (y up) and
