@@ -13,6 +13,7 @@
 #include "output.hpp"
 #include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/report/html.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
 
 namespace tpsmooth::cli {
@@ -29,6 +30,8 @@ struct SmoothArgs {
     bool free_ends = false;
     bool json = false;
     analysis::MetricsOptions metrics;
+    std::string report;   // --report FILE.html
+    std::string svg_dir;  // --svg DIR
 };
 
 nlohmann::json metrics_json(const analysis::PathMetrics& m) {
@@ -83,6 +86,8 @@ int run_smooth(SmoothArgs& args) {
     io::Program program = load(args.in, args.input);
 
     std::vector<PassReport> reports;
+    report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
+                              args.options.precision, {}, {}};
     for (std::size_t i = 0; i < program.passes.size(); ++i) {
         io::Pass& pass = program.passes[i];
         const std::clock_t c0 = std::clock();
@@ -99,10 +104,17 @@ int run_smooth(SmoothArgs& args) {
         PassReport r{*result, {}, {}, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC};
         r.before = analysis::measure(pass.path, args.metrics);
         r.after = analysis::measure(r.result.path, args.metrics);
+        if (!args.report.empty() || !args.svg_dir.empty())
+            visual.passes.push_back({pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
+                                                      : fmt::format("pass {}", i + 1),
+                                     pass.path, r.result.path, args.options.tolerance, r.result.deviation_certified,
+                                     r.result.deviation_sampled, r.cpu_seconds, r.result.iterations, r.result.note});
         pass.path = r.result.path;
         reports.push_back(std::move(r));
     }
     save(args.out, program, args.output);
+    if (!args.report.empty()) report::write_html(args.report, visual);
+    if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);
 
     const double R = args.options.tolerance;
     if (args.json) {
@@ -185,6 +197,8 @@ void register_smooth(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--fix-tangents", args->options.fix_tangents, "Optimal: keep the end tangents");
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
+    cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
+    cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");
     add_input_options(*cmd, args->input);
     add_output_options(*cmd, args->output);
     add_limits_options(*cmd, args->metrics.limits);
