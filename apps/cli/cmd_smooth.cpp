@@ -1,8 +1,19 @@
 // tpsmooth smooth IN -o OUT --tolerance R [--method paper|optimal]: every
 // pass moved inside its tolerance band to lower its curvature, with a proof
 // that it stayed inside, and what that does to machining time.
-#include <ctime>
+//
+// Decisions:
+// - G-code input: default method optimal with fixed ends (joints between
+//   passes stay where they were); the band is around the programmed path
+//   (smooth/program.hpp). Other inputs keep the paper method as default.
+// - Passes (smoothing and planning) run on --jobs threads; results land in
+//   pass order, so the output does not depend on the thread count.
+// - Progress on stderr only when stderr is a terminal.
+#include <unistd.h>
+
+#include <chrono>
 #include <iostream>
+#include <mutex>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +25,7 @@
 #include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/report/html.hpp"
+#include "tpsmooth/smooth/program.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
 
 namespace tpsmooth::cli {
@@ -24,8 +36,9 @@ struct SmoothArgs {
     std::string out;
     InputOptions input;
     OutputOptions output;
-    std::string method = "paper";
+    std::string method;  // empty: optimal for G-code input, paper otherwise
     smooth::SmoothOptions options;
+    int jobs = 0;
     bool fix_ends = false;
     bool free_ends = false;
     bool json = false;
@@ -46,7 +59,34 @@ struct PassReport {
     smooth::SmoothResult result;
     analysis::PathMetrics before;
     analysis::PathMetrics after;
-    double cpu_seconds = 0.0;
+    double cpu_seconds = 0.0;  // wall time of this pass's smoothing on its thread
+    std::optional<smooth::PassOutcome> program;  // G-code input: deviation from the programmed path
+};
+
+// "[#####     ] 12/40 passes, 3.1/s, 9 s left" on one terminal line.
+class Progress {
+public:
+    explicit Progress(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+    void update(std::size_t done, std::size_t total) {
+        if (!enabled_) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (done != total && now - last_ < std::chrono::milliseconds(100)) return;
+        last_ = now;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+        const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+        constexpr std::size_t width = 30;
+        const std::size_t filled = total ? width * done / total : width;
+        fmt::print(stderr, "\r[{}{}] {}/{} passes, {:.1f}/s, {:.0f} s left ", std::string(filled, '#'),
+                   std::string(width - filled, ' '), done, total, rate, left);
+        if (done == total) fmt::print(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    bool enabled_;
+    std::chrono::steady_clock::time_point start_;
+    std::chrono::steady_clock::time_point last_{};
 };
 
 nlohmann::json report_json(const std::string& method, double tolerance, const PassReport& r) {
@@ -58,6 +98,9 @@ nlohmann::json report_json(const std::string& method, double tolerance, const Pa
             {"cpu_seconds", r.cpu_seconds},
             {"reverted", r.result.reverted},
             {"note", r.result.note},
+            {"deviation_programmed", r.program ? r.program->deviation_programmed : r.result.deviation_certified},
+            {"tolerance_used", r.program ? r.program->tolerance_used : tolerance},
+            {"unchanged", r.program ? r.program->unchanged : false},
             {"before", metrics_json(r.before)},
             {"after", metrics_json(r.after)}};
 }
@@ -74,43 +117,92 @@ void print_pass(std::size_t index, std::size_t count, double tolerance, const Pa
     fmt::print("{}deviation certified {:.6g} mm (sampled {:.6g}) <= R = {} mm; {} iterations, {:.3f} s CPU{}\n",
                std::string(name.size(), ' '), r.result.deviation_certified, r.result.deviation_sampled, tolerance,
                r.result.iterations, r.cpu_seconds, r.result.reverted ? "; curvature would have risen: input kept" : "");
+    if (r.program) {
+        const smooth::PassOutcome& o = *r.program;
+        fmt::print("{}deviation from the programmed path {:.6g} mm (certified; interpolation alone {:.6g} mm){}\n",
+                   std::string(name.size(), ' '), o.deviation_programmed, o.interpolation_deviation,
+                   o.allowance > 0 ? fmt::format(", {:.6g} mm of R kept for chord and arc errors", o.allowance) : "");
+        if (!o.note.empty()) fmt::print("{}{}\n", std::string(name.size(), ' '), o.note);
+    }
 }
 
 int run_smooth(SmoothArgs& args) {
+    const io::Format in_format = io::format_for(args.in, args.input.format);
+    const bool gcode_in = in_format == io::Format::gcode;
+    if (args.method.empty()) args.method = gcode_in ? "optimal" : "paper";
     const auto method = smooth::method_from_name(args.method);
     if (!method) throw Error(fmt::format("error: --method {}, expected paper or optimal", args.method));
     if (args.fix_ends) args.options.fix_ends = true;
     if (args.free_ends) args.options.fix_ends = false;
+    // Outside G-code, each method keeps its own default for the ends.
+    if (!gcode_in && !args.options.fix_ends) args.options.fix_ends = *method == smooth::Method::optimal;
     args.metrics.precision = args.options.precision;
     check_not_overwriting_input(args.in, args.out, args.output.in_place);
     io::Program program = load(args.in, args.input);
 
+    smooth::ProgramOptions popts;
+    popts.method = *method;
+    popts.smooth = args.options;
+    popts.jobs = args.jobs;
+    const bool gcode_out = io::format_for(args.out, args.output.format) == io::Format::gcode;
+    if (gcode_out) {
+        popts.chord = args.output.write.chord;
+        popts.chord_everywhere = args.output.write.gcode_style == io::GcodeStyle::g1;
+    }
+
+    const std::size_t n = program.passes.size();
+    std::vector<std::optional<PassReport>> slots(n);
+    Progress progress(::isatty(STDERR_FILENO) != 0);
+    std::mutex progress_mutex;
+    std::size_t done = 0;
+    try {
+        smooth::parallel_for(n, args.jobs, [&](std::size_t i) {
+            const io::Pass& pass = program.passes[i];
+            const auto t0 = std::chrono::steady_clock::now();
+            smooth::PassOutcome outcome = [&] {
+                try {
+                    return smooth::smooth_pass(pass, popts);
+                } catch (const Unsupported& e) {
+                    std::string msg = e.what();
+                    if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
+                    throw smooth::PassUnsupported(i, msg);
+                }
+            }();
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
+            // A pass kept as programmed claims no change of time (its polyline's
+            // corners are the controller's blending business, not ours).
+            PassReport r{outcome.result, before,
+                         outcome.unchanged ? before : analysis::measure(outcome.result.path, args.metrics), seconds,
+                         std::nullopt};
+            if (gcode_in) r.program = std::move(outcome);
+            slots[i] = std::move(r);
+            const std::lock_guard lock(progress_mutex);
+            progress.update(++done, n);
+        });
+    } catch (const smooth::PassUnsupported& e) {
+        const io::Pass& pass = program.passes[e.pass()];
+        const std::string where = pass.source_line ? fmt::format("{}:{}:1", args.in, pass.source_line)
+                                                   : fmt::format("{}: pass {}", args.in, e.pass() + 1);
+        std::string msg = e.what();
+        if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
+        throw Error(fmt::format("{}: error: {}", where, msg));
+    }
     std::vector<PassReport> reports;
+    reports.reserve(n);
     report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
                               args.options.precision, {}, {}};
-    for (std::size_t i = 0; i < program.passes.size(); ++i) {
-        io::Pass& pass = program.passes[i];
-        const std::clock_t c0 = std::clock();
-        std::optional<smooth::SmoothResult> result;
-        try {
-            result = smooth::smooth_path(pass.path, *method, args.options);
-        } catch (const Unsupported& e) {
-            const std::string where = pass.source_line ? fmt::format("{}:{}:1", args.in, pass.source_line)
-                                                       : fmt::format("{}: pass {}", args.in, i + 1);
-            std::string msg = e.what();
-            if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-            throw Error(fmt::format("{}: error: {}", where, msg));
-        }
-        PassReport r{*result, {}, {}, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC};
-        r.before = analysis::measure(pass.path, args.metrics);
-        r.after = analysis::measure(r.result.path, args.metrics);
-        if (!args.report.empty() || !args.svg_dir.empty())
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!args.report.empty() || !args.svg_dir.empty()) {
+            const io::Pass& pass = program.passes[i];
+            const smooth::SmoothResult& r = slots[i]->result;
             visual.passes.push_back({pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
                                                       : fmt::format("pass {}", i + 1),
-                                     pass.path, r.result.path, args.options.tolerance, r.result.deviation_certified,
-                                     r.result.deviation_sampled, r.cpu_seconds, r.result.iterations, r.result.note});
-        pass.path = r.result.path;
-        reports.push_back(std::move(r));
+                                     pass.path, r.path, args.options.tolerance, r.deviation_certified,
+                                     r.deviation_sampled, slots[i]->cpu_seconds, r.iterations, r.note});
+        }
+        program.passes[i].path = slots[i]->result.path;
+        reports.push_back(std::move(*slots[i]));
     }
     save(args.out, program, args.output);
     if (!args.report.empty()) report::write_html(args.report, visual);
@@ -125,7 +217,7 @@ int run_smooth(SmoothArgs& args) {
         nlohmann::json passes = nlohmann::json::array();
         std::vector<analysis::PathMetrics> before, after;
         int iterations = 0;
-        double dev_s = 0, dev_c = 0, cpu = 0;
+        double dev_s = 0, dev_c = 0, dev_p = 0, cpu = 0;
         for (const PassReport& r : reports) {
             passes.push_back(report_json(args.method, R, r));
             before.push_back(r.before);
@@ -133,6 +225,7 @@ int run_smooth(SmoothArgs& args) {
             iterations += r.result.iterations;
             dev_s = std::max(dev_s, r.result.deviation_sampled);
             dev_c = std::max(dev_c, r.result.deviation_certified);
+            dev_p = std::max(dev_p, r.program ? r.program->deviation_programmed : r.result.deviation_certified);
             cpu += r.cpu_seconds;
         }
         const nlohmann::json out{{"method", args.method},
@@ -140,6 +233,7 @@ int run_smooth(SmoothArgs& args) {
                                  {"iterations", iterations},
                                  {"deviation_sampled", dev_s},
                                  {"deviation_certified", dev_c},
+                                 {"deviation_programmed", dev_p},
                                  {"cpu_seconds", cpu},
                                  {"before", metrics_json(analysis::total(before))},
                                  {"after", metrics_json(analysis::total(after))},
@@ -174,9 +268,11 @@ void register_smooth(CLI::App& app, Action& action) {
     cmd->add_option("--tolerance,-R", args->options.tolerance, "Tolerance band radius R (mm)")
         ->required()
         ->check(positive_finite);
-    cmd->add_option("--method", args->method, "paper (Naseath & Red) or optimal")
-        ->check(CLI::IsMember({"paper", "optimal"}))
-        ->capture_default_str();
+    cmd->add_option("--method", args->method,
+                    "paper (Naseath & Red) or optimal; default: optimal for G-code input, paper otherwise")
+        ->check(CLI::IsMember({"paper", "optimal"}));
+    cmd->add_option("--jobs,-j", args->jobs, "Passes smoothed in parallel (default: all hardware threads)")
+        ->check(CLI::Range(1, 4096));
     cmd->add_option("--alpha", args->options.alpha, "Paper: apex weight of eq. 3.7")
         ->check(CLI::Range(0.0, 1e6))
         ->capture_default_str();

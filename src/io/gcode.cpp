@@ -105,6 +105,7 @@ struct Piece {
     Vec3 start;
     Vec3 end;
     std::optional<BSpline> spline;  // arcs and G5/G5.1/G5.2 pieces
+    bool arc = false;               // G2/G3: `spline` is within tol::arc_to_cubic of the arc
 };
 
 // First nonzero direction from an end of a control polygon: for a clamped
@@ -237,9 +238,16 @@ Program Reader::read(std::string_view text) {
 void Reader::close_run() {
     if (run_.open && !run_.pieces.empty()) {
         std::vector<BSpline> parts;
+        std::vector<BSpline> programmed;  // same parts, G1 runs as polylines
         std::vector<Vec3> points;
+        bool any_line = false;
+        bool any_arc = false;
         auto flush_points = [&] {
-            if (points.size() >= 2) parts.push_back(interpolate_cubic(points, 3));
+            if (points.size() >= 2) {
+                parts.push_back(interpolate_cubic(points, 3));
+                programmed.push_back(polyline(points, 3));
+                any_line = true;
+            }
             points.clear();
         };
         for (const Piece& piece : run_.pieces) {
@@ -249,12 +257,16 @@ void Reader::close_run() {
             } else {
                 flush_points();
                 parts.push_back(*piece.spline);
+                programmed.push_back(*piece.spline);
+                if (piece.arc) any_arc = true;
             }
         }
         flush_points();
         BSpline path = parts.size() == 1 ? parts.front() : concatenate(parts);
         program_.items.emplace_back(PassRef{program_.passes.size()});
         Pass pass{std::move(path)};
+        if (any_line) pass.programmed = programmed.size() == 1 ? programmed.front() : concatenate(programmed);
+        if (any_arc) pass.programmed_error = tol::arc_to_cubic;
         pass.source_line = run_.first_line;
         pass.source_line_end = run_.last_line;
         pass.gcode = run_.state;
@@ -386,6 +398,7 @@ Piece Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Ve
     piece.start = start;
     piece.end = end;
     piece.spline = pinned_ends(arc_to_cubic(arc, tol::arc_to_cubic, 3), start, end);
+    piece.arc = true;
     return piece;
 }
 

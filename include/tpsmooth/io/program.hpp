@@ -33,6 +33,14 @@ struct Pass {
     std::size_t source_line = 0;  // first input line of the pass, 1-based (0: none)
     std::size_t source_line_end = 0;  // last input line of the pass
     GcodeState gcode;             // meaningful only for passes read from G-code
+    // The path as programmed, on the same parameters as `path`: G1 runs as
+    // degree-1 polylines (bspline/interpolate.hpp polyline()), arcs and G5 as
+    // in `path`. Set by the G-code reader when the pass has G1 moves (`path`
+    // interpolates them); std::nullopt means `path` is the programmed path.
+    std::optional<BSpline> programmed;
+    // Proven bound of the distance from `programmed` (or `path`) to the
+    // programmed geometry itself: arcs held as cubics (tol::arc_to_cubic), mm.
+    double programmed_error = 0.0;
 };
 
 // A line outside the passes (header, comments, tool changes, rapids, ...),

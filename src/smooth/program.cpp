@@ -1,0 +1,139 @@
+#include "tpsmooth/smooth/program.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/band/difference.hpp"
+
+namespace tpsmooth::smooth {
+
+PassUnsupported::PassUnsupported(std::size_t pass, const std::string& message)
+    : Unsupported(message), pass_(pass) {}
+
+void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
+    if (n == 0) return;
+    std::size_t threads = jobs > 0 ? static_cast<std::size_t>(jobs) : std::max(1u, std::thread::hardware_concurrency());
+    threads = std::min(threads, n);
+    // Each index is claimed once and its result lands in its own slot, so the
+    // order in which threads finish never shows in the output.
+    std::vector<std::exception_ptr> errors(n);
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+        for (std::size_t i = next++; i < n; i = next++) {
+            try {
+                fn(i);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
+        }
+    };
+    if (threads == 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        pool.reserve(threads);
+        for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+        for (std::thread& t : pool) t.join();
+    }
+    for (const std::exception_ptr& e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+}
+
+namespace {
+
+SmoothResult kept(const BSpline& path, const std::string& note) {
+    return SmoothResult{path, 0, 0.0, 0.0, 0.0, 0.0, false, note};
+}
+
+}  // namespace
+
+PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
+    const double R = options.smooth.tolerance;
+    if (!(R > 0.0) || !std::isfinite(R))
+        throw Error(fmt::format("error: tolerance {}, expected a positive finite number of mm", R));
+    SmoothOptions o = options.smooth;
+    if (!o.fix_ends) o.fix_ends = true;  // joints between passes stay where they were
+
+    const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
+    const double allowance = (as_polyline ? options.chord : 0.0) + pass.programmed_error;
+    const double budget = R - allowance;
+    const double interp = pass.programmed ? deviation_bound(pass.path, *pass.programmed).certified : 0.0;
+    auto outcome = [&](SmoothResult r, double used, double dev, bool unchanged, std::string note) {
+        return PassOutcome{std::move(r), interp, dev + pass.programmed_error, allowance, used, unchanged,
+                           std::move(note)};
+    };
+    // Kept means the moves as programmed: a G1 run goes back to its polyline
+    // (written as exact G1 / straight G5), not to the interpolating cubic,
+    // which may be farther than R from it.
+    auto keep = [&](const std::string& why) {
+        return outcome(kept(pass.programmed ? *pass.programmed : pass.path, why), 0.0, 0.0, true, why);
+    };
+    if (budget <= 0.0) {
+        return keep(fmt::format("chord and arc errors ({:.6g} mm) leave no tolerance of R = {} mm: pass kept as programmed",
+                                allowance, R));
+    }
+    // Certified distance of a smoothed path from the programmed one: directly
+    // (common basis, same parameters), and through the interpolant (triangle
+    // inequality); the smaller bound is still a proof.
+    auto certify = [&](const SmoothResult& r) {
+        if (!pass.programmed) return r.deviation_certified;
+        const double direct = deviation_bound(r.path, *pass.programmed).certified;
+        const double via = r.reverted ? interp : r.deviation_certified + interp;
+        return std::min(direct, via);
+    };
+
+    o.tolerance = budget;
+    SmoothResult first = smooth_path(pass.path, options.method, o);
+    const double dev = certify(first);
+    if (dev <= budget) return outcome(std::move(first), budget, dev, false, "");
+    const double reduced = budget - interp;
+    if (reduced <= 0.0) {
+        return keep(fmt::format("the interpolating spline is {:.6g} mm from the programmed polyline, leaving no "
+                                "tolerance of R = {} mm: pass kept as programmed",
+                                interp, R));
+    }
+    o.tolerance = reduced;
+    SmoothResult second = smooth_path(pass.path, options.method, o);
+    const double dev2 = certify(second);
+    return outcome(std::move(second), reduced, dev2, false,
+                   fmt::format("tolerance reduced to {:.6g} mm by the interpolation's deviation {:.6g} mm from "
+                               "the programmed polyline",
+                               reduced, interp));
+}
+
+std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptions& options) {
+    const std::size_t n = program.passes.size();
+    std::vector<std::optional<PassOutcome>> slots(n);
+    std::mutex progress_mutex;
+    std::size_t done = 0;
+    parallel_for(n, options.jobs, [&](std::size_t i) {
+        try {
+            slots[i] = smooth_pass(program.passes[i], options);
+        } catch (const Unsupported& e) {
+            std::string msg = e.what();
+            if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
+            throw PassUnsupported(i, msg);
+        }
+        if (options.progress) {
+            const std::lock_guard lock(progress_mutex);
+            options.progress(++done, n);
+        }
+    });
+    std::vector<PassOutcome> outcomes;
+    outcomes.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        program.passes[i].path = slots[i]->result.path;
+        outcomes.push_back(std::move(*slots[i]));
+    }
+    return outcomes;
+}
+
+}  // namespace tpsmooth::smooth

@@ -1,0 +1,210 @@
+// LinuxCNC's interpreter as the judge of smoothed programs: rs274 (Debian
+// linuxcnc-uspace) must accept tpsmooth's *smoothed* output of every bundled
+// program, run exactly the moves tpsmooth wrote, in order, and every printed
+// end point must lie within R of the original program's path.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "support/run_cli.hpp"
+#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/io/gcode.hpp"
+
+using tpsmooth::BSpline;
+using tpsmooth::Vec3;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* rs274 = "/usr/bin/rs274";
+
+struct Move {
+    std::string kind;
+    Vec3 end = Vec3::Zero();
+    int points = 0;
+    bool operator==(const Move& o) const { return kind == o.kind && points == o.points; }
+};
+std::ostream& operator<<(std::ostream& out, const Move& m) { return out << m.kind << "(" << m.points << ")"; }
+
+struct Rs274Run {
+    int status = -1;
+    std::string err;
+    std::vector<Move> moves;
+};
+
+Rs274Run run_rs274(const fs::path& program) {
+    static int counter = 0;
+    const fs::path dir = fs::temp_directory_path() /
+                         ("tpsmooth-rs274s-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::create_directories(dir);
+    fs::copy_file(program, dir / "in.ngc", fs::copy_options::overwrite_existing);
+    // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
+    const std::string cmd = "cd '" + dir.string() + "' && timeout 120 " + rs274 +
+                            " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
+    const int raw = std::system(cmd.c_str());
+    Rs274Run r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::istringstream err(tpsmooth::test::slurp(dir / "stderr.txt"));
+    for (std::string line; std::getline(err, line);) {
+        if (line != "executing") r.err += line + "\n";
+    }
+    std::istringstream out(tpsmooth::test::slurp(dir / "out.txt"));
+    const std::regex call(R"((STRAIGHT_FEED|STRAIGHT_TRAVERSE|ARC_FEED|NURBS_FEED)\(([^)]*)\))");
+    for (std::string line; std::getline(out, line);) {
+        std::smatch m;
+        if (!std::regex_search(line, m, call)) continue;
+        Move move;
+        move.kind = m[1];
+        std::vector<double> v;
+        std::istringstream args(m[2].str());
+        for (std::string a; std::getline(args, a, ',');) v.push_back(std::atof(a.c_str()));
+        if (move.kind == "NURBS_FEED") {
+            move.points = static_cast<int>(v.at(0));
+        } else if (move.kind == "ARC_FEED") {
+            move.end = Vec3(v.at(0), v.at(1), v.at(5));
+        } else {
+            move.end = Vec3(v.at(0), v.at(1), v.at(2));
+        }
+        r.moves.push_back(move);
+    }
+    fs::remove_all(dir);
+    return r;
+}
+
+// The moves the written text means, line by line (the same reading as
+// tests/io/rs274_test.cpp): G0/G1 one straight move, G2/G3 one arc, G5 one
+// NURBS_FEED of 4 points, G5.1 of 3, a G5.2 block its points plus the start.
+std::vector<Move> intended_moves(const std::string& program) {
+    std::vector<Move> out;
+    int mode = -1;
+    int nurbs_points = 0;
+    std::istringstream in(program);
+    for (std::string line; std::getline(in, line);) {
+        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
+        int explicit_mode = -1;
+        bool axes = false;
+        bool other_axis_use = false;
+        for (const auto& w : lexed.words) {
+            if (w.letter == 'G') {
+                const int c = tpsmooth::io::detail::code_times_ten(w.value);
+                if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53) explicit_mode = c;
+                if (c == 280 || c == 300) other_axis_use = true;
+            }
+            axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
+        }
+        if (explicit_mode == 53) {
+            out.push_back({"NURBS_FEED", Vec3::Zero(), nurbs_points + 1});
+            nurbs_points = 0;
+            mode = -1;
+            continue;
+        }
+        if (explicit_mode != -1) mode = explicit_mode;
+        if (other_axis_use || (explicit_mode == -1 && !axes)) continue;
+        switch (mode) {
+            case 0: out.push_back({"STRAIGHT_TRAVERSE"}); break;
+            case 10: out.push_back({"STRAIGHT_FEED"}); break;
+            case 20: case 30: out.push_back({"ARC_FEED"}); break;
+            case 50: out.push_back({"NURBS_FEED", Vec3::Zero(), 4}); break;
+            case 51: out.push_back({"NURBS_FEED", Vec3::Zero(), 3}); break;
+            case 52: ++nurbs_points; break;
+            default: break;
+        }
+    }
+    return out;
+}
+
+// The original program's path as segments: every pass as programmed (G1
+// vertices exactly, arcs and G5 at 64 points per span) and every move
+// rs274 printed for the original (rapids, plunges), joined in order.
+std::vector<std::vector<Vec3>> original_path(const tpsmooth::io::Program& p, const Rs274Run& r) {
+    std::vector<std::vector<Vec3>> out;
+    for (const auto& pass : p.passes) {
+        const BSpline& s = pass.programmed ? *pass.programmed : pass.path;
+        std::vector<Vec3> poly;
+        const auto& k = s.knots();
+        for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+            if (!(k[i + 1] > k[i])) continue;
+            const int m = s.degree() == 1 ? 1 : 64;
+            for (int j = 0; j < m; ++j) poly.push_back(s.eval(k[i] + (k[i + 1] - k[i]) * j / m));
+        }
+        poly.push_back(s.eval(s.t_max()));
+        out.push_back(std::move(poly));
+    }
+    std::vector<Vec3> moves;
+    for (const Move& m : r.moves) {
+        if (m.kind != "NURBS_FEED") moves.push_back(m.end);
+    }
+    out.push_back(std::move(moves));
+    return out;
+}
+
+double distance_to(const std::vector<std::vector<Vec3>>& path, const Vec3& q) {
+    double best = 1e300;
+    for (const auto& poly : path) {
+        if (poly.size() == 1) best = std::min(best, (poly[0] - q).norm());
+        for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
+            const Vec3 d = poly[i + 1] - poly[i];
+            const double l2 = d.squaredNorm();
+            const double t = l2 > 0 ? std::clamp((q - poly[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
+            best = std::min(best, (poly[i] + t * d - q).norm());
+        }
+    }
+    return best;
+}
+
+std::vector<std::string> bundled_programs() {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(TPSMOOTH_SOURCE_DIR "/examples/programs")) {
+        if (e.path().extension() == ".ngc") out.push_back(e.path().string());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace
+
+// Given every bundled program smoothed at R = 0.05 mm (G5 for XY passes, G1
+// for 3-D ones) and with --gcode-style g1, then rs274 exits 0 without
+// errors, runs the moves tpsmooth wrote in their order, and every printed
+// end point (4 decimals: at most 0.87e-4 mm of rounding) is within R of the
+// original path.
+TEST(Rs274Smooth, SmoothedBundledProgramsAreAcceptedAndStayInTheBand) {
+    ASSERT_TRUE(fs::exists(rs274)) << rs274 << " is missing: install Debian's linuxcnc-uspace "
+                                   << "(apt-get install --no-install-recommends linuxcnc-uspace)";
+    constexpr double R = 0.05;
+    constexpr double printed_rounding = 0.87e-4;  // sqrt(3) * 0.5e-4
+    const fs::path dir = tpsmooth::test::scratch_dir("rs274-smooth");
+    const auto files = bundled_programs();
+    ASSERT_GE(files.size(), 6u);
+    for (const std::string& file : files) {
+        const Rs274Run original = run_rs274(file);
+        ASSERT_EQ(original.status, 0) << file << ": " << original.err;
+        const auto program = tpsmooth::io::read_gcode(tpsmooth::test::slurp(file), file);
+        const auto path = original_path(program, original);
+        for (const std::string style : {"auto", "g1"}) {
+            SCOPED_TRACE(file + " style " + style);
+            const fs::path out = dir / (fs::path(file).stem().string() + "-" + style + ".ngc");
+            const std::string extra = style == "g1" ? " --gcode-style g1 --chord 0.002" : "";
+            const auto cli = tpsmooth::test::run_cli("smooth '" + file + "' -o '" + out.string() + "' -R 0.05 --jobs 2" +
+                                                     extra);
+            ASSERT_EQ(cli.status, 0) << cli.err;
+            const Rs274Run r = run_rs274(out);
+            EXPECT_EQ(r.status, 0) << r.err;
+            EXPECT_EQ(r.err, "");
+            const std::string text = tpsmooth::test::slurp(out);
+            EXPECT_EQ(r.moves, intended_moves(text));
+            double worst = 0;
+            for (const Move& m : r.moves) {
+                if (m.kind != "NURBS_FEED") worst = std::max(worst, distance_to(path, m.end));
+            }
+            EXPECT_LE(worst, R + printed_rounding);
+        }
+    }
+}
