@@ -1,0 +1,112 @@
+// Whole programs at scale (issue 6 section 4): a generated G1 finishing
+// raster of 10^4 .. 10^6 lines: parsing (lines/s), smoothing every pass with
+// --jobs 1 and 2 (optimal method, band around the programmed polyline), and
+// writing. Planning (analysis::measure) is left out: it is measured by
+// feed_bench. Peak RSS of the process is reported as a counter (MiB).
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "tpsmooth/io/gcode.hpp"
+#include "tpsmooth/smooth/program.hpp"
+
+namespace {
+
+// A 2-D raster finishing program: `lines` G1 moves in passes of 1000 points
+// at 0.1 mm steps, each with +-0.005 mm seeded noise across the pass, joined
+// by a rapid (retract, move, plunge): CAM output at 4 decimals.
+std::string raster_program(std::size_t lines, unsigned seed = 7) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> noise(-0.005, 0.005);
+    std::string out = "G21 G90 G17 G94\nT1 M6\nS12000 M3\n";
+    out.reserve(lines * 24);
+    constexpr std::size_t per_pass = 1000;
+    for (std::size_t pass = 0; pass * per_pass < lines; ++pass) {
+        const double y0 = 0.5 * static_cast<double>(pass);
+        out += fmt::format("G0 Z2\nG0 X0 Y{:.4f}\nG1 Z-0.5 F300\nG1 X0 Y{:.4f} F3000\n", y0, y0);
+        for (std::size_t k = 1; k < per_pass && pass * per_pass + k < lines; ++k) {
+            const double x = 0.1 * static_cast<double>(k);
+            out += fmt::format("X{:.4f} Y{:.4f}\n", x, y0 + 0.2 * std::sin(x / 7.0) + noise(rng));
+        }
+    }
+    out += "G0 Z10\nM5\nM30\n";
+    return out;
+}
+
+double peak_rss_mib() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+void BM_ProgramParse(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const std::string text = raster_program(n);
+    for (auto _ : state) {
+        const auto p = tpsmooth::io::read_gcode(text, "raster.ngc");
+        benchmark::DoNotOptimize(p.passes.data());
+    }
+    state.counters["lines/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["peak_MiB"] = peak_rss_mib();
+}
+
+void BM_ProgramSmooth(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const int jobs = static_cast<int>(state.range(1));
+    const auto program = tpsmooth::io::read_gcode(raster_program(n), "raster.ngc");
+    tpsmooth::smooth::ProgramOptions o;
+    o.smooth.tolerance = 0.02;
+    o.jobs = jobs;
+    std::size_t kept = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        auto p = program;
+        state.ResumeTiming();
+        const auto out = tpsmooth::smooth::smooth_program(p, o);
+        kept = 0;
+        for (const auto& r : out) kept += r.unchanged ? 1 : 0;
+        benchmark::DoNotOptimize(p.passes.data());
+    }
+    state.counters["passes"] = static_cast<double>(program.passes.size());
+    state.counters["kept"] = static_cast<double>(kept);
+    state.counters["peak_MiB"] = peak_rss_mib();
+}
+
+// Read, smooth and write: what `tpsmooth smooth` does without planning.
+void BM_ProgramEndToEnd(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const int jobs = static_cast<int>(state.range(1));
+    const std::string text = raster_program(n);
+    tpsmooth::smooth::ProgramOptions o;
+    o.smooth.tolerance = 0.02;
+    o.jobs = jobs;
+    for (auto _ : state) {
+        auto p = tpsmooth::io::read_gcode(text, "raster.ngc");
+        tpsmooth::smooth::smooth_program(p, o);
+        std::ostringstream out;
+        tpsmooth::io::write_gcode(out, p);
+        benchmark::DoNotOptimize(out.str().data());
+    }
+    state.counters["peak_MiB"] = peak_rss_mib();
+}
+
+}  // namespace
+
+BENCHMARK(BM_ProgramParse)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProgramSmooth)
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->Args({1000000, 1})
+    ->Args({1000000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK(BM_ProgramEndToEnd)->Args({1000000, 2})->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
