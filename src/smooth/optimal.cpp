@@ -255,20 +255,43 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         h.multiply(pv, g, dim);
         settings.energy_offset = 0.0;
         for (std::size_t i = 0; i < pv.size(); ++i) settings.energy_offset += pv[i] * g[i];
-        for (int adapt = 0; adapt < 6; ++adapt) {
-            const auto out = o.solver == OptimalSolver::admm
-                                 ? detail::admm_solve(h, g, fixed, rows, dim, settings, state)
-                                 : detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t);
-            res.iterations += out.iterations;
-            all_converged = all_converged && out.converged;
-            const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
-            if (pieces == rows.all_pieces()) break;
-            ConstraintRows next(basis, pieces);
-            if (o.solver == OptimalSolver::admm) transfer(rows, next, state, dim, radius);
-            // Finer pieces' points are convex combinations of the coarser
-            // ones: x stays strictly feasible; re-centre from a smaller t.
-            barrier_t /= 100.0;
-            rows = std::move(next);
+        if (o.solver == OptimalSolver::admm) {
+            for (int adapt = 0; adapt < 6; ++adapt) {
+                const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
+                res.iterations += out.iterations;
+                all_converged = all_converged && out.converged;
+                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                if (pieces == rows.all_pieces()) break;
+                ConstraintRows next(basis, pieces);
+                transfer(rows, next, state, dim, radius);
+                rows = std::move(next);
+            }
+        } else {
+            // One centring at a time, refining the pieces between centrings:
+            // finer pieces' points are convex combinations of the coarser
+            // ones, so x stays strictly feasible and the path goes on at the
+            // same t (no restart).
+            int adapts = 0, used = 0;
+            while (true) {
+                settings.max_centrings = 1;
+                settings.max_iterations = o.max_iterations - used;
+                const auto out = detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t);
+                used += out.iterations;
+                res.iterations += out.iterations;
+                if (adapts < 6) {
+                    const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                    if (pieces != rows.all_pieces()) {
+                        rows = ConstraintRows(basis, pieces);
+                        ++adapts;
+                        if (used < o.max_iterations) continue;
+                    }
+                }
+                if (out.converged) break;
+                if (used >= o.max_iterations) {
+                    all_converged = false;
+                    break;
+                }
+            }
         }
         ++res.rounds;
         std::vector<double> q(pv);

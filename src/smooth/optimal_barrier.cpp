@@ -11,8 +11,15 @@
 namespace tpsmooth::smooth::detail {
 namespace {
 
-constexpr double barrier_growth = 10.0;  // t <- 10 t per centering (B&V 11.3.3: 10..20 typical)
-constexpr double newton_done = 1e-4;     // lambda^2 / 2 below this: centred (inexact centring is enough, B&V 11.3.3)
+constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
+// t <- 20 t per centring (B&V 11.3.3: 10..20 typical). Measured on the
+// noisy 10^3/10^4 benchmark paths: 10 -> 81/113 Newton steps, 20 with the
+// inexact centring below -> 63/52, 50 -> a centring that stalls.
+constexpr double barrier_growth = 20.0;
+// Centred when lambda^2 / 2 <= 1e-3 m: the suboptimality of an inexact centre
+// is about lambda^2 / t, a tenth of a percent of the gap bound m / t, so a
+// tighter centre buys nothing (B&V 11.3.3); an absolute 1e-4 cost 2x steps.
+double centring_tol(std::size_t m) { return std::max(1e-4, 1e-3 * static_cast<double>(m)); }
 constexpr double armijo = 0.25;
 constexpr int max_backtracks = 60;
 
@@ -39,7 +46,13 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
     // Initial t: the gap bound m / t starts at E(0) / 2, the energy scale.
     if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0);
     const std::size_t bw = dim * (p + 1) - 1;
-    std::array<double, (max_degree + 1)> wt{};
+    std::array<double, max_p1> wt{};
+    std::array<double, max_p1 * max_p1> iso{};           // per span: sum 2/s w w^T, lower
+    std::array<double, max_p1 * max_p1 * 9> rank{};      // per span: sum v v^T, lower
+    std::array<double, max_p1 * 3> v{};
+    const double newton_done = centring_tol(m);
+    const double growth = barrier_growth;
+    int centrings = 0;
     auto barrier = [&](const std::vector<double>& yy, const std::vector<double>* dd, double alpha, bool& ok) {
         double phi = 0.0;
         ok = true;
@@ -81,29 +94,35 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
             for (std::size_t i = 0; i < n; ++i)
                 for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
                     for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
+            // Per span: the local (p+1) dim block of sum_r w_r w_r^T (x) M_r,
+            // M_r = 2 I / s + 4 y y^T / s^2 (Hessian of -log(R^2 - |y|^2)),
+            // then one scatter into the band.
             for (std::size_t sp = 0; sp < a.spans(); ++sp) {
                 const std::size_t k0 = a.knot_index(sp) - p;
+                const std::size_t ld = (p + 1) * dim;
+                std::fill_n(iso.begin(), max_p1 * (p + 1), 0.0);
+                std::fill_n(rank.begin(), ld * ld, 0.0);
                 for (std::size_t r = a.span_begin(sp); r < a.span_end(sp); ++r) {
                     a.row_weights(sp, r - a.span_begin(sp), wt.data());
+                    const double* yr = &y[r * dim];
                     double nn = 0.0;
-                    for (std::size_t c = 0; c < dim; ++c) nn += y[r * dim + c] * y[r * dim + c];
-                    const double s = r2 - nn;
-                    // Hessian of -log(R^2 - |y|^2): 2 I / s + 4 y y^T / s^2.
-                    double mm[3][3];
-                    for (std::size_t c = 0; c < dim; ++c)
-                        for (std::size_t d = 0; d < dim; ++d)
-                            mm[c][d] = (c == d ? 2.0 / s : 0.0) + 4.0 * y[r * dim + c] * y[r * dim + d] / (s * s);
-                    for (std::size_t aa = 0; aa <= p; ++aa)
-                        for (std::size_t bb = 0; bb <= aa; ++bb) {
-                            const double ww = wt[aa] * wt[bb];
-                            for (std::size_t c = 0; c < dim; ++c)
-                                for (std::size_t d = 0; d < dim; ++d) {
-                                    const std::size_t ii = (k0 + aa) * dim + c, jj = (k0 + bb) * dim + d;
-                                    if (ii < jj) continue;  // aa == bb: the lower triangle once
-                                    k.at(ii, ii - jj) += ww * mm[c][d];
-                                }
-                        }
+                    for (std::size_t c = 0; c < dim; ++c) nn += yr[c] * yr[c];
+                    const double inv = 1.0 / (r2 - nn);
+                    const double two = 2.0 * inv;  // v = (2/s) w (x) y, so v v^T carries 4/s^2
+                    for (std::size_t aa = 0; aa <= p; ++aa) {
+                        for (std::size_t c = 0; c < dim; ++c) v[aa * dim + c] = two * wt[aa] * yr[c];
+                        for (std::size_t bb = 0; bb <= aa; ++bb) iso[aa * max_p1 + bb] += two * wt[aa] * wt[bb];
+                    }
+                    for (std::size_t i = 0; i < ld; ++i)
+                        for (std::size_t j = 0; j <= i; ++j) rank[i * ld + j] += v[i] * v[j];
                 }
+                for (std::size_t i = 0; i < ld; ++i)
+                    for (std::size_t j = 0; j <= i; ++j) {
+                        const std::size_t aa = i / dim, bb = j / dim;
+                        double v = rank[i * ld + j];
+                        if (i % dim == j % dim) v += iso[aa * max_p1 + bb];
+                        k.at(k0 * dim + i, i - j) += v;
+                    }
             }
             for (std::size_t i = 0; i < n; ++i) {
                 if (!fixed[i]) continue;
@@ -164,8 +183,9 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
             break;
         }
         if (steps >= st.max_iterations) break;
-        t *= barrier_growth;
+        t *= growth;
         phi = barrier(y, nullptr, 0.0, ok);
+        if (st.max_centrings > 0 && ++centrings >= st.max_centrings) break;
     }
     // Every iterate is strictly feasible: no primal residual.
     out.primal = 0.0;

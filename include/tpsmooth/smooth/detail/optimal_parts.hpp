@@ -118,6 +118,7 @@ struct AdmmSettings {
     double eps_energy = 1e-3;  // or: relative change of the energy between two checks <= this
     double energy_offset = 0.0;  // P^T H P, so that the energy reported is that of Q
     int check_every = 10;      // residuals and rho balancing every this many iterations
+    int max_centrings = 0;     // barrier: return after this many centrings (0: until converged), t grown
 };
 
 struct AdmmState {  // warm start: carried from one call to the next
