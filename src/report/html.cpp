@@ -327,6 +327,7 @@ std::vector<std::pair<std::string, std::string>> bench_charts(const ReportData& 
         c.title = feedrate ? "Average feedrate improvement per case and tolerance (Table 2)"
                            : "Average curvature improvement per case and tolerance (Table 1)";
         c.y_label = "improvement (%)";
+        c.width = 1290;
         c.series.push_back("paper, published");
         c.colors.push_back(palette[0]);
         for (std::size_t m = 0; m < methods.size(); ++m) {
@@ -550,10 +551,11 @@ std::string html(const ReportData& data) {
     if (!data.bench.empty()) {
         out += "<p class=\"meta\">The five test cases are built from the paper's descriptions, not its data: "
                "compare the percentages, and only roughly.</p>\n";
-        out += bench_tables(data);
+        // The charts first: they answer "paper vs optimal" at a glance; the tables hold the numbers.
         out += "<div class=\"plots\">\n";
         for (const auto& [id, svg] : r.bench) out += svg;
         out += "</div>\n";
+        out += bench_tables(data);
     }
     out += fmt::format("<script>{}</script>\n</body>\n</html>\n", script);
     return out;

@@ -251,7 +251,7 @@ std::string line_plot_svg(const LinePlot& plot) {
 }
 
 std::string bar_chart_svg(const BarChart& chart) {
-    constexpr double bottom = 120;  // room for the rotated group labels
+    constexpr double bottom = 100;  // room for the rotated group labels
     Frame f;
     f.left = margin_left;
     f.top = margin_top;

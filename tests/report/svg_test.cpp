@@ -133,8 +133,8 @@ TEST(ReportSvg, BarChartBarsHaveHandComputedHeights) {
     const std::string svg = bar_chart_svg(c);
     EXPECT_EQ(test::xml_problem(svg), "");
     EXPECT_NE(svg.find(">Case 2, R = 0.025</text>"), std::string::npos);
-    // Plot height 400 - 48 - 120 = 232 px over 16.5 %: the bar of 10 is 10/16.5*232 = 140.6 px.
-    EXPECT_NE(svg.find("height=\"140.6\" fill=\"#123456\""), std::string::npos) << svg;
+    // Plot height 400 - 48 - 100 = 252 px over 16.5 %: the bar of 10 is 10/16.5*252 = 152.7 px.
+    EXPECT_NE(svg.find("height=\"152.7\" fill=\"#123456\""), std::string::npos) << svg;
 }
 
 TEST(ReportSvg, PlanViewHasMillimetreViewBoxAndFlippedY) {
