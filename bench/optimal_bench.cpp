@@ -39,7 +39,7 @@ void BM_SmoothOptimal(benchmark::State& state) {
         certified = res.deviation_certified;
         benchmark::DoNotOptimize(res.path.control_points().data());
     }
-    state.counters["admm_iterations"] = iterations;
+    state.counters["solver_iterations"] = iterations;  // Newton steps (default solver)
     state.counters["certified_mm"] = certified;
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
     state.SetComplexityN(state.range(0));

@@ -28,7 +28,7 @@
 namespace tpsmooth::smooth {
 
 enum class OptimalSolver {
-    barrier,  // log-barrier Newton on the block-banded Hessian (default: ~50 O(n) steps)
+    barrier,  // log-barrier Newton on the block-banded Hessian (default: 30-65 O(n) steps)
     admm,     // ADMM with one banded factorization (cheap steps, ~10^3 of them)
 };
 
