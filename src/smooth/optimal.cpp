@@ -11,6 +11,14 @@
 //   0.2-3 % (the peak is forced by the band at the bump) while the mean rose
 //   2-9 % and the time estimate rose; so the default is 0 rounds (plain
 //   energy) and `peak_rounds` is an option.
+// - A negative exponent reweights toward the L1 norm of the curvature, the
+//   average the paper's Table 1 reports (IRLS for L1: w_s ~ kappa_mean /
+//   kappa_s, so straight spans stay straight instead of taking the curvature
+//   that L2 spreads onto them). Measured with 6 rounds, exponent -1, on the
+//   five bench cases: case 1 (S-curve with straight run-ins) goes from +0.4
+//   .. +1.6 % average curvature (plain energy) to -0.7 .. -5.0 %, below the
+//   paper's method; case 4 improves (-0.1 .. -6.9 % vs +2.5 .. +17 %) but
+//   stays above the paper's; 6x the Newton steps, so not the default.
 // - Constraint on the curve D, not on its B-spline control points: Bezier
 //   points of D, each span cut into M_s pieces, converge to the curve as
 //   M_s^-2, so the optimizer may use nearly all of the band (DESIGN.md,
@@ -63,8 +71,8 @@ void check_options(const BSpline& in, const OptimalOptions& o) {
     if (o.precision < 1) throw InvalidSpline(fmt::format("precision {}, expected >= 1", o.precision));
     if (o.peak_rounds < 0 || o.peak_rounds > 20)
         throw InvalidSpline(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
-    if (!(o.peak_exponent >= 0.0 && o.peak_exponent <= 4.0))
-        throw InvalidSpline(fmt::format("peak exponent {}, expected 0..4", o.peak_exponent));
+    if (!(o.peak_exponent >= -2.0 && o.peak_exponent <= 4.0))
+        throw InvalidSpline(fmt::format("peak exponent {}, expected -2..4", o.peak_exponent));
     if (!(o.feed > 0.0) || !(o.jerk > 0.0))
         throw InvalidSpline(fmt::format("feed {} and jerk {}, expected both > 0", o.feed, o.jerk));
     (void)in;
@@ -244,6 +252,13 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
 
     std::vector<double> best_delta(n * dim, 0.0);
     double best_time = std::numeric_limits<double>::infinity();
+    double best_kappa = std::numeric_limits<double>::infinity();
+    // A negative exponent reweights toward the L1 norm of the curvature (the
+    // average the paper reports) instead of the peaks: straight spans get
+    // large weights and stay straight, and the round with the lowest mean
+    // curvature is kept.
+    const bool toward_mean = o.peak_exponent < 0.0;
+    double plain_time = 0.0;
     int best_round = -1;
     bool all_converged = true;
 
@@ -299,8 +314,14 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         const PathMeasure after = measure(rows, q, p, dim, o);
         // The plain energy (round 0) is the objective; a reweighted round
         // replaces it only when its machining time estimate is lower.
-        if (round == 0 || after.time < best_time) {
+        // Toward the mean: a round is kept only if its time estimate stays
+        // within 1 % of the plain energy's (measured on case 1 at R = 0.25:
+        // 10 rounds lowered the mean 7 % and raised the planned time 22 %).
+        if (round == 0 ? (plain_time = after.time, true)
+                       : toward_mean ? after.kappa_mean < best_kappa && after.time <= 1.01 * plain_time
+                                     : after.time < best_time) {
             best_time = after.time;
+            best_kappa = after.kappa_mean;
             best_delta = state.x;
             best_round = round;
         }
@@ -308,7 +329,10 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         // IRLS toward the curvature peaks: the weight of a span follows the
         // largest curvature of it and its neighbours, relative to the mean.
         const double kref = std::max(after.kappa_mean, 1e-12);
-        for (std::size_t s = 0; s < rows.spans(); ++s) {
+        for (std::size_t s = 0; s < rows.spans() && toward_mean; ++s)
+            weights[s] = std::clamp(std::pow(std::max(after.span_kappa[s], 1e-3 * kref) / kref, o.peak_exponent),
+                                    1.0 / max_weight, max_weight);
+        for (std::size_t s = 0; s < rows.spans() && !toward_mean; ++s) {
             double k = after.span_kappa[s];
             if (s > 0) k = std::max(k, after.span_kappa[s - 1]);
             if (s + 1 < rows.spans()) k = std::max(k, after.span_kappa[s + 1]);

@@ -166,6 +166,26 @@ TEST(SmoothOptimal, BadOptionsThrowWithMessages) {
     EXPECT_NE(message({.tolerance = 0.1, .accuracy = 2.0}).find("accuracy 2, expected"), std::string::npos);
 }
 
+TEST(SmoothOptimal, ReweightingTowardTheMeanLowersTheAverageCurvature) {
+    // Given the noisy line at R = 0.25; when 6 rounds reweight toward the
+    // L1 norm of the curvature (exponent -1); then the average curvature is
+    // below the plain energy's (measured 0.00178 -> 0.00137 /mm), the band
+    // still holds, and the kept round is a reweighted one.
+    const BSpline in = noisy_line();
+    const auto plain = smooth_optimal(in, {.tolerance = 0.25});
+    OptimalOptions o{.tolerance = 0.25};
+    o.peak_rounds = 6;
+    o.peak_exponent = -1.0;
+    const auto mean = smooth_optimal(in, o);
+    EXPECT_FALSE(mean.reverted) << mean.note;
+    EXPECT_LE(mean.deviation_certified, 0.25);
+    EXPECT_GT(mean.best_round, 0);
+    EXPECT_LT(curvature_stats(mean.path).average, 0.9 * curvature_stats(plain.path).average);
+    OptimalOptions bad{.tolerance = 0.25};
+    bad.peak_exponent = -3.0;
+    EXPECT_THROW((void)smooth_optimal(in, bad), InvalidSpline);
+}
+
 TEST(SmoothOptimal, EveryPointFixedReturnsInput) {
     const BSpline in = interpolate_cubic(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 1, 0)});
     const auto res = smooth_optimal(in, {.tolerance = 0.1, .fix_tangents = true});

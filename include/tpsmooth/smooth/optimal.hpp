@@ -41,7 +41,8 @@ struct OptimalOptions {
     double accuracy = 0.01;       // stopping rule, relative (see optimal.cpp)
     int precision = 5;            // curvature samples per span for reweighting and reports
     int peak_rounds = 0;          // reweighting rounds after the plain energy (0 = plain; see optimal.cpp)
-    double peak_exponent = 1.0;   // w_s = (kappa_s / kappa_mean)^exponent, clamped
+    double peak_exponent = 1.0;   // w_s = (kappa_s / kappa_mean)^exponent, clamped; < 0: toward the mean
+                                  // curvature (L1; 6 rounds at -1 lowers Table 1's average, see optimal.cpp)
     // Feed and jerk limits (mm/s, mm/s^3; the paper's) of the time estimate
     // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).
     double feed = 400.0;
