@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/distance.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -40,33 +42,7 @@ std::vector<std::string> verbatim_lines(const Program& p) {
     return out;
 }
 
-// Smallest distance from q to the curve: dense samples, then golden-section refinement.
-double distance_to(const BSpline& s, const Vec3& q) {
-    const int n = 2000;
-    double best_t = s.t_min();
-    double best = 1e300;
-    for (int k = 0; k <= n; ++k) {
-        const double t = s.t_min() + (s.t_max() - s.t_min()) * k / n;
-        const double d = (s.eval(t) - q).norm();
-        if (d < best) {
-            best = d;
-            best_t = t;
-        }
-    }
-    const double h = (s.t_max() - s.t_min()) / n;
-    double a = std::max(s.t_min(), best_t - h);
-    double b = std::min(s.t_max(), best_t + h);
-    for (int it = 0; it < 100; ++it) {
-        const double m1 = a + (b - a) * 0.382;
-        const double m2 = a + (b - a) * 0.618;
-        if ((s.eval(m1) - q).norm() < (s.eval(m2) - q).norm()) {
-            b = m2;
-        } else {
-            a = m1;
-        }
-    }
-    return std::min(best, (s.eval(0.5 * (a + b)) - q).norm());
-}
+using tpsmooth::test::distance_to;
 
 // Given a program text, when it is read, then it throws ParseError with this message.
 void expect_error(const std::string& text, const std::string& what) {

@@ -3,6 +3,8 @@
 // the moves the writer meant, in order.
 
 #include <gtest/gtest.h>
+
+#include "support/distance.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -144,34 +146,7 @@ void check_accepted(const std::string& program, const std::string& what) {
     EXPECT_EQ(r.moves, intended) << what << "\n" << program;
 }
 
-// Distance from q to the curve (printed points have 4 decimals: compare within 1e-3).
-double distance_to(const BSpline& s, const Vec3& q) {
-    const int n = 2000;
-    double best = 1e300;
-    double best_t = s.t_min();
-    for (int k = 0; k <= n; ++k) {
-        const double t = s.t_min() + (s.t_max() - s.t_min()) * k / n;
-        const double d = (s.eval(t) - q).norm();
-        if (d < best) {
-            best = d;
-            best_t = t;
-        }
-    }
-    // Golden-section refinement around the best sample.
-    const double h = (s.t_max() - s.t_min()) / n;
-    double a = std::max(s.t_min(), best_t - h);
-    double b = std::min(s.t_max(), best_t + h);
-    for (int it = 0; it < 80; ++it) {
-        const double m1 = a + (b - a) * 0.382;
-        const double m2 = a + (b - a) * 0.618;
-        if ((s.eval(m1) - q).norm() < (s.eval(m2) - q).norm()) {
-            b = m2;
-        } else {
-            a = m1;
-        }
-    }
-    return std::min(best, (s.eval(0.5 * (a + b)) - q).norm());
-}
+using tpsmooth::test::distance_to;
 
 std::vector<std::string> example_programs() {
     std::vector<std::string> out;
