@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/rs274.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
@@ -23,102 +24,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* rs274 = "/usr/bin/rs274";
+using tpsmooth::test::intended_moves;
+using tpsmooth::test::Move;
+using tpsmooth::test::rs274;
+using Rs274Run = tpsmooth::test::Rs274Result;
 
-struct Move {
-    std::string kind;
-    Vec3 end = Vec3::Zero();
-    int points = 0;
-    bool operator==(const Move& o) const { return kind == o.kind && points == o.points; }
-};
-std::ostream& operator<<(std::ostream& out, const Move& m) { return out << m.kind << "(" << m.points << ")"; }
-
-struct Rs274Run {
-    int status = -1;
-    std::string err;
-    std::vector<Move> moves;
-};
-
-Rs274Run run_rs274(const fs::path& program) {
-    static int counter = 0;
-    const fs::path dir = fs::temp_directory_path() /
-                         ("tpsmooth-rs274s-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::create_directories(dir);
-    fs::copy_file(program, dir / "in.ngc", fs::copy_options::overwrite_existing);
-    // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
-    const std::string cmd = "cd '" + dir.string() + "' && timeout 120 " + rs274 +
-                            " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
-    const int raw = std::system(cmd.c_str());
-    Rs274Run r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::istringstream err(tpsmooth::test::slurp(dir / "stderr.txt"));
-    for (std::string line; std::getline(err, line);) {
-        if (line != "executing") r.err += line + "\n";
-    }
-    std::istringstream out(tpsmooth::test::slurp(dir / "out.txt"));
-    const std::regex call(R"((STRAIGHT_FEED|STRAIGHT_TRAVERSE|ARC_FEED|NURBS_FEED)\(([^)]*)\))");
-    for (std::string line; std::getline(out, line);) {
-        std::smatch m;
-        if (!std::regex_search(line, m, call)) continue;
-        Move move;
-        move.kind = m[1];
-        std::vector<double> v;
-        std::istringstream args(m[2].str());
-        for (std::string a; std::getline(args, a, ',');) v.push_back(std::atof(a.c_str()));
-        if (move.kind == "NURBS_FEED") {
-            move.points = static_cast<int>(v.at(0));
-        } else if (move.kind == "ARC_FEED") {
-            move.end = Vec3(v.at(0), v.at(1), v.at(5));
-        } else {
-            move.end = Vec3(v.at(0), v.at(1), v.at(2));
-        }
-        r.moves.push_back(move);
-    }
-    fs::remove_all(dir);
-    return r;
-}
-
-// The moves the written text means, line by line (the same reading as
-// tests/io/rs274_test.cpp): G0/G1 one straight move, G2/G3 one arc, G5 one
-// NURBS_FEED of 4 points, G5.1 of 3, a G5.2 block its points plus the start.
-std::vector<Move> intended_moves(const std::string& program) {
-    std::vector<Move> out;
-    int mode = -1;
-    int nurbs_points = 0;
-    std::istringstream in(program);
-    for (std::string line; std::getline(in, line);) {
-        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
-        int explicit_mode = -1;
-        bool axes = false;
-        bool other_axis_use = false;
-        for (const auto& w : lexed.words) {
-            if (w.letter == 'G') {
-                const int c = tpsmooth::io::detail::code_times_ten(w.value);
-                if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53) explicit_mode = c;
-                if (c == 280 || c == 300) other_axis_use = true;
-            }
-            axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
-        }
-        if (explicit_mode == 53) {
-            out.push_back({"NURBS_FEED", Vec3::Zero(), nurbs_points + 1});
-            nurbs_points = 0;
-            mode = -1;
-            continue;
-        }
-        if (explicit_mode != -1) mode = explicit_mode;
-        if (other_axis_use || (explicit_mode == -1 && !axes)) continue;
-        switch (mode) {
-            case 0: out.push_back({"STRAIGHT_TRAVERSE"}); break;
-            case 10: out.push_back({"STRAIGHT_FEED"}); break;
-            case 20: case 30: out.push_back({"ARC_FEED"}); break;
-            case 50: out.push_back({"NURBS_FEED", Vec3::Zero(), 4}); break;
-            case 51: out.push_back({"NURBS_FEED", Vec3::Zero(), 3}); break;
-            case 52: ++nurbs_points; break;
-            default: break;
-        }
-    }
-    return out;
-}
+Rs274Run run_rs274(const fs::path& program) { return tpsmooth::test::run_rs274(tpsmooth::test::slurp(program)); }
 
 // The original program's path as segments: every pass as programmed (G1
 // vertices exactly, arcs and G5 at 64 points per span) and every move
