@@ -11,6 +11,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TPSMOOTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TPSMOOTH_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(TPSMOOTH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(TPSMOOTH_SANITIZE)
+  # Any report is a failure: UBSan does not recover, ASan aborts.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/warnings.cmake)
 

@@ -1,7 +1,8 @@
 # tpsmooth: the two commands of a fresh Debian 12 machine (as root).
 #   make demo   install missing packages, build (Release), smooth a bundled example
 #   make test   same set-up, then every test through ctest
-# Also: make build, make bench (Google Benchmark, not part of the tests), make clean.
+# Also: make build, make bench (Google Benchmark, not part of the tests),
+#   make test-sanitize (the whole suite under AddressSanitizer + UBSan), make clean.
 
 BUILD_DIR ?= build
 JOBS      ?= $(shell nproc)
@@ -16,7 +17,7 @@ BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-js
 # recommends, which would pull a real-time kernel.
 TEST_PACKAGES := linuxcnc-uspace chromium
 
-.PHONY: all deps deps-test configure build demo test bench clean
+.PHONY: all deps deps-test configure build demo test test-sanitize bench clean
 
 all: build
 
@@ -50,6 +51,15 @@ demo: build
 test: deps-test configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer;
+# any report fails the run.
+SANITIZE_DIR ?= build-sanitize
+test-sanitize: deps-test
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_SANITIZE=ON -DTPSMOOTH_BUILD_BENCH=OFF
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
 bench: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench
