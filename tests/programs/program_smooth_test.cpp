@@ -12,6 +12,7 @@
 
 #include <fmt/core.h>
 
+#include "support/programs.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/error.hpp"
@@ -23,14 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> bundled_programs() {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(TPSMOOTH_SOURCE_DIR "/examples/programs")) {
-        if (e.path().extension() == ".ngc") out.push_back(e.path().string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
+using test::bundled_programs;
+using test::programmed_points;
+
 
 std::string written(const io::Program& p, const io::WriteOptions& o = {}) {
     std::ostringstream out;
@@ -46,20 +42,6 @@ std::vector<std::string> verbatim_lines(const io::Program& p) {
     return out;
 }
 
-// The programmed path of a pass as a dense polyline (exact vertices for G1
-// runs; arcs and G5 sampled finely, 64 points per knot span).
-std::vector<Vec3> programmed_points(const io::Pass& pass) {
-    const BSpline& s = pass.programmed ? *pass.programmed : pass.path;
-    std::vector<Vec3> out;
-    const auto& k = s.knots();
-    for (std::size_t i = 0; i + 1 < k.size(); ++i) {
-        if (!(k[i + 1] > k[i])) continue;
-        const int m = s.degree() == 1 ? 1 : 64;
-        for (int j = 0; j < m; ++j) out.push_back(s.eval(k[i] + (k[i + 1] - k[i]) * j / m));
-    }
-    out.push_back(s.eval(s.t_max()));
-    return out;
-}
 
 double distance_to_polyline(const std::vector<Vec3>& poly, const Vec3& q) {
     double best = 1e300;

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/programs.hpp"
 #include "support/rs274.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
@@ -37,16 +38,7 @@ Rs274Run run_rs274(const fs::path& program) { return tpsmooth::test::run_rs274(t
 std::vector<std::vector<Vec3>> original_path(const tpsmooth::io::Program& p, const Rs274Run& r) {
     std::vector<std::vector<Vec3>> out;
     for (const auto& pass : p.passes) {
-        const BSpline& s = pass.programmed ? *pass.programmed : pass.path;
-        std::vector<Vec3> poly;
-        const auto& k = s.knots();
-        for (std::size_t i = 0; i + 1 < k.size(); ++i) {
-            if (!(k[i + 1] > k[i])) continue;
-            const int m = s.degree() == 1 ? 1 : 64;
-            for (int j = 0; j < m; ++j) poly.push_back(s.eval(k[i] + (k[i + 1] - k[i]) * j / m));
-        }
-        poly.push_back(s.eval(s.t_max()));
-        out.push_back(std::move(poly));
+        out.push_back(tpsmooth::test::programmed_points(pass));
     }
     std::vector<Vec3> moves;
     for (const Move& m : r.moves) {
@@ -70,14 +62,7 @@ double distance_to(const std::vector<std::vector<Vec3>>& path, const Vec3& q) {
     return best;
 }
 
-std::vector<std::string> bundled_programs() {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(TPSMOOTH_SOURCE_DIR "/examples/programs")) {
-        if (e.path().extension() == ".ngc") out.push_back(e.path().string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
+using tpsmooth::test::bundled_programs;
 
 }  // namespace
 
