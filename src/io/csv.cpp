@@ -2,12 +2,15 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <ostream>
+#include <string>
 
 #include <fmt/core.h>
 
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {
@@ -43,7 +46,10 @@ std::optional<double> parse_number(std::string_view s) {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     double v = 0;
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+    if (ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+    // Out of range (1e400, 1e-400): strtod's +-HUGE_VAL (then "not finite") or 0.
+    if (ec == std::errc::result_out_of_range) return std::strtod(std::string(s).c_str(), nullptr);
+    if (ec != std::errc()) return std::nullopt;
     return v;
 }
 
@@ -55,6 +61,7 @@ struct Block {
 }  // namespace
 
 Program read_csv(std::string_view text, const std::string& file) {
+    text = detail::without_bom(text);
     std::vector<Block> blocks;
     Block cur;
     std::size_t dim = 0;

@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
 #include <span>
 #include <sstream>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -24,6 +26,7 @@
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
+#include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 // Reading is two passes over the same text. dxflib is permissive: a value
@@ -87,7 +90,10 @@ std::optional<double> parse_real(std::string_view s) {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     double v = 0;
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+    if (ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+    // Out of range (1e400, 1e-400): strtod's +-HUGE_VAL (then "not finite") or 0.
+    if (ec == std::errc::result_out_of_range) return std::strtod(std::string(s).c_str(), nullptr);
+    if (ec != std::errc()) return std::nullopt;
     return v;
 }
 
@@ -130,7 +136,7 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
             fail(file, line,
                  fmt::format("group code '{}' is not a group code, expected an integer from 0 to 1071 "
                              "(DXF alternates group code lines and value lines)",
-                             code_text));
+                             printable(code_text)));
         if (i + 1 >= lines.size())
             fail(file, line,
                  fmt::format("truncated file: group code {} has no value line, expected a value after "
@@ -142,18 +148,18 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
                 const auto v = parse_real(g.value);
                 if (!v)
                     fail(file, line, fmt::format("value '{}' of group code {} is not a number, expected a number",
-                                                 g.value, g.code));
+                                                 printable(g.value), g.code));
                 if (!std::isfinite(*v))
                     fail(file, line,
                          fmt::format("value '{}' of group code {} is not finite, expected a finite number",
-                                     g.value, g.code));
+                                     printable(g.value), g.code));
                 break;
             }
             case ValueKind::integer:
                 if (!parse_integer(g.value))
                     fail(file, line,
                          fmt::format("value '{}' of group code {} is not an integer, expected an integer",
-                                     g.value, g.code));
+                                     printable(g.value), g.code));
                 break;
             case ValueKind::text: break;
         }
@@ -219,7 +225,7 @@ Scan scan(const std::string& file, std::string_view text) {
             continue;
         }
         if (section.empty())
-            fail(file, g.line, fmt::format("'{}' outside a section, expected 0 SECTION before it", g.value));
+            fail(file, g.line, fmt::format("'{}' outside a section, expected 0 SECTION before it", printable(g.value)));
         if (section == "ENTITIES" || section == "BLOCKS") {
             Entity e;
             e.type = g.value;
@@ -687,7 +693,7 @@ void write_document(DL_Dxf& dxf, DL_WriterA& dw, const Program& program) {
 
 Program read_dxf(const std::string& path, const ReadOptions&) {
     using namespace detail;
-    const std::string text = read_file(path);
+    const std::string text(without_bom(read_file(path)));
     const Scan s = scan(path, text);
     for (const Entity& e : s.entities) {
         if (e.type == "SPLINE") check_spline(path, e, groups_of(s, e));

@@ -44,6 +44,7 @@
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {
@@ -830,7 +831,7 @@ void Reader::process(std::string_view text) {
 }  // namespace
 
 Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options) {
-    return Reader(file_name, options).read(text);
+    return Reader(file_name, options).read(detail::without_bom(text));
 }
 
 }  // namespace tpsmooth::io

@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/text_position.hpp"
 
 namespace tpsmooth::io::detail {
 namespace {
@@ -68,7 +69,8 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
         if (c == '#') fail(i, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
         if (c == '[') fail(i, "unsupported expression '[' (expressions), expected plain numbers");
         if (!std::isalpha(static_cast<unsigned char>(c))) {
-            fail(i, fmt::format("unexpected character '{}', expected a word such as G1 or X1.5", c));
+            fail(i, fmt::format("unexpected character '{}', expected a word such as G1 or X1.5",
+                                printable(text.substr(i, 1))));
         }
         const char letter = upper(c);
         if (letter == 'O') fail(i, "unsupported O-word (subroutines and control flow), expected plain G-code words");

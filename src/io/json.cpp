@@ -1,6 +1,8 @@
 #include "tpsmooth/io/json.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <ostream>
 
 #include <fmt/core.h>
@@ -55,6 +57,7 @@ public:
             for (std::size_t i = 0; i < paths.size(); ++i) {
                 if (!paths[i].is_object())
                     fail_key("paths", 0, fmt::format("path {} is not an object, expected {{degree, knots, control_points}}", i));
+                check_keys(paths[i], {"degree", "knots", "control_points"}, "degree, knots or control_points");
                 program.passes.push_back(Pass{read_path(paths[i], i, scale)});
             }
         } else {
@@ -73,8 +76,12 @@ private:
 
     static std::string parser_reason(const std::string& what) {
         // nlohmann: "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
+        // or "[json.exception.out_of_range.406] number overflow ...": the part after the tag.
         const auto colon = what.find(": ");
-        std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+        const auto tag_end = what.rfind("] ", 60);
+        std::string reason = colon != std::string::npos   ? what.substr(colon + 2)
+                             : tag_end != std::string::npos ? what.substr(tag_end + 2)
+                                                            : what;
         if (!reason.empty() && reason.back() == '.') reason.pop_back();
         return reason;
     }
@@ -88,6 +95,16 @@ private:
             fail_at({1, 1}, "no \"version\" key, expected \"version\": 1");
         if (doc["version"] != 1)
             fail_key("version", 0, fmt::format("version {}, expected 1", doc["version"].dump()));
+        // Version 1 has no other keys: an unknown one is a typo ("unit": "inch"
+        // read as mm) or meant for another tool, never something to ignore.
+        check_keys(doc, {"format", "version", "units", "degree", "knots", "control_points", "paths"},
+                   "format, version, units, degree, knots, control_points or paths");
+    }
+
+    void check_keys(const json& obj, std::initializer_list<std::string_view> known, std::string_view expected) const {
+        for (const auto& item : obj.items())
+            if (std::find(known.begin(), known.end(), item.key()) == known.end())
+                fail_key(item.key(), 0, fmt::format("unknown key \"{}\", expected {}", item.key(), expected));
     }
 
     double units_scale(const json& doc) const {

@@ -1,8 +1,11 @@
-// Every file in tests/data/bad/cases.tsv, through the real binary: exit
-// status 2, "FILE:LINE:COL: error: ..." matching the expected pattern, and no
-// output file left behind (not even a temporary one).
+// Every file in tests/data/bad/cases.tsv, through the real binary (info,
+// convert and smooth): exit status 2 (so no crash), one line
+// "FILE:LINE:COL: error: ..." matching the expected pattern, no output file
+// left behind (not even a temporary one), and no hang (each run well under
+// a second; run_cli's timeout kills a hang).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -39,10 +42,11 @@ std::vector<BadCase> load_cases() {
 
 TEST(BadInput, TableHasCasesForEveryFormat) {
     const auto cases = load_cases();
-    EXPECT_GE(cases.size(), 20u);
+    EXPECT_GE(cases.size(), 40u);  // issue 8: at least 40 malformed files
     for (const char* ext : {".json", ".csv", ".ngc", ".dxf"}) {
-        EXPECT_TRUE(std::any_of(cases.begin(), cases.end(),
-                                [&](const BadCase& c) { return fs::path(c.file).extension() == ext; }))
+        EXPECT_GE(std::count_if(cases.begin(), cases.end(),
+                                [&](const BadCase& c) { return fs::path(c.file).extension() == ext; }),
+                  10)
             << ext;
     }
     // Every file in the folder is in the table, and every entry exists.
@@ -60,8 +64,13 @@ TEST(BadInput, EveryCaseGivesItsMessageStatusAndNoOutput) {
         const std::string in = std::string(TPSMOOTH_TEST_DATA) + "/bad/" + c.file;
         const fs::path dir = tpsmooth::test::scratch_dir("bad-" + c.file);
         const fs::path out = dir / "out.json";
-        for (const std::string& cmd : {fmt::format("info '{}'", in), fmt::format("convert '{}' '{}'", in, out.string())}) {
+        for (const std::string& cmd : {fmt::format("info '{}'", in), fmt::format("convert '{}' '{}'", in, out.string()),
+                                       fmt::format("smooth '{}' -o '{}' -R 0.1", in, out.string())}) {
+            const auto start = std::chrono::steady_clock::now();
             const auto r = run_cli(cmd);
+            // Generous for a loaded 2-core machine or a sanitizer build; a hang is
+            // killed by run_cli's timeout and fails here.
+            EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20)) << cmd;
             EXPECT_EQ(r.status, c.status) << cmd << "\n" << r.err;
             const std::string escaped = std::regex_replace(in, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
             const std::regex located(fmt::format(R"(^{}:\d+:\d+: error: )", escaped));

@@ -2,6 +2,7 @@
 // Byte offsets to 1-based line and column, for error messages of text readers.
 
 #include <cstddef>
+#include <string>
 #include <string_view>
 
 namespace tpsmooth::io::detail {
@@ -18,5 +19,15 @@ TextPosition position_of(std::string_view text, std::size_t offset);
 // Position of the `occurrence`-th (0-based) JSON key "key" (quoted, followed
 // by optional space and ':'), or of the start when there is no such key.
 TextPosition json_key_position(std::string_view text, std::string_view key, std::size_t occurrence);
+
+// `text` without a leading UTF-8 byte order mark: Windows editors write one,
+// and it is not content (a CSV header, a G-code word, a DXF group code).
+inline std::string_view without_bom(std::string_view text) {
+    return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
+// `s` with every byte outside printable ASCII written as \xHH, so that a
+// message quoting binary garbage stays one readable line.
+std::string printable(std::string_view s);
 
 }  // namespace tpsmooth::io::detail
