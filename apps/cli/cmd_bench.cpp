@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "input.hpp"
 #include "limits_options.hpp"
 #include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/cases/paper_cases.hpp"
@@ -192,7 +193,10 @@ void register_bench(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (tables, charts) to this file");
     cmd->add_option("--svg", args->svg_dir, "Also write the report's charts as SVG files into this folder");
-    cmd->add_option("--tolerances", args->tolerances, "Tolerances R (mm)")->delimiter(',')->capture_default_str();
+    cmd->add_option("--tolerances", args->tolerances, "Tolerances R (mm)")
+        ->delimiter(',')
+        ->check(positive_finite)
+        ->capture_default_str();
     add_limits_options(*cmd, args->metrics.limits);
     add_plan_options(*cmd, args->metrics.plan);
     cmd->callback([args, &action] { action = [args] { return run_bench(*args); }; });

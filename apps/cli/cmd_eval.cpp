@@ -68,7 +68,9 @@ void register_eval(CLI::App& app, Action& action) {
                         ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
     auto* at = cmd->add_option("--at", args->at, "Comma-separated parameters t1,t2,...")->delimiter(',');
     samples->excludes(at);
-    cmd->add_option("--pass", args->pass, "Which pass (1-based)")->capture_default_str();
+    cmd->add_option("--pass", args->pass, "Which pass (1-based)")
+        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()))
+        ->capture_default_str();
     cmd->callback([args, &action, samples, at] {
         if (samples->count() == 0 && at->count() == 0)
             throw CLI::RequiredError("one of --samples N or --at t1,t2,...");

@@ -79,7 +79,8 @@ void register_profile(CLI::App& app, Action& action) {
     cmd->add_option("--dt", args->dt, "Sampling period (s), a controller's servo cycle")
         ->check(positive_finite)
         ->capture_default_str();
-    cmd->add_option("--pass", args->pass, "Only this pass (1-based; default every pass, one after the other)");
+    cmd->add_option("--pass", args->pass, "Only this pass (1-based; default every pass, one after the other)")
+        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
     cmd->callback([args, &action] { action = [args] { return run_profile(*args); }; });
 }
 

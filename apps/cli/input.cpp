@@ -1,14 +1,43 @@
 #include "input.hpp"
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include <fmt/core.h>
+
 namespace tpsmooth::cli {
 
 void add_input_options(CLI::App& cmd, InputOptions& options) {
-    cmd.add_option("--format", options.format, "Input format, overriding the extension: json, csv, gcode, dxf");
+    cmd.add_option("--format", options.format, "Input format, overriding the extension: json, csv, gcode, dxf")
+        ->check(format_name_check);
     cmd.add_option("--break-angle", options.read.break_angle_deg,
                    "G-code: split a pass at corners sharper than this (degrees)")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
 }
+
+std::string check_number(const std::string& s, NumberCheck check) {
+    // strtod, not stod: it reports overflow through errno instead of throwing.
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    if (s.empty() || end != begin + s.size() || std::isspace(static_cast<unsigned char>(s.front())))
+        return fmt::format("'{}' is not a number", s);
+    if (errno == ERANGE && std::isinf(v)) return fmt::format("'{}' is out of range, expected a finite number", s);
+    if (!std::isfinite(v)) return fmt::format("'{}' is not finite, expected a finite number", s);
+    if (check == NumberCheck::positive_finite && !(v > 0))
+        return fmt::format("'{}' must be a positive finite number", s);
+    return {};
+}
+
+const CLI::Validator format_name_check(
+    [](std::string& s) -> std::string {
+        if (io::format_from_name(s)) return {};
+        return fmt::format("unknown format '{}', expected json, csv, gcode or dxf", s);
+    },
+    "FORMAT");
 
 io::Program load(const std::string& path, const InputOptions& options) {
     return io::read_program(path, io::format_for(path, options.format), options.read);

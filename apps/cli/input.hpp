@@ -1,6 +1,7 @@
 #pragma once
 // Options every command that reads a path shares, and loading with them.
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -18,20 +19,17 @@ struct InputOptions {
 void add_input_options(CLI::App& cmd, InputOptions& options);
 io::Program load(const std::string& path, const InputOptions& options);
 
-// Validators shared by commands.
+// Validators shared by commands. CLI11's own Range lets NaN through (every
+// comparison with NaN is false), and a number out of double's range (1e400)
+// is not "not a number": both get messages of their own here.
+enum class NumberCheck { finite, positive_finite };
+std::string check_number(const std::string& s, NumberCheck check);
+
 inline const auto positive_finite = CLI::Validator(
-    [](std::string& s) -> std::string {
-        double v = 0;
-        try {
-            std::size_t used = 0;
-            v = std::stod(s, &used);
-            if (used != s.size()) return "'" + s + "' is not a number";
-        } catch (...) {
-            return "'" + s + "' is not a number";
-        }
-        if (!(v > 0) || v == std::numeric_limits<double>::infinity()) return "'" + s + "' must be a positive finite number";
-        return {};
-    },
-    "POSITIVE");
+    [](std::string& s) { return check_number(s, NumberCheck::positive_finite); }, "POSITIVE");
+inline const auto finite_number =
+    CLI::Validator([](std::string& s) { return check_number(s, NumberCheck::finite); }, "");
+// A format name json, csv, gcode (ngc, nc, tap) or dxf, as --format and --to take.
+extern const CLI::Validator format_name_check;
 
 }  // namespace tpsmooth::cli

@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "input.hpp"
 #include "tpsmooth/error.hpp"
 
 namespace {
@@ -28,6 +31,30 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e) {
     return exit_bad_input;
 }
 
+// A first argument that is neither a subcommand nor a top-level flag: CLI11
+// would only say "A subcommand is required"; name what was given instead.
+std::optional<std::string> unknown_first_argument(const CLI::App& app, int argc, char** argv) {
+    if (argc < 2) return std::nullopt;
+    const std::string first = argv[1];
+    if (first == "-h" || first == "--help" || first == "--version") return std::nullopt;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+        if (sub->get_name() == first) return std::nullopt;
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!first.empty() && first.front() == '-')
+        return fmt::format("unknown option '{}', expected a subcommand first ({})", first, names);
+    return fmt::format("unknown subcommand '{}', expected one of {}", first, names);
+}
+
+// Every floating-point option rejects NaN and infinities: CLI11's Range checks
+// let NaN through, and no option of tpsmooth means anything at infinity.
+void require_finite_numbers(CLI::App& app) {
+    for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        for (CLI::Option* opt : sub->get_options())
+            if (opt->get_type_name().find("FLOAT") != std::string::npos) opt->check(tpsmooth::cli::finite_number);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,6 +70,11 @@ int main(int argc, char** argv) {
     tpsmooth::cli::register_smooth(app, action);
     tpsmooth::cli::register_cases(app, action);
     tpsmooth::cli::register_bench(app, action);
+    require_finite_numbers(app);
+    if (const auto unknown = unknown_first_argument(app, argc, argv)) {
+        fmt::print(stderr, "tpsmooth: error: {} (see 'tpsmooth --help')\n", *unknown);
+        return exit_bad_input;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -58,7 +90,9 @@ int main(int argc, char** argv) {
         return action ? action() : 0;
     } catch (const tpsmooth::Error& e) {
         std::fflush(stdout);
-        fmt::print(stderr, "{}\n", e.what());
+        // Messages without a file location ("error: ...") name the program.
+        const std::string what = e.what();
+        fmt::print(stderr, "{}{}\n", what.rfind("error: ", 0) == 0 ? "tpsmooth: " : "", what);
         return exit_bad_input;
     } catch (const std::bad_alloc&) {
         fmt::print(stderr, "tpsmooth: error: out of memory\n");

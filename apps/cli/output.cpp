@@ -11,7 +11,8 @@
 namespace tpsmooth::cli {
 
 void add_output_options(CLI::App& cmd, OutputOptions& options) {
-    cmd.add_option("--to", options.format, "Output format, overriding the extension: json, csv, gcode, dxf");
+    cmd.add_option("--to", options.format, "Output format, overriding the extension: json, csv, gcode, dxf")
+        ->check(format_name_check);
     const std::map<std::string, io::GcodeStyle> styles{
         {"auto", io::GcodeStyle::automatic}, {"g1", io::GcodeStyle::g1}, {"g5.2", io::GcodeStyle::g5_2}};
     cmd.add_option("--gcode-style", options.write.gcode_style,
