@@ -25,10 +25,11 @@ std::string check_number(const std::string& s, NumberCheck check) {
     const double v = std::strtod(begin, &end);
     if (s.empty() || end != begin + s.size() || std::isspace(static_cast<unsigned char>(s.front())))
         return fmt::format("'{}' is not a number", s);
-    if (errno == ERANGE && std::isinf(v)) return fmt::format("'{}' is out of range, expected a finite number", s);
-    if (!std::isfinite(v)) return fmt::format("'{}' is not finite, expected a finite number", s);
-    if (check == NumberCheck::positive_finite && !(v > 0))
-        return fmt::format("'{}' must be a positive finite number", s);
+    const bool positive = check == NumberCheck::positive_finite;
+    const char* expected = positive ? "a positive finite number" : "a finite number";
+    if (errno == ERANGE && std::isinf(v)) return fmt::format("'{}' is out of range, expected {}", s, expected);
+    if (!std::isfinite(v)) return fmt::format("'{}' is not finite, expected {}", s, expected);
+    if (positive && !(v > 0)) return fmt::format("'{}' must be a positive finite number", s);
     return {};
 }
 
