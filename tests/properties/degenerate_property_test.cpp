@@ -217,3 +217,24 @@ TEST(PropertyDegenerate, CommandLineRejectsBadTolerancesWithOneLine) {
         EXPECT_TRUE(fs::is_empty(dir));
     }
 }
+
+TEST(PropertyDegenerate, CommandLinePaperMethodRejectsVaryingZWithOneLineAndNoOutput) {
+    const fs::path dir = tpsmooth::test::scratch_dir("property-degenerate-3d");
+    const fs::path in = dir / "helix.json";
+    write_text(in, R"({"format":"tpsmooth-spline","version":1,"units":"mm","degree":3,"knots":[0,0,0,0,1,1,1,1],)"
+                   R"("control_points":[[0,0,0],[1,1,0.5],[2,-1,1],[3,0,1.5]]})");
+    const fs::path out_dir = dir / "out";
+    fs::create_directories(out_dir);
+    const auto r = tpsmooth::test::run_cli(
+        fmt::format("smooth {} -o {} -R 0.1 --method paper", q(in), q(out_dir / "out.json")));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(in.string() + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--method optimal"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(out_dir));
+    // The optimal method takes it.
+    EXPECT_EQ(tpsmooth::test::run_cli(fmt::format("smooth {} -o {} -R 0.1 --method optimal", q(in),
+                                                  q(out_dir / "out.json")))
+                  .status,
+              0);
+}
