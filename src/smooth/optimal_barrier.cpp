@@ -28,7 +28,10 @@ constexpr int max_backtracks = 60;
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
                           std::vector<double>& x, double& t) {
-    const std::size_t n = h.n, m = a.rows(), p = a.degree();
+    // h: one n x n block per coordinate, or (h_interleaved) the whole
+    // (n dim) x (n dim) matrix on interleaved coordinates.
+    const std::size_t hd_dim = st.h_interleaved ? 1 : dim;
+    const std::size_t n = st.h_interleaved ? h.n / dim : h.n, m = a.rows(), p = a.degree();
     const std::size_t nd = n * dim;
     const double r2 = st.radius * st.radius;
     AdmmOutcome out;
@@ -40,7 +43,7 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
     }
     std::vector<double> y, hx, grad(nd), dx, ad, hd, w(m * dim);
     a.apply(x, y, dim);
-    h.multiply(x, hx, dim);
+    h.multiply(x, hx, hd_dim);
     double f = 0.0;
     for (std::size_t i = 0; i < nd; ++i) f += x[i] * (0.5 * hx[i] + g[i]);
     // Initial t: the gap bound m / t starts at E(0) / 2, the energy scale.
@@ -91,9 +94,14 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
                     grad[q] = fixed[i] ? 0.0 : grad[q] + t * (hx[q] + g[q]);
                 }
             BandMatrix k(nd, bw);
-            for (std::size_t i = 0; i < n; ++i)
-                for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
-                    for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
+            if (st.h_interleaved) {
+                for (std::size_t i = 0; i < nd; ++i)
+                    for (std::size_t b = 0; b <= h.bw && b <= i; ++b) k.at(i, b) += t * h.at(i, b);
+            } else {
+                for (std::size_t i = 0; i < n; ++i)
+                    for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
+                        for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
+            }
             // Per span: the local (p+1) dim block of sum_r w_r w_r^T (x) M_r,
             // M_r = 2 I / s + 4 y y^T / s^2 (Hessian of -log(R^2 - |y|^2)),
             // then one scatter into the band.
@@ -143,7 +151,7 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
             if (0.5 * lambda2 <= newton_done) break;
             // Line search on F = t f + phi along dx, feasibility first.
             a.apply(dx, ad, dim);
-            h.multiply(dx, hd, dim);
+            h.multiply(dx, hd, hd_dim);
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
             // Largest step keeping every row inside the ball (a quadratic in

@@ -53,8 +53,9 @@ Gauss gauss_legendre(int q) {
     return g;
 }
 
-// The r-th derivatives of the p+1 basis functions N_{k-p..k} at t in span k
-// (The NURBS Book, algorithm A2.3).
+}  // namespace
+
+// The NURBS Book, algorithm A2.3.
 std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::size_t k, std::size_t p,
                                              double t, std::size_t r) {
     std::array<std::array<double, max_p1>, max_p1> ndu{};
@@ -114,8 +115,6 @@ std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::
     for (std::size_t j = 0; j <= p; ++j) out[j] *= f;
     return out;
 }
-
-}  // namespace
 
 void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
     y.assign(n * dim, 0.0);

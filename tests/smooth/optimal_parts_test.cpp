@@ -159,4 +159,65 @@ TEST(OptimalParts, ConstraintRowsArePointsOfDAndTransposeIsAdjoint) {
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(atax[i], atay[i], 1e-10 * (1.0 + std::abs(atay[i])));
 }
 
+TEST(OptimalParts, SampleCurvatureMatchesTheSplinesOwnCurvature) {
+    // kappa from the sample weights against |Q' x Q''| / |Q'|^3 evaluated
+    // by the spline itself (de Boor), in 2-D and 3-D.
+    for (const int dim : {2, 3}) {
+        const BSpline s = random_spline(3, 12, 7u + static_cast<unsigned>(dim), dim);
+        const auto cs = curvature_samples(s, 5);
+        std::vector<double> q(s.size() * static_cast<std::size_t>(dim));
+        for (std::size_t i = 0; i < s.size(); ++i)
+            for (int c = 0; c < dim; ++c) q[i * static_cast<std::size_t>(dim) + static_cast<std::size_t>(c)] = s.control_points()[i][c];
+        const auto k = curvature_samples(s, 5).first.size();
+        EXPECT_EQ(k, nonempty_spans(s).size() * 10 + 1);
+        const auto kappa = sample_curvature(cs, q, static_cast<std::size_t>(dim));
+        // The last sample is the end point; the first is at the start.
+        for (const double t : {s.t_min(), s.t_max()}) {
+            const auto d = s.derivatives(t, 2);
+            const double expect = d[1].cross(d[2]).norm() / std::pow(d[1].norm(), 3);
+            EXPECT_NEAR(t == s.t_min() ? kappa.front() : kappa.back(), expect, 1e-9 * (1.0 + expect));
+        }
+    }
+}
+
+TEST(OptimalParts, CurvatureModelIsTheLinearizedReweightedSum) {
+    // model(q + e d) = value + 2 e b^T d + e^2 d^T h d against the exact
+    // sum_j c_j kappa_j(q + e d)^2 (c_j frozen at q): equal at e = 0 and to
+    // first order in e (the error of the linearization is O(e^2)).
+    const BSpline s = random_spline(3, 10, 3u, 2);
+    const std::size_t dim = 2, n = s.size();
+    const auto cs = curvature_samples(s, 5);
+    std::vector<double> q(n * dim), d(n * dim);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < dim; ++c) q[i * dim + c] = s.control_points()[i][static_cast<long>(c)], d[i * dim + c] = u(rng);
+    const double floor = 0.05;
+    const auto m = curvature_model(cs, q, n, dim, floor);
+    const auto k0 = sample_curvature(cs, q, dim);
+    double value = 0.0;
+    for (const double k : k0) value += k * k / std::max(k, floor);
+    EXPECT_NEAR(m.value, value, 1e-12 * value);
+    auto exact = [&](double e) {
+        std::vector<double> qe(q);
+        for (std::size_t i = 0; i < qe.size(); ++i) qe[i] += e * d[i];
+        const auto k = sample_curvature(cs, qe, dim);
+        double v = 0.0;
+        for (std::size_t j = 0; j < k.size(); ++j) v += k[j] * k[j] / std::max(k0[j], floor);
+        return v;
+    };
+    std::vector<double> hd;
+    m.h.multiply(d, hd, 1);
+    double bd = 0.0, dhd = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) bd += m.b[i] * d[i], dhd += d[i] * hd[i];
+    for (const double e : {1e-3, 1e-4}) {
+        const double model = m.value + 2.0 * e * bd + e * e * dhd;
+        // The difference is second order: it falls 100x when e falls 10x.
+        EXPECT_LT(std::abs(model - exact(e)), 50.0 * e * e * (1.0 + std::abs(dhd) + value)) << "e " << e;
+    }
+    // First order: (exact(e) - exact(-e)) / 2e -> 2 b^T d.
+    const double e = 1e-5;
+    EXPECT_NEAR((exact(e) - exact(-e)) / (2.0 * e), 2.0 * bd, 1e-5 * (1.0 + std::abs(bd)));
+}
+
 }  // namespace

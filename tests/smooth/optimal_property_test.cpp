@@ -1,6 +1,7 @@
 // Properties of smooth_optimal on 1000 seeded random 2-D and 3-D splines
 // (issue 5 section 5): certified deviation <= R, confirmed by an independent
-// dense sampling; energy not above the input's; bitwise determinism.
+// dense sampling; objective (energy, or mean curvature after the curvature
+// stage) not above the input's; bitwise determinism.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -41,6 +42,9 @@ Case random_case(std::mt19937& rng) {
     c.options.fix_tangents = coin(rng) == 1;
     c.options.fix_ends = rng() % 5 != 0;  // mostly the default, one in five free
     if (rng() % 10 == 0) c.options.refine = refine(rng);
+    // The curvature stage (default 12 rounds) on one case in ten keeps the
+    // suite fast; the energy stage runs on all of them.
+    if (rng() % 10 != 0) c.options.curvature_rounds = 0;
     return c;
 }
 
@@ -63,8 +67,13 @@ TEST(SmoothOptimalProperty, RandomSplinesStayInBandAndImprove) {
             dense = std::max(dense, (res.path.eval(t) - c.spline.eval(t)).norm());
         }
         ASSERT_LE(dense, res.deviation_certified * (1.0 + 1e-9) + 1e-12);  // 1e-12: rounding of two evaluations
-        // The objective is never worse than the input's.
-        ASSERT_LE(res.energy_after, res.energy_before * (1.0 + 1e-12));
+        // The objective is never worse than the input's: the bending energy
+        // for the energy solution, the paper's average curvature for a round
+        // of the curvature stage.
+        if (res.curvature_stage)
+            ASSERT_LE(res.curvature_avg_after, res.curvature_avg_before * (1.0 + 1e-12));
+        else
+            ASSERT_LE(res.energy_after, res.energy_before * (1.0 + 1e-12));
         if (res.reverted) ++reverted;
         // Ends stay where they were unless freed.
         if (c.options.fix_ends) {

@@ -6,6 +6,7 @@
 
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
+#include "tpsmooth/cases/paper_cases.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
@@ -103,12 +104,13 @@ TEST(SmoothOptimal, FreeEndsMayMove) {
 
 TEST(SmoothOptimal, RefineInsertsKnotsIntoBoth) {
     const BSpline in = noisy_line();
-    const auto res = smooth_optimal(in, {.tolerance = 0.125, .refine = 1});
+    // The energy stage alone: its optimum is what more knots cannot worsen.
+    const auto res = smooth_optimal(in, {.tolerance = 0.125, .refine = 1, .curvature_rounds = 0});
     // 38 spans, one extra knot each: 38 more control points.
     EXPECT_EQ(res.path.size(), in.size() + 38);
     EXPECT_LE(deviation_bound(res.path, in).certified, 0.125 * (1.0 + 1e-9));
     // More freedom cannot make the optimum worse (up to solver accuracy).
-    const auto plain = smooth_optimal(in, {.tolerance = 0.125});
+    const auto plain = smooth_optimal(in, {.tolerance = 0.125, .curvature_rounds = 0});
     EXPECT_LT(res.energy_after, plain.energy_after * 1.02);
 }
 
@@ -142,7 +144,8 @@ TEST(SmoothOptimal, BarrierAndAdmmReachTheSameOptimum) {
     // Two solvers of one convex problem: their energies agree to the
     // stopping accuracy (0.1 * accuracy = 1e-3 relative, a few times over).
     for (const double r : {0.025, 0.25}) {
-        const auto b = smooth_optimal(noisy_line(), {.tolerance = r});
+        // The energy stage alone (the curvature stage runs with the barrier only).
+        const auto b = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0});
         const auto a = smooth_optimal(noisy_line(), {.tolerance = r, .solver = smooth::OptimalSolver::admm});
         EXPECT_NEAR(a.energy_after, b.energy_after, 0.01 * b.energy_after) << "R " << r;
         EXPECT_LE(a.deviation_certified, r);
@@ -191,6 +194,22 @@ TEST(SmoothOptimal, EveryPointFixedReturnsInput) {
     const auto res = smooth_optimal(in, {.tolerance = 0.1, .fix_tangents = true});
     EXPECT_EQ(res.path.control_points(), in.control_points());
     EXPECT_EQ(res.deviation_certified, 0.0);
+}
+
+TEST(SmoothOptimal, CurvatureStageLowersTheAverageCurvatureOfTheZigZag) {
+    // Given test case 4 (a zig-zag with 0.6 mm fillets) at R = 0.125; when
+    // smoothed by the energy alone, its average curvature rises (measured
+    // +17 %: the energy spreads curvature into the straight legs); with the
+    // curvature stage (default) it falls below the input's (measured -29 %),
+    // and the band is still certified.
+    const BSpline in = cases::paper_cases()[3].path;
+    const auto energy = smooth_optimal(in, {.tolerance = 0.125, .curvature_rounds = 0});
+    const auto res = smooth_optimal(in, {.tolerance = 0.125});
+    EXPECT_GT(energy.curvature_avg_after, energy.curvature_avg_before);
+    EXPECT_TRUE(res.curvature_stage) << res.note;
+    EXPECT_LT(res.curvature_avg_after, 0.9 * res.curvature_avg_before);
+    EXPECT_EQ(res.curvature_avg_after, curvature_stats(res.path).average);
+    EXPECT_LE(deviation_bound(res.path, in).certified, 0.125 * (1.0 + 1e-9));
 }
 
 }  // namespace

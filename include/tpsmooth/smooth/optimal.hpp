@@ -43,6 +43,17 @@ struct OptimalOptions {
     int peak_rounds = 0;          // reweighting rounds after the plain energy (0 = plain; see optimal.cpp)
     double peak_exponent = 1.0;   // w_s = (kappa_s / kappa_mean)^exponent, clamped; < 0: toward the mean
                                   // curvature (L1; 6 rounds at -1 lowers Table 1's average, see optimal.cpp)
+    // Curvature stage (see optimal.cpp): Gauss-Newton IRLS rounds toward the
+    // mean of kappa at the samples, warm-started from the energy's solution.
+    // The round with the lowest mean is kept when it is below the energy
+    // solution's and the input's mean and keeps curvature_time_keep of the
+    // energy solution's saving in the time estimate; 0 rounds: energy only.
+    int curvature_rounds = 12;
+    double curvature_floor = 0.05;       // IRLS weights 1 / max(kappa, floor * mean kappa)
+    double curvature_proximal = 0.01;    // mu |x - x_k|^2, mu = this * mean diagonal of the model
+    double curvature_warm_gap = 0.05;    // the barrier joins at a gap of this * the model's value
+    double curvature_time_keep = 0.5;    // share of the energy solution's time saving a round keeps
+    int curvature_max_iterations = 60;   // Newton steps per round, at most
     // Feed and jerk limits (mm/s, mm/s^3; the paper's) of the time estimate
     // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).
     double feed = 400.0;
@@ -59,6 +70,7 @@ struct OptimalResult : SmoothResult {
     double scale = 1.0;          // back-off factor applied to Delta (1 = none)
     int rounds = 0;              // objective rounds run (1 + reweightings)
     int best_round = -1;         // the round kept (-1: none, reverted)
+    bool curvature_stage = false;  // the kept round is a curvature round (objective: mean kappa)
 };
 
 // Throws InvalidSpline when tolerance <= 0 or not finite, or when an option

@@ -2,6 +2,7 @@
 // Internals of smooth_optimal, exposed for tests: the banded energy, the
 // Bezier constraint rows of D and the banded LDL^T. Not a public API.
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -42,6 +43,12 @@ public:
 private:
     BandMatrix l_;  // unit lower factor below the diagonal, D on it
 };
+
+// The r-th derivatives (r <= p) of the p+1 basis functions N_{k-p..k} at t
+// in span k of the knot vector u.
+std::array<double, static_cast<std::size_t>(max_degree) + 1> basis_derivatives(const std::vector<double>& u,
+                                                                               std::size_t k, std::size_t p,
+                                                                               double t, std::size_t r);
 
 // Span table of a spline: the index k of each non-empty span (knots[k] <
 // knots[k+1]); its local control points are k - p .. k.
@@ -119,6 +126,7 @@ struct AdmmSettings {
     double energy_offset = 0.0;  // P^T H P, so that the energy reported is that of Q
     int check_every = 10;      // residuals and rho balancing every this many iterations
     int max_centrings = 0;     // barrier: return after this many centrings (0: until converged), t grown
+    bool h_interleaved = false;  // barrier: h is (n dim)^2 on interleaved coordinates, bandwidth < dim (p+1)
 };
 
 struct AdmmState {  // warm start: carried from one call to the next
@@ -154,5 +162,43 @@ AdmmOutcome admm_solve(const BandMatrix& h, const std::vector<double>& g, const 
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
                           std::vector<double>& x, double& t);
+
+}  // namespace tpsmooth::smooth::detail
+
+namespace tpsmooth::smooth::detail {
+
+// The curvature stage of smooth_optimal: Q' and Q'' at sample parameters as
+// weights of the local control points, so that the model below is banded.
+struct CurvatureSamples {
+    std::size_t p = 0;
+    std::vector<std::size_t> first;  // index of the first local control point of each sample
+    std::vector<double> d1, d2;      // p+1 weights per sample
+    std::vector<char> metric;        // 1: a sample of curvature_stats (u = a + j (b-a) / precision, and the end)
+};
+
+// per_span = 2 precision samples per non-empty span at u = a + j (b-a) / per_span,
+// plus the last end point; every second one (and the end) is a metric sample.
+CurvatureSamples curvature_samples(const BSpline& basis, int precision);
+
+// kappa at every sample of the spline with control points q (dim-interleaved).
+std::vector<double> sample_curvature(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t dim);
+
+// The mean of kappa over the metric samples.
+double metric_mean(const CurvatureSamples& cs, const std::vector<double>& kappa);
+
+// The iteratively reweighted Gauss-Newton model of sum_j kappa_j (an L1 norm
+// of the curvature) around control points q: with the curvature vector
+// r_j = (I - T_j T_j^T) Q''_j / |Q'_j|^2 (|r_j| = kappa_j) linearized,
+// r_j(q + d) ~ r_j + G_j d, and c_j = 1 / max(kappa_j, floor),
+//   model(q + d) = value + 2 b^T d + d^T h d = sum_j c_j |r_j + G_j d|^2,
+// whose value at q is sum_j kappa_j^2 / max(kappa_j, floor). h is an
+// (n dim)^2 band matrix on interleaved coordinates, bandwidth dim (p+1) - 1.
+struct CurvatureModel {
+    BandMatrix h;
+    std::vector<double> b;
+    double value = 0.0;
+};
+CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t n,
+                               std::size_t dim, double floor);
 
 }  // namespace tpsmooth::smooth::detail

@@ -1,0 +1,134 @@
+// The curvature stage of the optimizer: the paper's Table 1 reports the mean
+// of kappa at samples, an L1 norm that integral |Q''|^2 (an L2 norm, which
+// spreads curvature into straight stretches and adds inflections) does not
+// target. Iteratively reweighted least squares on the normal part of Q''
+// with the Gauss-Newton linearization of the curvature vector
+// r = (I - T T^T) Q'' / |Q'|^2 (|r| = kappa) keeps every step a banded convex QP.
+#include <algorithm>
+#include <cmath>
+
+#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+
+namespace tpsmooth::smooth::detail {
+namespace {
+constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
+
+struct Derivs {
+    std::array<double, 3> d1{}, d2{};
+};
+
+Derivs at_sample(const CurvatureSamples& cs, std::size_t j, const std::vector<double>& q, std::size_t dim) {
+    Derivs d;
+    const double* w1 = &cs.d1[j * (cs.p + 1)];
+    const double* w2 = &cs.d2[j * (cs.p + 1)];
+    for (std::size_t a = 0; a <= cs.p; ++a)
+        for (std::size_t c = 0; c < dim; ++c) {
+            const double v = q[(cs.first[j] + a) * dim + c];
+            d.d1[c] += w1[a] * v;
+            d.d2[c] += w2[a] * v;
+        }
+    return d;
+}
+
+double kappa_of(const Derivs& d) {
+    const auto& a = d.d1;
+    const auto& b = d.d2;
+    const double sp2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if (!(sp2 > 1e-24)) return 0.0;
+    const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+    return std::sqrt(cx * cx + cy * cy + cz * cz) / (sp2 * std::sqrt(sp2));
+}
+
+}  // namespace
+
+CurvatureSamples curvature_samples(const BSpline& basis, int precision) {
+    CurvatureSamples cs;
+    cs.p = static_cast<std::size_t>(basis.degree());
+    const std::size_t p = cs.p;
+    const auto& u = basis.knots();
+    const std::size_t per = 2 * static_cast<std::size_t>(precision);
+    const auto spans = nonempty_spans(basis);
+    const std::size_t count = spans.size() * per + 1;
+    cs.first.reserve(count);
+    cs.d1.reserve(count * (p + 1));
+    cs.d2.reserve(count * (p + 1));
+    cs.metric.reserve(count);
+    auto add = [&](std::size_t k, double t, bool metric) {
+        const auto a = basis_derivatives(u, k, p, t, 1);
+        const auto b = p >= 2 ? basis_derivatives(u, k, p, t, 2) : std::array<double, max_p1>{};
+        cs.first.push_back(k - p);
+        cs.d1.insert(cs.d1.end(), a.begin(), a.begin() + static_cast<long>(p + 1));
+        cs.d2.insert(cs.d2.end(), b.begin(), b.begin() + static_cast<long>(p + 1));
+        cs.metric.push_back(metric ? 1 : 0);
+    };
+    for (const std::size_t k : spans)
+        for (std::size_t j = 0; j < per; ++j)
+            add(k, u[k] + (u[k + 1] - u[k]) * static_cast<double>(j) / static_cast<double>(per), j % 2 == 0);
+    if (!spans.empty()) add(spans.back(), u[spans.back() + 1], true);
+    return cs;
+}
+
+std::vector<double> sample_curvature(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t dim) {
+    std::vector<double> k(cs.first.size());
+    for (std::size_t j = 0; j < k.size(); ++j) k[j] = kappa_of(at_sample(cs, j, q, dim));
+    return k;
+}
+
+double metric_mean(const CurvatureSamples& cs, const std::vector<double>& kappa) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t j = 0; j < kappa.size(); ++j)
+        if (cs.metric[j]) sum += kappa[j], ++count;
+    return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t n,
+                               std::size_t dim, double floor) {
+    const std::size_t p = cs.p;
+    const std::size_t ld = (p + 1) * dim;
+    CurvatureModel m{BandMatrix(n * dim, ld - 1), std::vector<double>(n * dim, 0.0), 0.0};
+    std::array<double, max_p1 * 3 * 3> gj{};  // G_j: dim rows x ld columns
+    for (std::size_t j = 0; j < cs.first.size(); ++j) {
+        const Derivs d = at_sample(cs, j, q, dim);
+        double s2 = 0.0, dot = 0.0;
+        for (std::size_t c = 0; c < 3; ++c) s2 += d.d1[c] * d.d1[c], dot += d.d1[c] * d.d2[c];
+        if (!(s2 > 1e-24)) continue;
+        const double s4 = s2 * s2, s6 = s4 * s2;
+        // r = d2 / s^2 - d1 (d1.d2) / s^4 (|r| = kappa), and its derivatives.
+        std::array<double, 3> r{};
+        std::array<double, 9> a{}, b{};  // dr/dd1, dr/dd2
+        for (std::size_t x = 0; x < dim; ++x) {
+            r[x] = d.d2[x] / s2 - d.d1[x] * dot / s4;
+            for (std::size_t y = 0; y < dim; ++y) {
+                const double id = x == y ? 1.0 : 0.0;
+                b[x * 3 + y] = id / s2 - d.d1[x] * d.d1[y] / s4;
+                a[x * 3 + y] = -2.0 * d.d2[x] * d.d1[y] / s4 - (dot * id + d.d1[x] * d.d2[y]) / s4 +
+                               4.0 * d.d1[x] * dot * d.d1[y] / s6;
+            }
+        }
+        double k2 = 0.0;
+        for (std::size_t x = 0; x < dim; ++x) k2 += r[x] * r[x];
+        const double c_j = 1.0 / std::max(std::sqrt(k2), floor);
+        m.value += c_j * k2;
+        const double* w1 = &cs.d1[j * (p + 1)];
+        const double* w2 = &cs.d2[j * (p + 1)];
+        for (std::size_t x = 0; x < dim; ++x)
+            for (std::size_t l = 0; l <= p; ++l)
+                for (std::size_t y = 0; y < dim; ++y)
+                    gj[x * ld + l * dim + y] = w1[l] * a[x * 3 + y] + w2[l] * b[x * 3 + y];
+        const std::size_t base = cs.first[j] * dim;
+        for (std::size_t u = 0; u < ld; ++u) {
+            double gr = 0.0;
+            for (std::size_t x = 0; x < dim; ++x) gr += gj[x * ld + u] * r[x];
+            m.b[base + u] += c_j * gr;
+            for (std::size_t v = 0; v <= u; ++v) {
+                double gg = 0.0;
+                for (std::size_t x = 0; x < dim; ++x) gg += gj[x * ld + u] * gj[x * ld + v];
+                m.h.at(base + u, u - v) += c_j * gg;
+            }
+        }
+    }
+    return m;
+}
+
+}  // namespace tpsmooth::smooth::detail
