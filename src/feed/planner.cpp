@@ -99,6 +99,23 @@ double min_vlim(const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
                              c.vlim.begin() + static_cast<std::ptrdiff_t>(b) + 1);
 }
 
+// An upper bound of the segment's speed at distance x, cheap to evaluate:
+// the peak speed, and what |a| <= A allows from either end (v^2 grows by at
+// most 2 A per mm). Samples whose vlim is above it need no exact speed.
+double speed_bound(const Segment& g, double x) {
+    const double A2 = 2.0 * std::max(g.up.peak_accel, g.down.peak_accel);  // the segment's largest |a|, twice
+    return std::min({g.vp, std::sqrt(g.v0 * g.v0 + A2 * x), std::sqrt(g.v1 * g.v1 + A2 * (g.length - x))});
+}
+
+// True when the sample may exceed vlim: the exact speed only when the bound
+// (with a margin for rounding) does not already settle it.
+bool above_vlim(const Segment& g, double x, double vlim, double& v) {
+    const double limit = vlim * (1.0 + tol::feed_vlim_rel);
+    if (speed_bound(g, x) * (1.0 + 1e-9) < limit) return false;
+    v = g.speed_at_distance(x);
+    return v > limit;
+}
+
 struct Violation {
     std::size_t sample = 0;
     double ratio = 1.0;  // vlim / v at the worst sample, < 1
@@ -108,8 +125,8 @@ struct Violation {
 std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
     std::optional<Violation> worst;
     for (std::size_t m = a + 1; m < b; ++m) {
-        const double v = g.speed_at_distance(c.s[m] - c.s[a]);
-        if (v > c.vlim[m] * (1.0 + tol::feed_vlim_rel)) {
+        double v = 0.0;
+        if (above_vlim(g, c.s[m] - c.s[a], c.vlim[m], v)) {
             const double r = c.vlim[m] / v;
             if (!worst || r < worst->ratio) worst = Violation{m, r};
         }
@@ -119,8 +136,9 @@ std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, st
 
 // True when the segment stays under vlim at samples [from, to] (offsets from a).
 bool fits(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t from, std::size_t to) {
+    double v = 0.0;
     for (std::size_t m = from; m <= to; ++m)
-        if (g.speed_at_distance(c.s[m] - c.s[a]) > c.vlim[m] * (1.0 + tol::feed_vlim_rel)) return false;
+        if (above_vlim(g, c.s[m] - c.s[a], c.vlim[m], v)) return false;
     return true;
 }
 

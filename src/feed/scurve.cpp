@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tpsmooth::feed {
 
@@ -52,28 +53,61 @@ MotionState Ramp::at(double tau) const {
     return m;
 }
 
-double Ramp::time_at_distance(double x) const {
-    const double total = duration();
-    const double d = distance();
-    if (x <= 0.0) return 0.0;
-    if (x >= d) return total;
-    double lo = 0.0, hi = total;
-    const double mean = 0.5 * (v0 + v1);
-    double tau = mean > 0.0 ? std::clamp(x / mean, lo, hi) : 0.5 * total;
-    for (int k = 0; k < 200; ++k) {
-        const MotionState m = at(tau);
-        const double f = m.s - x;
-        if (f > 0.0)
-            hi = tau;
-        else
-            lo = tau;
-        if (std::abs(f) <= 1e-15 * std::max(1.0, d) || hi - lo <= 1e-16 * std::max(1.0, total)) break;
-        double next = m.v > 0.0 ? tau - f / m.v : lo - 1.0;
+namespace {
+
+// The tau in [0, hi] with c1 tau + c3 tau^3 / 6 = y, where the derivative
+// c1 + c3 tau^2 / 2 (the speed of a jerk phase) is >= 0 on [0, hi]: Newton
+// kept inside the bracket, a few steps from a close start.
+double solve_jerk_phase(double c1, double c3, double y, double hi) {
+    double lo = 0.0;
+    // Start where Newton converges monotonically: from above when the cubic
+    // is convex (both y/c1 and the pure-jerk time are above the root), from
+    // below when it is concave (y/c1 is below it).
+    double tau = c1 > 0.0 ? y / c1 : std::cbrt(6.0 * y / std::abs(c3));
+    if (c3 > 0.0) tau = std::min(tau, std::cbrt(6.0 * y / c3));
+    if (!(tau > lo && tau < hi)) tau = 0.5 * (lo + hi);
+    for (int k = 0; k < 100; ++k) {
+        const double f = c1 * tau + c3 * tau * tau * tau / 6.0 - y;
+        if (f == 0.0) return tau;
+        (f > 0.0 ? hi : lo) = tau;
+        const double fp = c1 + 0.5 * c3 * tau * tau;
+        double next = fp > 0.0 ? tau - f / fp : lo - 1.0;
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
+        if (std::abs(next - tau) <= 4.0 * std::numeric_limits<double>::epsilon() * tau || next == tau) return next;
         tau = next;
     }
     return tau;
 }
+
+}  // namespace
+
+Ramp::Position Ramp::position_at_distance(double x) const {
+    const double total = duration();
+    const double d = distance();
+    if (x <= 0.0) return {0.0, v0};
+    if (x >= d) return {total, v1};
+    // The three phases in distance: jerk, constant acceleration, jerk
+    // (mirrored about the end), each solved for its own local time.
+    const double sg = v1 >= v0 ? 1.0 : -1.0;
+    const double s1 = v0 * tj + sg * jerk * tj * tj * tj / 6.0;
+    const double vj = v0 + 0.5 * sg * peak_accel * tj;
+    const double s2 = s1 + vj * ta + 0.5 * sg * peak_accel * ta * ta;
+    if (x <= s1) {
+        const double tau = solve_jerk_phase(v0, sg * jerk, x, tj);
+        return {tau, v0 + 0.5 * sg * jerk * tau * tau};
+    }
+    if (x <= s2 && ta > 0.0) {
+        // vj u + sg a u^2 / 2 = x - s1: the root without cancellation.
+        const double y = x - s1;
+        const double v = std::sqrt(std::max(0.0, vj * vj + 2.0 * sg * peak_accel * y));
+        const double u = vj + v > 0.0 ? 2.0 * y / (vj + v) : 0.0;
+        return {tj + u, v};
+    }
+    const double w = solve_jerk_phase(v1, -sg * jerk, d - x, tj);
+    return {total - w, v1 - 0.5 * sg * jerk * w * w};
+}
+
+double Ramp::time_at_distance(double x) const { return position_at_distance(x).tau; }
 
 double ramp_distance(double v0, double v1, const FeedLimits& limits) {
     return Ramp::make(v0, v1, limits.accel, limits.jerk).distance();
@@ -154,9 +188,9 @@ MotionState Segment::at(double tau) const {
 
 double Segment::speed_at_distance(double x) const {
     const double d_up = up.distance();
-    if (x <= d_up) return up.at(up.time_at_distance(x)).v;
+    if (x <= d_up) return up.position_at_distance(x).v;
     if (x <= d_up + cruise) return vp;
-    return down.at(down.time_at_distance(x - d_up - cruise)).v;
+    return down.position_at_distance(x - d_up - cruise).v;
 }
 
 }  // namespace tpsmooth::feed

@@ -56,7 +56,9 @@ public:
 private:
     static Vec3 casteljau(const std::array<Vec3, 8>& pts, int n, double u) {
         if (n <= 0) return Vec3::Zero();
-        std::array<Vec3, 8> q = pts;
+        // Only the n points in use are copied (this is the planner's inner loop).
+        std::array<Vec3, 8> q;
+        for (int i = 0; i < n; ++i) q[static_cast<std::size_t>(i)] = pts[static_cast<std::size_t>(i)];
         for (int r = 1; r < n; ++r)
             for (int i = 0; i < n - r; ++i)
                 q[static_cast<std::size_t>(i)] = (1.0 - u) * q[static_cast<std::size_t>(i)] + u * q[static_cast<std::size_t>(i) + 1];

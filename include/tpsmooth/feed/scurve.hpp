@@ -34,6 +34,14 @@ struct Ramp {
     MotionState at(double tau) const;
     // Time at which the ramp has covered distance x in [0, distance()].
     double time_at_distance(double x) const;
+    // That time and the speed there, solved phase by phase: closed form in
+    // the constant-acceleration phase, a few bracketed Newton steps on the
+    // cubic of a jerk phase.
+    struct Position {
+        double tau = 0.0;
+        double v = 0.0;
+    };
+    Position position_at_distance(double x) const;
 };
 
 // Distance the ramp v0 -> v1 needs.
