@@ -8,11 +8,20 @@
 //   (smooth/program.hpp). Other inputs keep the paper method as default.
 // - Passes (smoothing and planning) run on --jobs threads; results land in
 //   pass order, so the output does not depend on the thread count.
+// - G-code to G-code streams: passes are read, smoothed and written one by
+//   one through a window of at most 16 passes (and --max-memory) in flight,
+//   so memory follows the largest pass, not the program; the output is the
+//   same as the whole-program path (tested) and still written atomically.
 // - Progress on stderr only when stderr is a terminal.
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 
 #include <fmt/core.h>
@@ -24,6 +33,8 @@
 #include "output.hpp"
 #include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/atomic_file.hpp"
+#include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/report/html.hpp"
 #include "tpsmooth/smooth/program.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
@@ -39,6 +50,7 @@ struct SmoothArgs {
     std::string method;  // empty: optimal for G-code input, paper otherwise
     smooth::SmoothOptions options;
     int jobs = 0;
+    std::size_t max_memory_mib = 4096;  // --max-memory
     bool fix_ends = false;
     bool free_ends = false;
     bool json = false;
@@ -81,6 +93,29 @@ public:
                    std::string(width - filled, ' '), done, total, rate, left);
         if (done == total) fmt::print(stderr, "\n");
         std::fflush(stderr);
+    }
+
+    // Streaming: the total number of passes is not known until the end, so
+    // the bar and the time left follow the bytes read.
+    void stream(std::size_t done, std::size_t bytes, std::uintmax_t total_bytes) {
+        if (!enabled_) return;
+        const auto now = std::chrono::steady_clock::now();
+        const bool end = total_bytes > 0 && bytes >= total_bytes;
+        if (!end && now - last_ < std::chrono::milliseconds(100)) return;
+        last_ = now;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double fraction = total_bytes > 0 ? std::min(1.0, static_cast<double>(bytes) / static_cast<double>(total_bytes)) : 0.0;
+        const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+        const double left = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+        constexpr std::size_t width = 30;
+        const auto filled = static_cast<std::size_t>(static_cast<double>(width) * fraction);
+        fmt::print(stderr, "\r[{}{}] {} passes, {:.0f} % of {:.1f} MB, {:.1f}/s, {:.0f} s left ", std::string(filled, '#'),
+                   std::string(width - filled, ' '), done, 100.0 * fraction, static_cast<double>(total_bytes) / 1e6,
+                   rate, left);
+        std::fflush(stderr);
+    }
+    void stream_end() {
+        if (enabled_) fmt::print(stderr, "\n");
     }
 
 private:
@@ -126,6 +161,113 @@ void print_pass(std::size_t index, std::size_t count, double tolerance, const Pa
     }
 }
 
+// Smooths one pass and measures it before and after (on a worker thread).
+PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::ProgramOptions& popts,
+                        const SmoothArgs& args, bool gcode_in) {
+    const auto t0 = std::chrono::steady_clock::now();
+    smooth::PassOutcome outcome = [&] {
+        try {
+            return smooth::smooth_pass(pass, popts);
+        } catch (const Unsupported& e) {
+            std::string msg = e.what();
+            if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
+            throw smooth::PassUnsupported(index, msg);
+        }
+    }();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
+    // A pass kept as programmed claims no change of time (its polyline's
+    // corners are the controller's blending business, not ours).
+    PassReport r{outcome.result, before,
+                 outcome.unchanged ? before : analysis::measure(outcome.result.path, args.metrics), seconds,
+                 std::nullopt};
+    if (gcode_in) r.program = std::move(outcome);
+    return r;
+}
+
+[[noreturn]] void rethrow_with_line(const SmoothArgs& args, const smooth::PassUnsupported& e, std::size_t source_line) {
+    const std::string where = source_line ? fmt::format("{}:{}:1", args.in, source_line)
+                                          : fmt::format("{}: pass {}", args.in, e.pass() + 1);
+    std::string msg = e.what();
+    if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
+    throw Error(fmt::format("{}: error: {}", where, msg));
+}
+
+void add_visual(report::ReportData& visual, std::size_t i, const io::Pass& pass, const PassReport& report,
+                double tolerance) {
+    const smooth::SmoothResult& r = report.result;
+    visual.passes.push_back({pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
+                                              : fmt::format("pass {}", i + 1),
+                             pass.path, r.path, tolerance, r.deviation_certified, r.deviation_sampled,
+                             report.cpu_seconds, r.iterations, r.note});
+}
+
+// Bytes of memory one pass of `moves` moves may take while it is smoothed
+// and planned (interpolant, programmed polyline, smoother's banded systems,
+// vlim samples of both plans), generously: the unit of --max-memory.
+constexpr std::size_t bytes_per_move = 4096;
+
+// G-code to G-code: the file is read, smoothed and written pass by pass,
+// with a bounded window of passes in flight, into the temporary output file.
+std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
+                                         report::ReportData& visual) {
+    const bool visual_wanted = !args.report.empty() || !args.svg_dir.empty();
+    std::ifstream in(args.in, std::ios::binary);
+    if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
+    std::error_code ec;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(args.in, ec);
+    const std::size_t budget = args.max_memory_mib << 20;
+    io::ReadOptions read = args.input.read;
+    read.max_pass_moves = std::max<std::size_t>(1, budget / bytes_per_move);
+
+    std::vector<PassReport> reports;
+    Progress progress(::isatty(STDERR_FILENO) != 0);
+    std::size_t read_bytes = 0;
+    io::write_file_atomically(args.out, [&](std::ostream& out) {
+        io::GcodeItemWriter writer(out, args.output.write);
+        // The window does not depend on --jobs: the same output and the same
+        // first error for any number of threads.
+        smooth::OrderedPipeline pipeline(args.jobs, std::max(16, 2 * args.jobs), budget);
+        std::size_t passes = 0;
+        io::read_gcode(
+            in, args.in, read,
+            [&](io::GcodeItem&& item) {
+                if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
+                    pipeline.submit({}, [&writer, text = std::move(v->text)] { writer.verbatim(text); });
+                    return;
+                }
+                const std::size_t index = passes++;
+                auto pass = std::make_shared<io::Pass>(std::move(std::get<io::Pass>(item)));
+                auto report = std::make_shared<std::optional<PassReport>>();
+                const std::size_t moves = pass->programmed ? pass->programmed->size() : pass->path.size();
+                pipeline.submit(
+                    [&, pass, report, index] {
+                        try {
+                            *report = process_pass(*pass, index, popts, args, true);
+                        } catch (const smooth::PassUnsupported& e) {
+                            rethrow_with_line(args, e, pass->source_line);
+                        }
+                    },
+                    [&, pass, report, index] {
+                        PassReport& r = **report;
+                        if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
+                        pass->path = r.result.path;
+                        writer.pass(*pass);
+                        // Written: only its figures are kept (a two-point placeholder path).
+                        if (!visual_wanted) r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
+                        reports.push_back(std::move(r));
+                        progress.stream(reports.size(), read_bytes, file_bytes);
+                    },
+                    moves * bytes_per_move);
+            },
+            [&](std::size_t bytes) { read_bytes = bytes; });
+        pipeline.finish();
+        writer.finish();
+        progress.stream_end();
+    });
+    return reports;
+}
+
 int run_smooth(SmoothArgs& args) {
     const io::Format in_format = io::format_for(args.in, args.input.format);
     const bool gcode_in = in_format == io::Format::gcode;
@@ -138,7 +280,6 @@ int run_smooth(SmoothArgs& args) {
     if (!gcode_in && !args.options.fix_ends) args.options.fix_ends = *method == smooth::Method::optimal;
     args.metrics.precision = args.options.precision;
     check_not_overwriting_input(args.in, args.out, args.output.in_place);
-    io::Program program = load(args.in, args.input);
 
     smooth::ProgramOptions popts;
     popts.method = *method;
@@ -149,62 +290,35 @@ int run_smooth(SmoothArgs& args) {
         popts.chord = args.output.write.chord;
         popts.chord_everywhere = args.output.write.gcode_style == io::GcodeStyle::g1;
     }
-
-    const std::size_t n = program.passes.size();
-    std::vector<std::optional<PassReport>> slots(n);
-    Progress progress(::isatty(STDERR_FILENO) != 0);
-    std::mutex progress_mutex;
-    std::size_t done = 0;
-    try {
-        smooth::parallel_for(n, args.jobs, [&](std::size_t i) {
-            const io::Pass& pass = program.passes[i];
-            const auto t0 = std::chrono::steady_clock::now();
-            smooth::PassOutcome outcome = [&] {
-                try {
-                    return smooth::smooth_pass(pass, popts);
-                } catch (const Unsupported& e) {
-                    std::string msg = e.what();
-                    if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-                    throw smooth::PassUnsupported(i, msg);
-                }
-            }();
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
-            // A pass kept as programmed claims no change of time (its polyline's
-            // corners are the controller's blending business, not ours).
-            PassReport r{outcome.result, before,
-                         outcome.unchanged ? before : analysis::measure(outcome.result.path, args.metrics), seconds,
-                         std::nullopt};
-            if (gcode_in) r.program = std::move(outcome);
-            slots[i] = std::move(r);
-            const std::lock_guard lock(progress_mutex);
-            progress.update(++done, n);
-        });
-    } catch (const smooth::PassUnsupported& e) {
-        const io::Pass& pass = program.passes[e.pass()];
-        const std::string where = pass.source_line ? fmt::format("{}:{}:1", args.in, pass.source_line)
-                                                   : fmt::format("{}: pass {}", args.in, e.pass() + 1);
-        std::string msg = e.what();
-        if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-        throw Error(fmt::format("{}: error: {}", where, msg));
-    }
-    std::vector<PassReport> reports;
-    reports.reserve(n);
     report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
                               args.options.precision, {}, {}};
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!args.report.empty() || !args.svg_dir.empty()) {
-            const io::Pass& pass = program.passes[i];
-            const smooth::SmoothResult& r = slots[i]->result;
-            visual.passes.push_back({pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
-                                                      : fmt::format("pass {}", i + 1),
-                                     pass.path, r.path, args.options.tolerance, r.deviation_certified,
-                                     r.deviation_sampled, slots[i]->cpu_seconds, r.iterations, r.note});
+    std::vector<PassReport> reports;
+    if (gcode_in && gcode_out) {
+        reports = smooth_streaming(args, popts, visual);
+    } else {
+        io::Program program = load(args.in, args.input);
+        const std::size_t n = program.passes.size();
+        std::vector<std::optional<PassReport>> slots(n);
+        Progress progress(::isatty(STDERR_FILENO) != 0);
+        std::mutex progress_mutex;
+        std::size_t done = 0;
+        try {
+            smooth::parallel_for(n, args.jobs, [&](std::size_t i) {
+                slots[i] = process_pass(program.passes[i], i, popts, args, gcode_in);
+                const std::lock_guard lock(progress_mutex);
+                progress.update(++done, n);
+            });
+        } catch (const smooth::PassUnsupported& e) {
+            rethrow_with_line(args, e, program.passes[e.pass()].source_line);
         }
-        program.passes[i].path = slots[i]->result.path;
-        reports.push_back(std::move(*slots[i]));
+        reports.reserve(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!args.report.empty() || !args.svg_dir.empty()) add_visual(visual, i, program.passes[i], *slots[i], args.options.tolerance);
+            program.passes[i].path = slots[i]->result.path;
+            reports.push_back(std::move(*slots[i]));
+        }
+        save(args.out, program, args.output);
     }
-    save(args.out, program, args.output);
     if (!args.report.empty()) report::write_html(args.report, visual);
     if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);
 
@@ -273,6 +387,11 @@ void register_smooth(CLI::App& app, Action& action) {
         ->check(CLI::IsMember({"paper", "optimal"}));
     cmd->add_option("--jobs,-j", args->jobs, "Passes smoothed in parallel (default: all hardware threads)")
         ->check(CLI::Range(1, 4096));
+    cmd->add_option("--max-memory", args->max_memory_mib,
+                    "G-code: memory bound in MiB for the passes in flight; a pass that alone would need more "
+                    "(4 KiB per move) is an error")
+        ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 24))
+        ->capture_default_str();
     cmd->add_option("--alpha", args->options.alpha, "Paper: apex weight of eq. 3.7")
         ->check(CLI::Range(0.0, 1e6))
         ->capture_default_str();

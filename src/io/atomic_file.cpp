@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -51,15 +52,30 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     });
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::size_t max_bytes) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw IoError(path, "is a directory, expected a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
-    std::ostringstream ss;
-    ss << in.rdbuf();
+    auto too_big = [&](std::uintmax_t bytes) {
+        return IoError(path, fmt::format("file of {} MiB or more, expected at most {} MiB for a file read whole "
+                                         "(`tpsmooth smooth` streams G-code to G-code)",
+                                         bytes >> 20, max_bytes >> 20));
+    };
+    std::string text;
+    const std::uintmax_t size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+    if (!ec && size > max_bytes) throw too_big(size);
+    if (!ec && size > 0) text.reserve(static_cast<std::size_t>(size));
+    // Chunks, so that a pipe or a growing file is bounded too.
+    std::vector<char> chunk(std::size_t{1} << 20);
+    while (in) {
+        in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+        const auto got = static_cast<std::size_t>(in.gcount());
+        if (text.size() + got > max_bytes) throw too_big(text.size() + got);
+        text.append(chunk.data(), got);
+    }
     if (in.bad()) throw IoError(path, "read failed");
-    return std::move(ss).str();
+    return text;
 }
 
 }  // namespace tpsmooth::io

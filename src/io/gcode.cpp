@@ -34,6 +34,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <istream>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -144,11 +146,16 @@ BSpline pinned_ends(const BSpline& s, const Vec3& start, const Vec3& end) {
     return s.with_control_points(std::move(p));
 }
 
-class Reader {
-public:
-    Reader(const std::string& file, const ReadOptions& options) : file_(file), options_(options) {}
+}  // namespace
 
-    Program read(std::string_view text);
+class GcodeLineReader::Reader {
+public:
+    Reader(const std::string& file, const ReadOptions& options, std::function<void(GcodeItem&&)> emit)
+        : file_(file), options_(options), emit_(std::move(emit)) {}
+
+    void line(std::string_view text);
+    void finish();
+    std::string units() const { return units_.value_or("mm"); }
 
 private:
     struct Run {
@@ -164,7 +171,7 @@ private:
     }
 
     void process(std::string_view text);
-    void verbatim(std::string_view text) { program_.items.emplace_back(VerbatimLine{std::string(text)}); }
+    void verbatim(std::string_view text) { emit_(GcodeItem{VerbatimLine{std::string(text)}}); }
     void hold(std::string_view text) {
         if (run_.open) {
             pending_.emplace_back(text);
@@ -181,7 +188,9 @@ private:
 
     const std::string file_;
     ReadOptions options_;
+    std::function<void(GcodeItem&&)> emit_;
     int line_number_ = 0;
+    bool any_text_ = false;
     bool ended_ = false;
 
     bool inch_ = false;
@@ -205,38 +214,33 @@ private:
 
     Run run_;
     std::vector<std::string> pending_;
-    Program program_;
 };
 
-Program Reader::read(std::string_view text) {
-    bool any = false;
-    for (const char c : text) {
-        if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
-            any = true;
-            break;
-        }
+void GcodeLineReader::Reader::line(std::string_view text) {
+    ++line_number_;
+    if (line_number_ == 1) text = detail::without_bom(text);
+    if (text.size() > options_.max_line_length) {
+        fail(static_cast<int>(options_.max_line_length) + 1,
+             fmt::format("line longer than {} characters, expected G-code lines (LinuxCNC reads at most 255)",
+                         options_.max_line_length));
     }
-    if (!any) throw ParseError(file_, 1, 1, "empty file, expected G-code");
-    std::size_t begin = 0;
-    while (begin < text.size()) {
-        std::size_t end = text.find('\n', begin);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(begin, end - begin);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        ++line_number_;
-        process(line);
-        begin = end + 1;
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    if (!any_text_) {
+        for (const char c : text) any_text_ = any_text_ || (c != ' ' && c != '\t' && c != '\r');
     }
+    process(text);
+}
+
+void GcodeLineReader::Reader::finish() {
+    if (!any_text_) throw ParseError(file_, 1, 1, "empty file, expected G-code");
     if (in_nurbs_) {
         throw ParseError(file_, nurbs_line_, nurbs_column_,
                          "G5.2 NURBS block not closed, expected G5.3 after its control points");
     }
     close_run();
-    program_.units = units_.value_or("mm");
-    return std::move(program_);
 }
 
-void Reader::close_run() {
+void GcodeLineReader::Reader::close_run() {
     if (run_.open && !run_.pieces.empty()) {
         std::vector<BSpline> parts;
         std::vector<BSpline> programmed;  // same parts, G1 runs as polylines
@@ -264,21 +268,20 @@ void Reader::close_run() {
         }
         flush_points();
         BSpline path = parts.size() == 1 ? parts.front() : concatenate(parts);
-        program_.items.emplace_back(PassRef{program_.passes.size()});
         Pass pass{std::move(path)};
         if (any_line) pass.programmed = programmed.size() == 1 ? programmed.front() : concatenate(programmed);
         if (any_arc) pass.programmed_error = tol::arc_to_cubic;
         pass.source_line = run_.first_line;
         pass.source_line_end = run_.last_line;
         pass.gcode = run_.state;
-        program_.passes.push_back(std::move(pass));
+        emit_(GcodeItem{std::move(pass)});
     }
     run_ = Run{};
     for (const std::string& line : pending_) verbatim(line);
     pending_.clear();
 }
 
-Vec3 Reader::target(const std::array<const Word*, 26>& w) const {
+Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const {
     Vec3 end = pos_;
     const char axes[3] = {'X', 'Y', 'Z'};
     for (int a = 0; a < 3; ++a) {
@@ -290,7 +293,7 @@ Vec3 Reader::target(const std::array<const Word*, 26>& w) const {
     return end;
 }
 
-void Reader::require_known_start(int column) const {
+void GcodeLineReader::Reader::require_known_start(int column) const {
     const char axes[3] = {'X', 'Y', 'Z'};
     for (int a = 0; a < 3; ++a) {
         if (unknown_since_[static_cast<std::size_t>(a)] != 0) {
@@ -301,7 +304,7 @@ void Reader::require_known_start(int column) const {
     }
 }
 
-Piece Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const {
+Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const {
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
     const std::string name = g_name(mode);
     if (plane_ != 170) {
@@ -403,7 +406,7 @@ Piece Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Ve
     return piece;
 }
 
-void Reader::add_piece(Piece piece, bool feed_word, std::size_t first_line) {
+void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t first_line) {
     if (run_.open && !run_.pieces.empty()) {
         const Vec3 a = end_tangent(run_.pieces.back());
         const Vec3 b = start_tangent(piece);
@@ -424,9 +427,16 @@ void Reader::add_piece(Piece piece, bool feed_word, std::size_t first_line) {
         run_.state.start_position = piece.start;
     }
     pending_.clear();  // comments and zero-length moves inside a pass belong to it
+    if (options_.max_pass_moves > 0 && run_.pieces.size() >= options_.max_pass_moves) {
+        fail(1, fmt::format("pass starting at line {} has more than {} moves, expected at most {} moves per pass "
+                            "(the memory bound: split the pass, or raise --max-memory)",
+                            run_.first_line, options_.max_pass_moves, options_.max_pass_moves));
+    }
     run_.pieces.push_back(std::move(piece));
     run_.last_line = static_cast<std::size_t>(line_number_);
 }
+
+namespace {
 
 // The line without the characters of `removed` words, spaces collapsed;
 // empty when nothing but N numbers and comments would remain.
@@ -455,7 +465,9 @@ std::string rest_of_line(std::string_view text, const LexedLine& line, const std
     return out;
 }
 
-void Reader::process(std::string_view text) {
+}  // namespace
+
+void GcodeLineReader::Reader::process(std::string_view text) {
     if (ended_) {
         verbatim(text);
         return;
@@ -828,10 +840,86 @@ void Reader::process(std::string_view text) {
     ended_ = program_end;
 }
 
+GcodeLineReader::GcodeLineReader(const std::string& file_name, const ReadOptions& options,
+                                 std::function<void(GcodeItem&&)> emit)
+    : reader_(std::make_unique<Reader>(file_name, options, std::move(emit))) {}
+
+GcodeLineReader::~GcodeLineReader() = default;
+
+void GcodeLineReader::line(std::string_view text) { reader_->line(text); }
+void GcodeLineReader::finish() { reader_->finish(); }
+std::string GcodeLineReader::units() const { return reader_->units(); }
+
+namespace {
+
+// Appends items to a whole program.
+std::function<void(GcodeItem&&)> collect_into(Program& program) {
+    return [&program](GcodeItem&& item) {
+        if (auto* v = std::get_if<VerbatimLine>(&item)) {
+            program.items.emplace_back(std::move(*v));
+        } else {
+            program.items.emplace_back(PassRef{program.passes.size()});
+            program.passes.push_back(std::move(std::get<Pass>(item)));
+        }
+    };
+}
+
 }  // namespace
 
 Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options) {
-    return Reader(file_name, options).read(detail::without_bom(text));
+    Program program;
+    GcodeLineReader reader(file_name, options, collect_into(program));
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+        std::size_t end = text.find('\n', begin);
+        if (end == std::string_view::npos) end = text.size();
+        reader.line(text.substr(begin, end - begin));
+        begin = end + 1;
+    }
+    reader.finish();
+    program.units = reader.units();
+    return program;
+}
+
+void read_gcode(std::istream& in, const std::string& file_name, const ReadOptions& options,
+                const std::function<void(GcodeItem&&)>& emit, const std::function<void(std::size_t)>& bytes_read,
+                std::size_t chunk_bytes) {
+    GcodeLineReader reader(file_name, options, emit);
+    // A line is assembled in `line` only when it straddles two chunks; a
+    // line longer than the limit is refused before it is all in memory.
+    const std::size_t chunk = std::max<std::size_t>(chunk_bytes, 1);
+    std::vector<char> buffer(chunk);
+    std::string line;
+    std::size_t total = 0;
+    const std::size_t limit = options.max_line_length + 1;  // + '\r'
+    while (in) {
+        in.read(buffer.data(), static_cast<std::streamsize>(chunk));
+        const auto got = static_cast<std::size_t>(in.gcount());
+        if (got == 0) break;
+        total += got;
+        std::string_view data(buffer.data(), got);
+        std::size_t begin = 0;
+        while (begin < data.size()) {
+            const std::size_t end = data.find('\n', begin);
+            if (end == std::string_view::npos) {
+                line.append(data.substr(begin));
+                if (line.size() > limit) reader.line(line);  // throws: too long
+                break;
+            }
+            if (line.empty()) {
+                reader.line(data.substr(begin, end - begin));
+            } else {
+                line.append(data.substr(begin, end - begin));
+                reader.line(line);
+                line.clear();
+            }
+            begin = end + 1;
+        }
+        if (bytes_read) bytes_read(total);
+    }
+    if (in.bad()) throw IoError(file_name, "reading failed");
+    if (!line.empty()) reader.line(line);
+    reader.finish();
 }
 
 }  // namespace tpsmooth::io

@@ -46,7 +46,6 @@ constexpr double default_feed = 1000.0;   // mm/min, programs without G-code sta
 constexpr double safe_height = 5.0;       // mm above the highest point of the program
 constexpr double start_gap = 1e-6;        // mm: a pass not starting at the current point is reached by G1
 
-constexpr int mode_unknown = -2;
 constexpr int mode_none = -1;
 
 class PassWriter {
@@ -160,45 +159,43 @@ private:
     std::optional<double> feed_;
 };
 
-// True when a verbatim line after the pass moves by the modal motion mode
-// (axis words and no motion word) before any line that sets one.
-bool modal_motion_needed(const Program& program, std::size_t from) {
-    for (std::size_t k = from; k < program.items.size(); ++k) {
-        const auto* v = std::get_if<VerbatimLine>(&program.items[k]);
-        if (v == nullptr) return false;
-        detail::LexedLine line;
-        try {
-            line = detail::lex_line(v->text, "", 0);
-        } catch (const ParseError&) {
-            return false;  // not G-code we read: not ours to judge
-        }
-        bool axes = false;
-        bool consumed = false;
-        for (const auto& w : line.words) {
-            if (w.letter == 'G') {
-                const int c = detail::code_times_ten(w.value);
-                if (c == 280 || c == 300 || c == 431 || c == 100 || c == 920) consumed = true;
-                else if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53 ||
-                         c == 800 || c == 330 || c == 331 || (c >= 380 && c <= 385) || c == 730 || c == 760 ||
-                         (c >= 810 && c <= 890))
-                    return false;
-            }
-            if (w.letter == 'M') {
-                const int c = detail::code_times_ten(w.value);
-                if (c == 20 || c == 300) return false;
-            }
-            axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
-        }
-        if (axes && !consumed) return true;
+// Whether a verbatim line after a pass moves by the modal motion mode (axis
+// words and no motion word): true, false when it sets or ends the motion
+// mode (or is not G-code we read), std::nullopt when it does not tell.
+std::optional<bool> relies_on_modal_motion(const std::string& text) {
+    detail::LexedLine line;
+    try {
+        line = detail::lex_line(text, "", 0);
+    } catch (const ParseError&) {
+        return false;  // not G-code we read: not ours to judge
     }
-    return false;
+    bool axes = false;
+    bool consumed = false;
+    for (const auto& w : line.words) {
+        if (w.letter == 'G') {
+            const int c = detail::code_times_ten(w.value);
+            if (c == 280 || c == 300 || c == 431 || c == 100 || c == 920) consumed = true;
+            else if (c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 || c == 53 ||
+                     c == 800 || c == 330 || c == 331 || (c >= 380 && c <= 385) || c == 730 || c == 760 ||
+                     (c >= 810 && c <= 890))
+                return false;
+        }
+        if (w.letter == 'M') {
+            const int c = detail::code_times_ten(w.value);
+            if (c == 20 || c == 300) return false;
+        }
+        axes = axes || w.letter == 'X' || w.letter == 'Y' || w.letter == 'Z';
+    }
+    if (axes && !consumed) return true;
+    return std::nullopt;
 }
 
 void write_items(std::ostream& out, const Program& program, const WriteOptions& options) {
+    GcodeItemWriter writer(out, options);
     for (std::size_t k = 0; k < program.items.size(); ++k) {
         const auto& item = program.items[k];
         if (const auto* v = std::get_if<VerbatimLine>(&item)) {
-            out << v->text << '\n';
+            writer.verbatim(v->text);
             continue;
         }
         const std::size_t index = std::get<PassRef>(item).index;
@@ -206,26 +203,9 @@ void write_items(std::ostream& out, const Program& program, const WriteOptions& 
             throw Error(fmt::format("error: program item {} refers to pass {} of {}, expected an existing pass", k,
                                     index, program.passes.size()));
         }
-        const Pass& pass = program.passes[index];
-        const GcodeState& state = pass.gcode;
-        PassWriter writer(out, state.inch, options);
-        if (state.incremental) out << "G90\n";
-        std::optional<double> feed;
-        if (state.feed_word_in_pass && state.feed) feed = state.feed;
-        int mode = mode_unknown;
-        if ((pass.path.front() - state.start_position).norm() > start_gap) {
-            out << "G1 " << writer.xyz(pass.path.front());
-            if (feed) out << " F" << detail::format_number(*feed, 6);
-            out << '\n';
-            feed.reset();
-        }
-        mode = writer.write(pass.path, feed);
-        if (state.incremental) out << "G91\n";
-        const int after = state.motion_after;
-        if (after != mode && (after == 0 || after == 10) && modal_motion_needed(program, k + 1)) {
-            out << (after == 0 ? "G0\n" : "G1\n");
-        }
+        writer.pass(program.passes[index]);
     }
+    writer.finish();
 }
 
 void write_paths(std::ostream& out, const Program& program, const WriteOptions& options) {
@@ -254,6 +234,51 @@ void write_paths(std::ostream& out, const Program& program, const WriteOptions& 
 }
 
 }  // namespace
+
+GcodeItemWriter::GcodeItemWriter(std::ostream& out, const WriteOptions& options) : out_(out), options_(options) {}
+
+void GcodeItemWriter::settle(bool modal_needed) {
+    if (restore_ && modal_needed) out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
+    restore_.reset();
+    for (const std::string& line : held_) out_ << line << '\n';
+    held_.clear();
+}
+
+void GcodeItemWriter::verbatim(const std::string& text) {
+    if (restore_) {
+        const std::optional<bool> needed = relies_on_modal_motion(text);
+        if (!needed) {
+            held_.push_back(text);
+            return;
+        }
+        settle(*needed);
+    }
+    out_ << text << '\n';
+}
+
+void GcodeItemWriter::pass(const Pass& pass) {
+    settle(false);
+    const GcodeState& state = pass.gcode;
+    PassWriter writer(out_, state.inch, options_);
+    if (state.incremental) out_ << "G90\n";
+    std::optional<double> feed;
+    if (state.feed_word_in_pass && state.feed) feed = state.feed;
+    if ((pass.path.front() - state.start_position).norm() > start_gap) {
+        out_ << "G1 " << writer.xyz(pass.path.front());
+        if (feed) out_ << " F" << detail::format_number(*feed, 6);
+        out_ << '\n';
+        feed.reset();
+    }
+    const int mode = writer.write(pass.path, feed);
+    if (state.incremental) out_ << "G91\n";
+    const int after = state.motion_after;
+    if (after != mode && (after == 0 || after == 10)) restore_ = after;
+}
+
+void GcodeItemWriter::finish() {
+    settle(false);
+    if (!out_) throw Error("error: writing G-code failed, expected a writable stream");
+}
 
 void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options) {
     if (program.items.empty()) {

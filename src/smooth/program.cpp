@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -45,6 +46,117 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
     for (const std::exception_ptr& e : errors) {
         if (e) std::rethrow_exception(e);
     }
+}
+
+struct OrderedPipeline::Task {
+    std::function<void()> work;
+    std::function<void()> then;
+    std::size_t bytes = 0;
+    bool done = false;  // guarded by Shared::mutex
+    std::exception_ptr error;
+};
+
+struct OrderedPipeline::Shared {
+    std::mutex mutex;
+    std::condition_variable queued;  // work for the threads, or stop
+    std::condition_variable done;    // a task's work finished
+    std::deque<std::shared_ptr<Task>> work;
+    bool stop = false;
+};
+
+OrderedPipeline::OrderedPipeline(int jobs, std::size_t window, std::size_t budget)
+    : shared_(std::make_shared<Shared>()), window_(std::max<std::size_t>(window, 1)), budget_(budget) {
+    const std::size_t threads = jobs > 0 ? static_cast<std::size_t>(jobs) : std::max(1u, std::thread::hardware_concurrency());
+    if (threads <= 1) return;
+    for (std::size_t t = 0; t < threads; ++t) {
+        threads_.emplace_back([shared = shared_] {
+            for (;;) {
+                std::shared_ptr<Task> task;
+                {
+                    std::unique_lock lock(shared->mutex);
+                    shared->queued.wait(lock, [&] { return shared->stop || !shared->work.empty(); });
+                    if (shared->stop) return;
+                    task = std::move(shared->work.front());
+                    shared->work.pop_front();
+                }
+                std::exception_ptr error;
+                try {
+                    task->work();
+                } catch (...) {
+                    error = std::current_exception();
+                }
+                {
+                    const std::lock_guard lock(shared->mutex);
+                    task->error = error;
+                    task->done = true;
+                }
+                shared->done.notify_all();
+            }
+        });
+    }
+}
+
+OrderedPipeline::~OrderedPipeline() {
+    {
+        const std::lock_guard lock(shared_->mutex);
+        shared_->stop = true;
+        shared_->work.clear();
+    }
+    shared_->queued.notify_all();
+    for (std::thread& t : threads_) t.join();
+}
+
+void OrderedPipeline::pop_front() {
+    const std::shared_ptr<Task> task = std::move(order_.front());
+    order_.pop_front();
+    if (task->work) {
+        std::unique_lock lock(shared_->mutex);
+        shared_->done.wait(lock, [&] { return task->done; });
+        --in_flight_;
+        bytes_ -= task->bytes;
+    }
+    if (task->error) std::rethrow_exception(task->error);
+    if (task->then) task->then();
+}
+
+void OrderedPipeline::pass_on_ready() {
+    while (!order_.empty() && !order_.front()->work) pop_front();
+}
+
+void OrderedPipeline::submit(std::function<void()> work, std::function<void()> then, std::size_t bytes) {
+    auto task = std::make_shared<Task>();
+    task->work = std::move(work);
+    task->then = std::move(then);
+    if (task->work) {
+        // Make room first, so that the window holds at most window_ tasks.
+        while (!order_.empty() && (in_flight_ + 1 > window_ || (in_flight_ > 0 && bytes_ + bytes > budget_))) {
+            pop_front();
+            pass_on_ready();
+        }
+        task->bytes = bytes;
+        ++in_flight_;
+        bytes_ += bytes;
+        if (threads_.empty()) {
+            try {
+                task->work();
+            } catch (...) {
+                task->error = std::current_exception();
+            }
+            task->done = true;
+        } else {
+            {
+                const std::lock_guard lock(shared_->mutex);
+                shared_->work.push_back(task);
+            }
+            shared_->queued.notify_one();
+        }
+    }
+    order_.push_back(std::move(task));
+    pass_on_ready();
+}
+
+void OrderedPipeline::finish() {
+    while (!order_.empty()) pop_front();
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // Write a file so that readers see either the old content or the complete
 // new one: a temporary file in the same folder, renamed when complete.
 
+#include <cstddef>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -18,7 +19,12 @@ void write_file_atomically(const std::string& path, const std::function<void(std
 // `write` returns, and removed when it throws.
 void write_path_atomically(const std::string& path, const std::function<void(const std::string& temporary)>& write);
 
-// Reads a whole file. Throws IoError.
-std::string read_file(const std::string& path);
+// The largest file read whole into memory (every reader but the streaming
+// G-code one): larger files are refused with a clear error instead of
+// exhausting memory.
+inline constexpr std::size_t max_whole_file_bytes = std::size_t{1} << 30;
+
+// Reads a whole file. Throws IoError (also when it exceeds max_bytes).
+std::string read_file(const std::string& path, std::size_t max_bytes = max_whole_file_bytes);
 
 }  // namespace tpsmooth::io

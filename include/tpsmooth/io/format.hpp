@@ -3,6 +3,7 @@
 // Readers throw ParseError (FILE:LINE:COL) or IoError; writers write a
 // temporary file in the target folder and rename it when complete.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -15,6 +16,12 @@ enum class Format { json, csv, gcode, dxf };
 // Options that change how a file becomes passes.
 struct ReadOptions {
     double break_angle_deg = 30.0;  // G-code: split a pass at sharper corners
+    // G-code: longer lines are an error (LinuxCNC itself reads at most 255
+    // characters), so that a huge line fails cleanly instead of filling memory.
+    std::size_t max_line_length = 65536;
+    // G-code: a pass with more moves is an error (0: no limit); the bound
+    // that keeps one pass's smoothing within a memory budget.
+    std::size_t max_pass_moves = 0;
 };
 
 // How G-code is written.

@@ -1,10 +1,16 @@
 #pragma once
 // G-code, the LinuxCNC / RS274NGC dialect: reader (program -> passes and
-// verbatim lines) and writer (G5 cubic segments, G5.2 NURBS or G1 polylines).
+// verbatim lines) and writer (G5 cubic segments, G5.2 NURBS or G1 polylines),
+// both whole-program and streaming (one item at a time, in program order).
 
+#include <functional>
 #include <iosfwd>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include "tpsmooth/io/format.hpp"
 
@@ -13,7 +19,60 @@ namespace tpsmooth::io {
 // `file_name` is used in error messages only. Throws ParseError.
 Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options = {});
 
+// One item of a program as the reader completes it: a verbatim line, or a
+// whole pass (emitted when the line after its last move has been read).
+using GcodeItem = std::variant<VerbatimLine, Pass>;
+
+// The reader, one line at a time (without the '\n'): `emit` gets every item
+// in program order as soon as it is complete, so that memory is the current
+// pass, not the program. Throws ParseError.
+class GcodeLineReader {
+public:
+    GcodeLineReader(const std::string& file_name, const ReadOptions& options, std::function<void(GcodeItem&&)> emit);
+    ~GcodeLineReader();
+    GcodeLineReader(const GcodeLineReader&) = delete;
+    GcodeLineReader& operator=(const GcodeLineReader&) = delete;
+
+    void line(std::string_view text);
+    // End of input: emits the last pass and the lines after it.
+    void finish();
+    // "inch" when the program's first units word was G20, else "mm".
+    std::string units() const;
+
+    class Reader;
+
+private:
+    std::unique_ptr<Reader> reader_;
+};
+
+// Streams `in` through a GcodeLineReader in chunks of `chunk_bytes`;
+// `bytes_read` (optional) is told the bytes consumed so far after every
+// chunk. A line longer than options.max_line_length is refused before it is
+// all in memory. Throws ParseError, IoError.
+void read_gcode(std::istream& in, const std::string& file_name, const ReadOptions& options,
+                const std::function<void(GcodeItem&&)>& emit,
+                const std::function<void(std::size_t)>& bytes_read = {}, std::size_t chunk_bytes = 1 << 20);
+
 // Writes a whole program (verbatim lines in place, passes as motion).
 void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options = {});
+
+// The writer of a program read from G-code, one item at a time in program
+// order; the output is the same as write_gcode's. Lines after a pass that
+// might rely on its motion mode are held until a line decides it.
+class GcodeItemWriter {
+public:
+    GcodeItemWriter(std::ostream& out, const WriteOptions& options);
+    void verbatim(const std::string& text);
+    void pass(const Pass& pass);
+    // End of the program: writes what is held. Throws Error when the stream failed.
+    void finish();
+
+private:
+    void settle(bool modal_needed);
+    std::ostream& out_;
+    WriteOptions options_;
+    std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
+    std::vector<std::string> held_;   // lines after the pass, not yet decided
+};
 
 }  // namespace tpsmooth::io

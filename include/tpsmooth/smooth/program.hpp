@@ -4,8 +4,11 @@
 // for any number of threads.
 
 #include <cstddef>
+#include <deque>
 #include <functional>
+#include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tpsmooth/error.hpp"
@@ -53,6 +56,39 @@ private:
 // threads). When calls throw, the exception of the lowest i is rethrown after
 // every thread has stopped.
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn);
+
+// Tasks through a bounded window, for streaming: each task's `work` runs on
+// one of `jobs` threads (jobs <= 1: at once, on the caller's thread) and its
+// `then` on the caller's thread, in submission order. A task without work (a
+// verbatim line) is passed on as soon as every task before it is. At most
+// `window` tasks with work, of at most `budget` bytes together (their own
+// estimates; one task alone may exceed it), are in flight: submit() runs the
+// oldest task's `then` (waiting for its work) until the new one fits. The
+// window does not depend on `jobs`, so neither does anything the `then`s do
+// nor which error is thrown first. An exception from a work or a then is
+// rethrown from submit()/finish() at that task's turn.
+class OrderedPipeline {
+public:
+    OrderedPipeline(int jobs, std::size_t window, std::size_t budget);
+    ~OrderedPipeline();  // drops what is still queued, waits for running work
+    OrderedPipeline(const OrderedPipeline&) = delete;
+    OrderedPipeline& operator=(const OrderedPipeline&) = delete;
+
+    void submit(std::function<void()> work, std::function<void()> then, std::size_t bytes = 0);
+    // Runs every remaining task's then, in order.
+    void finish();
+
+private:
+    struct Task;
+    struct Shared;
+    void pop_front();
+    void pass_on_ready();
+    std::shared_ptr<Shared> shared_;
+    std::vector<std::thread> threads_;
+    std::deque<std::shared_ptr<Task>> order_;
+    std::size_t window_, budget_;
+    std::size_t in_flight_ = 0, bytes_ = 0;
+};
 
 // Smooths one pass (see smooth_program); `pass` is not modified.
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options);
