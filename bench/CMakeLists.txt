@@ -5,3 +5,8 @@ target_link_libraries(tpsmooth_bench PRIVATE tpsmooth benchmark::benchmark bench
 tpsmooth_warnings(tpsmooth_bench)
 # Built by `make bench`, never by `make test`.
 set_target_properties(tpsmooth_bench PROPERTIES EXCLUDE_FROM_ALL TRUE)
+# Writes the generated 10^6-line program of the scale benchmark to a file.
+add_executable(tpsmooth_make_raster make_raster.cpp)
+target_link_libraries(tpsmooth_make_raster PRIVATE fmt::fmt)
+tpsmooth_warnings(tpsmooth_make_raster)
+set_target_properties(tpsmooth_make_raster PROPERTIES EXCLUDE_FROM_ALL TRUE)
