@@ -214,6 +214,10 @@ private:
 
     Run run_;
     std::vector<std::string> pending_;
+    // Per-line scratch, kept to reuse its storage (no allocation per line).
+    LexedLine line_;
+    std::vector<std::pair<int, const Word*>> g_codes_;
+    std::vector<const Word*> removed_;
 };
 
 void GcodeLineReader::Reader::line(std::string_view text) {
@@ -472,7 +476,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         verbatim(text);
         return;
     }
-    const LexedLine line = detail::lex_line(text, file_, line_number_);
+    detail::lex_line(text, file_, line_number_, line_);
+    const LexedLine& line = line_;
     if (line.percent) {
         close_run();
         verbatim(text);
@@ -493,7 +498,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
 
     // Sort the words: G and M codes, and one of every other letter.
     std::array<const Word*, 26> w{};
-    std::vector<std::pair<int, const Word*>> g_codes;
+    std::vector<std::pair<int, const Word*>>& g_codes = g_codes_;
+    g_codes.clear();
     const Word* motion_word = nullptr;
     int motion_code = mode_none;
     bool program_end = false;
@@ -638,7 +644,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             default: return false;
         }
     };
-    std::vector<const Word*> removed;
+    std::vector<const Word*>& removed = removed_;
+    removed.clear();
     bool pure = g_codes.empty();
     for (const Word& x : line.words) {
         const char l = x.letter;

@@ -1,6 +1,7 @@
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 
@@ -28,6 +29,15 @@ std::string lower_prefix(std::string_view s, std::size_t n) {
 
 LexedLine lex_line(std::string_view text, const std::string& file, int line_number) {
     LexedLine out;
+    lex_line(text, file, line_number, out);
+    return out;
+}
+
+void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out) {
+    out.words.clear();
+    out.comments.clear();
+    out.block_delete = false;
+    out.percent = false;
     auto fail = [&](std::size_t pos, const std::string& message) -> void {
         throw ParseError(file, line_number, static_cast<int>(pos) + 1, message);
     };
@@ -39,7 +49,7 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
         while (j < n && is_space(text[j])) ++j;
         if (j == n) {
             out.percent = true;
-            return out;
+            return;
         }
     }
     if (i < n && text[i] == '/') {
@@ -82,21 +92,27 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
         if (j < n && text[j] == '#') {
             fail(j, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
         }
-        std::string digits;
-        if (j < n && (text[j] == '+' || text[j] == '-')) digits.push_back(text[j++]);
+        // The number is parsed in place (from_chars, no copy); its text with
+        // the sign is built only for messages.
+        const std::size_t sign_at = j;
+        const bool has_sign = j < n && (text[j] == '+' || text[j] == '-');
+        if (has_sign) ++j;
         while (j < n && is_space(text[j])) ++j;
+        const std::size_t digits_begin = j;
         bool any_digit = false;
         while (j < n && is_digit(text[j])) {
-            digits.push_back(text[j++]);
+            ++j;
             any_digit = true;
         }
         if (j < n && text[j] == '.') {
-            digits.push_back(text[j++]);
+            ++j;
             while (j < n && is_digit(text[j])) {
-                digits.push_back(text[j++]);
+                ++j;
                 any_digit = true;
             }
         }
+        const std::string_view number = text.substr(digits_begin, j - digits_begin);
+        const auto digits = [&] { return fmt::format("{}{}", has_sign ? text.substr(sign_at, 1) : "", number); };
         if (!any_digit) {
             const std::string rest = lower_prefix(text.substr(number_begin), 4);
             const bool signless = !rest.empty() && (rest[0] == '+' || rest[0] == '-');
@@ -112,16 +128,22 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
             if (k < n && (text[k] == '+' || text[k] == '-')) ++k;
             if (k < n && is_digit(text[k]))
                 fail(begin, fmt::format("exponent notation in {}{}e..., expected a plain decimal number",
-                                        letter, digits));
+                                        letter, digits()));
         }
-        const double value = std::strtod(digits.c_str(), nullptr);
+        double value = 0.0;
+        const auto parsed = std::from_chars(number.data(), number.data() + number.size(), value);
+        if (parsed.ec != std::errc{} || parsed.ptr != number.data() + number.size()) {
+            value = std::strtod(digits().c_str(), nullptr);  // out of range: strtod's inf or 0, as before
+        } else if (has_sign && text[sign_at] == '-') {
+            value = -value;
+        }
         if (!std::isfinite(value))
             fail(begin, fmt::format("number of {} is not finite ({}), expected a finite decimal number", letter,
-                                    digits));
+                                    digits()));
         out.words.push_back({letter, value, static_cast<int>(begin) + 1, begin, j});
         i = j;
     }
-    return out;
+    return;
 }
 
 int code_times_ten(double value) {

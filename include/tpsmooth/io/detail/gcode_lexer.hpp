@@ -38,6 +38,8 @@ struct LexedLine {
 // (#), expressions ([ ]), O-words, unclosed or nested comments, stray
 // characters.
 LexedLine lex_line(std::string_view text, const std::string& file, int line_number);
+// The same into `out`, reusing its storage (the reader's per-line loop).
+void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out);
 
 // The word's G or M number times ten (G5.1 -> 51, G90.1 -> 901, G1 -> 10);
 // -1 when the number has more than one decimal (G5.12).
