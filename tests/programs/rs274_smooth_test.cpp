@@ -67,7 +67,8 @@ using tpsmooth::test::bundled_programs;
 }  // namespace
 
 // Given every bundled program smoothed at R = 0.05 mm (G5 for XY passes, G1
-// for 3-D ones) and with --gcode-style g1, then rs274 exits 0 without
+// for 3-D ones), with --gcode-style g1 and with --gcode-style g5.2 (NURBS
+// blocks), then rs274 exits 0 without
 // errors, runs the moves tpsmooth wrote in their order, and every printed
 // end point (4 decimals: at most 0.87e-4 mm of rounding) is within R of the
 // original path.
@@ -84,10 +85,12 @@ TEST(Rs274Smooth, SmoothedBundledProgramsAreAcceptedAndStayInTheBand) {
         ASSERT_EQ(original.status, 0) << file << ": " << original.err;
         const auto program = tpsmooth::io::read_gcode(tpsmooth::test::slurp(file), file);
         const auto path = original_path(program, original);
-        for (const std::string style : {"auto", "g1"}) {
+        for (const std::string style : {"auto", "g1", "g5.2"}) {
             SCOPED_TRACE(file + " style " + style);
             const fs::path out = dir / (fs::path(file).stem().string() + "-" + style + ".ngc");
-            const std::string extra = style == "g1" ? " --gcode-style g1 --chord 0.002" : "";
+            const std::string extra = style == "g1"     ? " --gcode-style g1 --chord 0.002"
+                                      : style == "g5.2" ? " --gcode-style g5.2"
+                                                        : "";
             const auto cli = tpsmooth::test::run_cli("smooth '" + file + "' -o '" + out.string() + "' -R 0.05 --jobs 2" +
                                                      extra);
             ASSERT_EQ(cli.status, 0) << cli.err;
