@@ -96,7 +96,7 @@ public:
     }
 
     // Streaming: the total number of passes is not known until the end, so
-    // the bar and the time left follow the bytes read.
+    // the bar and the time left follow the bytes of the file written so far.
     void stream(std::size_t done, std::size_t bytes, std::uintmax_t total_bytes) {
         if (!enabled_) return;
         const auto now = std::chrono::steady_clock::now();
@@ -239,6 +239,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                 const std::size_t index = passes++;
                 auto pass = std::make_shared<io::Pass>(std::move(std::get<io::Pass>(item)));
                 auto report = std::make_shared<std::optional<PassReport>>();
+                const std::size_t pass_end_bytes = read_bytes;  // where the pass ends in the file
                 const std::size_t moves = pass->programmed ? pass->programmed->size() : pass->path.size();
                 pipeline.submit(
                     [&, pass, report, index] {
@@ -248,7 +249,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                             rethrow_with_line(args, e, pass->source_line);
                         }
                     },
-                    [&, pass, report, index] {
+                    [&, pass, report, index, pass_end_bytes] {
                         PassReport& r = **report;
                         if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
                         pass->path = r.result.path;
@@ -256,7 +257,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         // Written: only its figures are kept (a two-point placeholder path).
                         if (!visual_wanted) r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
                         reports.push_back(std::move(r));
-                        progress.stream(reports.size(), read_bytes, file_bytes);
+                        progress.stream(reports.size(), pass_end_bytes, file_bytes);
                     },
                     moves * bytes_per_move);
             },

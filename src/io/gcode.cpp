@@ -897,13 +897,12 @@ void read_gcode(std::istream& in, const std::string& file_name, const ReadOption
     const std::size_t chunk = std::max<std::size_t>(chunk_bytes, 1);
     std::vector<char> buffer(chunk);
     std::string line;
-    std::size_t total = 0;
+    std::size_t total = 0;  // bytes before the current chunk
     const std::size_t limit = options.max_line_length + 1;  // + '\r'
     while (in) {
         in.read(buffer.data(), static_cast<std::streamsize>(chunk));
         const auto got = static_cast<std::size_t>(in.gcount());
         if (got == 0) break;
-        total += got;
         std::string_view data(buffer.data(), got);
         std::size_t begin = 0;
         while (begin < data.size()) {
@@ -921,11 +920,15 @@ void read_gcode(std::istream& in, const std::string& file_name, const ReadOption
                 line.clear();
             }
             begin = end + 1;
+            if (bytes_read) bytes_read(total + begin);
         }
-        if (bytes_read) bytes_read(total);
+        total += got;
     }
     if (in.bad()) throw IoError(file_name, "reading failed");
-    if (!line.empty()) reader.line(line);
+    if (!line.empty()) {
+        reader.line(line);
+        if (bytes_read) bytes_read(total);
+    }
     reader.finish();
 }
 

@@ -47,7 +47,8 @@ private:
 
 // Streams `in` through a GcodeLineReader in chunks of `chunk_bytes`;
 // `bytes_read` (optional) is told the bytes consumed so far after every
-// chunk. A line longer than options.max_line_length is refused before it is
+// line (an item emitted while line L is read ends at most where the last
+// call before it said). A line longer than options.max_line_length is refused before it is
 // all in memory. Throws ParseError, IoError.
 void read_gcode(std::istream& in, const std::string& file_name, const ReadOptions& options,
                 const std::function<void(GcodeItem&&)>& emit,
