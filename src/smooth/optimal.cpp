@@ -41,6 +41,7 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/feed/planner.hpp"
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -76,11 +77,13 @@ void check_options(const BSpline& in, const OptimalOptions& o) {
     if (o.curvature_rounds < 0 || o.curvature_rounds > 100)
         throw InvalidSpline(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
     if (!(o.curvature_floor > 0.0) || !(o.curvature_proximal > 0.0) || !(o.curvature_warm_gap > 0.0) ||
-        !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) || o.curvature_max_iterations < 1)
+        !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) ||
+        !(o.curvature_estimate_keep >= 0.0 && o.curvature_estimate_keep <= 1.0) || o.curvature_max_iterations < 1)
         throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, "
                             "time keep in [0, 1], max iterations >= 1)");
-    if (!(o.feed > 0.0) || !(o.jerk > 0.0))
-        throw InvalidSpline(fmt::format("feed {} and jerk {}, expected both > 0", o.feed, o.jerk));
+    if (!(o.feed > 0.0) || !(o.accel > 0.0) || !(o.jerk > 0.0))
+        throw InvalidSpline(
+            fmt::format("feed {}, accel {} and jerk {}, expected all > 0", o.feed, o.accel, o.jerk));
     (void)in;
 }
 
@@ -280,6 +283,12 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             const auto out = detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t);
             used += out.iterations;
             res.iterations += out.iterations;
+            // Not strictly feasible (rounding at the boundary after a
+            // refinement): x stays as it is, a feasible point of the rows.
+            if (out.iterations == 0 && !out.converged) {
+                all_converged = false;
+                break;
+            }
             if (adapts < 6) {
                 const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces != rows.all_pieces()) {
@@ -351,22 +360,34 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // The curvature stage: Gauss-Newton IRLS toward the L1 norm of kappa at
     // the samples (the mean that Table 1 reports), warm-started from the
     // energy's solution, each round a barrier QP on the same certified rows
-    // with a proximal term. Measured on the bench cases (12 rounds): case 4
-    // (zig-zag) goes from +2.5 .. +17 % average curvature (energy alone) to
-    // -14.7 .. -31 %, case 1 at R = 0.125 / 0.25 from +1.4 / +1.6 % to -3.5 /
-    // -5.1 %. Much of case 4's gain is in the parametrization: the rounds move
-    // control points along the path so that fewer of the parameter-uniform
-    // samples fall on the fillets (the paper's average is per parameter, not
-    // per length).
+    // with a proximal term and a share of the bending energy. Measured on the
+    // bench cases (12 rounds): case 4 (zig-zag) goes from +2.5 .. +17 %
+    // average curvature (energy alone) to -12.7 .. -13.8 %, case 1 at R =
+    // 0.125 / 0.25 from +1.4 / +1.6 % to -3.2 / -4.1 %, every row still faster
+    // to machine than the paper's method. Much of case 4's gain is in the
+    // parametrization: the rounds move control points along the path so that
+    // fewer of the parameter-uniform samples fall on the fillets (the paper's
+    // average is per parameter, not per length). Selecting by the time
+    // estimate alone let slower rounds through on cases 3 and 4 (it ignores
+    // acceleration), so the planner has the last word.
     if (o.curvature_rounds > 0 && p >= 2 && o.solver == OptimalSolver::barrier) {
         const auto cs = detail::curvature_samples(basis, o.precision);
+        const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
         std::vector<double> q(pv);
         for (std::size_t i = 0; i < q.size(); ++i) q[i] += best_delta[i];
-        double best_mean = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
-        // A round must keep curvature_time_keep of the energy solution's
-        // saving in the time estimate, and a mean below the input's.
+        const double energy_mean = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
+        struct Candidate {
+            double mean;
+            int round;
+            std::vector<double> delta;
+        };
+        std::vector<Candidate> candidates;
+        // A candidate round has a mean below the energy solution's and the
+        // input's, and keeps curvature_estimate_keep of the energy solution's
+        // saving in the time estimate.
         const double input_time = measure(rows, pv, p, dim, o).time;
-        const double time_cap = plain_time + (1.0 - o.curvature_time_keep) * std::max(input_time - plain_time, 0.0);
+        const double time_cap =
+            plain_time + (1.0 - o.curvature_estimate_keep) * std::max(input_time - plain_time, 0.0);
         const double input_mean = detail::metric_mean(cs, detail::sample_curvature(cs, pv, dim));
         state.x = best_delta;
         settings.h_interleaved = true;
@@ -391,6 +412,21 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 g[i] -= hx[i];
                 settings.energy_offset += state.x[i] * hx[i] - 2.0 * model.b[i] * state.x[i];
             }
+            // Plus eps (P + x)^T H_E (P + x), eps * E(q) = curvature_energy_share * model value:
+            // the bending energy is what keeps the energy solution fast.
+            if (o.curvature_energy_share > 0.0) {
+                std::vector<double> eq, ep;
+                h_energy.multiply(q, eq, dim);
+                h_energy.multiply(pv, ep, dim);
+                double eq_v = 0.0, ep_v = 0.0;
+                for (std::size_t i = 0; i < q.size(); ++i) eq_v += q[i] * eq[i], ep_v += pv[i] * ep[i];
+                const double eps = eq_v > 0.0 ? o.curvature_energy_share * model.value / eq_v : 0.0;
+                for (std::size_t i = 0; i < n; ++i)
+                    for (std::size_t b = 0; b <= h_energy.bw && b <= i; ++b)
+                        for (std::size_t c = 0; c < dim; ++c) h.at(i * dim + c, b * dim) += eps * h_energy.at(i, b);
+                for (std::size_t i = 0; i < g.size(); ++i) g[i] += eps * ep[i];
+                settings.energy_offset += eps * ep_v;
+            }
             const double model_value = model.value;
             if (!(model_value > 0.0)) break;  // straight already: nothing to lower
             // Warm start: the barrier path joins at a gap of a few % of the
@@ -401,15 +437,38 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             for (std::size_t i = 0; i < q.size(); ++i) q[i] = pv[i] + state.x[i];
             const double m_new = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
             const PathMeasure after = measure(rows, q, p, dim, o);
-            if (m_new < best_mean && m_new <= input_mean && after.time <= time_cap) {
-                best_mean = m_new;
-                best_delta = state.x;
-                best_round = res.rounds - 1;
-                res.curvature_stage = true;
-            }
+            if (m_new < energy_mean && m_new <= input_mean && after.time <= time_cap)
+                candidates.push_back({m_new, res.rounds - 1, state.x});
         }
         settings.h_interleaved = false;
         all_converged = energy_converged;
+        // The planner decides: the lowest mean whose planned time keeps
+        // curvature_time_keep of the energy solution's planned saving (the
+        // estimate above ignores acceleration and misjudged cases 3 and 4).
+        std::sort(candidates.begin(), candidates.end(),
+                  [](const Candidate& a, const Candidate& b) { return a.mean < b.mean || (a.mean == b.mean && a.round < b.round); });
+        if (!candidates.empty()) {
+            const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
+            auto planned = [&](const std::vector<double>& delta) {
+                std::vector<Vec3> pts(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    Vec3 v = basis.control_points()[i];
+                    for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += delta[i * dim + c];
+                    pts[i] = v;
+                }
+                return feed::plan(basis.with_control_points(pts), limits).plan.time();
+            };
+            const double t_energy = planned(best_delta);
+            const double t_input = feed::plan(basis, limits).plan.time();
+            const double cap = t_energy + (1.0 - o.curvature_time_keep) * std::max(t_input - t_energy, 0.0);
+            for (const Candidate& c : candidates)
+                if (planned(c.delta) <= cap) {
+                    best_delta = c.delta;
+                    best_round = c.round;
+                    res.curvature_stage = true;
+                    break;
+                }
+        }
     }
 
     // Certificate and back-off: D(lambda Delta) = lambda D(Delta).

@@ -200,7 +200,7 @@ TEST(SmoothOptimal, CurvatureStageLowersTheAverageCurvatureOfTheZigZag) {
     // Given test case 4 (a zig-zag with 0.6 mm fillets) at R = 0.125; when
     // smoothed by the energy alone, its average curvature rises (measured
     // +17 %: the energy spreads curvature into the straight legs); with the
-    // curvature stage (default) it falls below the input's (measured -29 %),
+    // curvature stage (default) it falls below the input's (measured -12.7 %),
     // and the band is still certified.
     const BSpline in = cases::paper_cases()[3].path;
     const auto energy = smooth_optimal(in, {.tolerance = 0.125, .curvature_rounds = 0});
@@ -210,6 +210,17 @@ TEST(SmoothOptimal, CurvatureStageLowersTheAverageCurvatureOfTheZigZag) {
     EXPECT_LT(res.curvature_avg_after, 0.9 * res.curvature_avg_before);
     EXPECT_EQ(res.curvature_avg_after, curvature_stats(res.path).average);
     EXPECT_LE(deviation_bound(res.path, in).certified, 0.125 * (1.0 + 1e-9));
+}
+
+TEST(SmoothOptimal, InfeasibleWarmStartAfterRefinementEndsTheRound) {
+    // Regression: on case 3 at R = 0.25 with a larger energy share, a round
+    // started from a point that rounding put on the boundary of refined rows;
+    // the barrier returned without a step and the driver looped forever. Now
+    // the round ends there, and the result is certified.
+    const BSpline in = cases::paper_cases()[2].path;
+    const auto res = smooth_optimal(in, {.tolerance = 0.25, .curvature_energy_share = 0.3});
+    EXPECT_FALSE(res.reverted) << res.note;
+    EXPECT_LE(deviation_bound(res.path, in).certified, 0.25 * (1.0 + 1e-9));
 }
 
 }  // namespace

@@ -45,18 +45,24 @@ struct OptimalOptions {
                                   // curvature (L1; 6 rounds at -1 lowers Table 1's average, see optimal.cpp)
     // Curvature stage (see optimal.cpp): Gauss-Newton IRLS rounds toward the
     // mean of kappa at the samples, warm-started from the energy's solution.
-    // The round with the lowest mean is kept when it is below the energy
-    // solution's and the input's mean and keeps curvature_time_keep of the
-    // energy solution's saving in the time estimate; 0 rounds: energy only.
+    // A round is a candidate when its mean is below the energy solution's and
+    // the input's and it keeps curvature_estimate_keep of the energy
+    // solution's saving in the time estimate; the candidate with the lowest
+    // mean that keeps curvature_time_keep of it in the planned time
+    // (feed::plan) is the result, else the energy solution. 0 rounds: energy only.
     int curvature_rounds = 12;
-    double curvature_floor = 0.05;       // IRLS weights 1 / max(kappa, floor * mean kappa)
-    double curvature_proximal = 0.01;    // mu |x - x_k|^2, mu = this * mean diagonal of the model
-    double curvature_warm_gap = 0.05;    // the barrier joins at a gap of this * the model's value
-    double curvature_time_keep = 0.5;    // share of the energy solution's time saving a round keeps
-    int curvature_max_iterations = 60;   // Newton steps per round, at most
-    // Feed and jerk limits (mm/s, mm/s^3; the paper's) of the time estimate
-    // that picks the best round: sum of ds / min(F, cbrt(J / kappa^2)).
+    double curvature_floor = 0.05;         // IRLS weights 1 / max(kappa, floor * mean kappa)
+    double curvature_proximal = 0.01;      // mu |x - x_k|^2, mu = this * mean diagonal of the model
+    double curvature_energy_share = 0.1;   // bending energy in each round's model, share of its value
+    double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
+    double curvature_estimate_keep = 0.3;  // share of the energy's time saving kept in the estimate
+    double curvature_time_keep = 0.55;     // ... and in the planned time
+    int curvature_max_iterations = 60;     // Newton steps per round, at most
+    // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
+    // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the
+    // best round.
     double feed = 400.0;
+    double accel = 4000.0;
     double jerk = 20000.0;
     OptimalSolver solver = OptimalSolver::barrier;
 };
