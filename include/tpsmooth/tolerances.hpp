@@ -21,6 +21,10 @@ inline constexpr double arc_to_cubic = 1e-4;
 // Points closer than this (mm) are the same point: repeated points in a point
 // list are dropped before interpolation.
 inline constexpr double same_point = 1e-9;
+// Largest coordinate magnitude (mm) a point-list reader accepts: beyond it a
+// double no longer resolves same_point, and chord-length parameters of
+// distinct points can round to equal knots.
+inline constexpr double max_coordinate = 1e6;
 
 // A pass whose Z varies by less than this (mm) is planar.
 inline constexpr double planar_z = 1e-9;

@@ -106,6 +106,10 @@ Program read_csv(std::string_view text, const std::string& file) {
             if (!std::isfinite(*v))
                 throw ParseError(file, line_no, fields[c].column,
                                  fmt::format("coordinate {}, expected a finite number", fields[c].text));
+            if (std::abs(*v) > tol::max_coordinate)
+                throw ParseError(file, line_no, fields[c].column,
+                                 fmt::format("coordinate {}, expected at most {:g} mm in magnitude", fields[c].text,
+                                             tol::max_coordinate));
             p[static_cast<Eigen::Index>(c)] = *v;
         }
         if (cur.points.empty()) cur.first_line = line_no;

@@ -117,6 +117,11 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
     if (text.substr(0, 18) == "AutoCAD Binary DXF")
         fail(file, 1, "binary DXF, expected an ASCII DXF file");
 
+    // dxflib reads lines as C strings: a NUL would silently cut a value short.
+    if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+        fail(file, static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n')) + 1,
+             "NUL byte, expected a text DXF file");
+
     std::vector<std::string_view> lines;
     std::size_t from = 0;
     while (from < text.size()) {
@@ -161,7 +166,12 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
                          fmt::format("value '{}' of group code {} is not an integer, expected an integer",
                                      printable(g.value), g.code));
                 break;
-            case ValueKind::text: break;
+            case ValueKind::text:
+                // dxflib takes a "999 dxflib V" comment for its own version stamp and
+                // throws std::out_of_range when the version is missing.
+                if (g.code == 999 && g.value == "dxflib")
+                    fail(file, line, "comment 'dxflib' without a version, expected 'dxflib X.Y.Z.W' or another comment");
+                break;
         }
         groups.push_back(g);
         if (g.code == 0 && g.value == "EOF") break;  // whatever follows EOF is not DXF
@@ -691,9 +701,13 @@ void write_document(DL_Dxf& dxf, DL_WriterA& dw, const Program& program) {
 }  // namespace
 }  // namespace detail
 
-Program read_dxf(const std::string& path, const ReadOptions&) {
+Program read_dxf(const std::string& path, const ReadOptions& options) {
+    return read_dxf_text(read_file(path), path, options);
+}
+
+Program read_dxf_text(std::string_view text_view, const std::string& path, const ReadOptions&) {
     using namespace detail;
-    const std::string text(without_bom(read_file(path)));
+    const std::string text(without_bom(text_view));
     const Scan s = scan(path, text);
     for (const Entity& e : s.entities) {
         if (e.type == "SPLINE") check_spline(path, e, groups_of(s, e));

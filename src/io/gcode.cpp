@@ -426,6 +426,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         run_.first_line = first_line;
         run_.state.inch = inch_;
         run_.state.incremental = incremental_;
+        run_.state.plane = plane_;
         run_.state.feed = feed_;
         run_.state.feed_word_in_pass = feed_word;
         run_.state.start_position = piece.start;

@@ -149,7 +149,8 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
 int code_times_ten(double value) {
     const double scaled = value * 10.0;
     const double rounded = std::round(scaled);
-    if (std::abs(scaled - rounded) > 1e-6) return -1;
+    // A code too large for an int is no code at all (and the cast would be UB).
+    if (std::abs(scaled - rounded) > 1e-6 || std::abs(rounded) > 1e9) return -1;
     return static_cast<int>(rounded);
 }
 

@@ -4,7 +4,8 @@
 // - Programs read from G-code (items not empty): items in order, verbatim
 //   lines unchanged; a pass is written in the units in force at it (G20:
 //   inches), absolute (wrapped in G90 ... G91 when the source was in G91),
-//   with its F on the first motion line when its first source move had one.
+//   with its F on the first motion line when its first source move had one,
+//   in G17 (wrapped in G17 ... G18/G19 when the source was in another plane).
 //   When the output's motion mode differs from the source's after the pass
 //   and a following verbatim line relies on the modal G1/G0 (axis words
 //   without a motion word), a bare `G1` (or `G0`) restores it: LinuxCNC
@@ -261,6 +262,8 @@ void GcodeItemWriter::pass(const Pass& pass) {
     const GcodeState& state = pass.gcode;
     PassWriter writer(out_, state.inch, options_);
     if (state.incremental) out_ << "G90\n";
+    // A G1 pass read in the G18/G19 plane may be written as G5, which is G17 only.
+    if (state.plane != 170) out_ << "G17\n";
     std::optional<double> feed;
     if (state.feed_word_in_pass && state.feed) feed = state.feed;
     if ((pass.path.front() - state.start_position).norm() > start_gap) {
@@ -270,6 +273,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         feed.reset();
     }
     const int mode = writer.write(pass.path, feed);
+    if (state.plane != 170) out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) out_ << "G91\n";
     const int after = state.motion_after;
     if (after != mode && (after == 0 || after == 10)) restore_ = after;

@@ -64,3 +64,15 @@ TEST(Csv, ErrorsNameLineColumnAndExpectation) {
     EXPECT_EQ(expect_parse_error("1,1\n1,1\n"),
               "in.csv:1:1: error: a path of 2 point(s) (1 distinct), expected at least two distinct points");
 }
+
+// Found by the csv fuzz target (tests/fuzz/regressions/csv): coordinates of
+// 1e16 mm read, but the written breakpoints did not read back (distinct
+// points whose chord-length parameters rounded to equal knots: NaN control
+// points).
+TEST(Csv, FuzzFoundCoordinatesBeyondMaxCoordinateAreAnError) {
+    EXPECT_EQ(expect_parse_error("0,0\n1,12153797500000036\n"),
+              "in.csv:2:3: error: coordinate 12153797500000036, expected at most 1e+06 mm in magnitude");
+    EXPECT_EQ(expect_parse_error("0,0\n-1000000.001,1\n"),
+              "in.csv:2:1: error: coordinate -1000000.001, expected at most 1e+06 mm in magnitude");
+    EXPECT_EQ(read_csv("0,0\n1000000,-1000000\n", "a.csv").passes.size(), 1u);
+}

@@ -386,3 +386,25 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
         }
     }
 }
+
+// Found by the dxf fuzz target (tests/fuzz/regressions/dxf): dxflib reads a
+// "999 dxflib" comment as its version stamp and threw std::out_of_range
+// ("internal error", status 1) when the version was missing or cut short by
+// a NUL byte.
+TEST(Dxf, FuzzFoundDxflibCommentWithoutVersionAndNulBytesAreParseErrors) {
+    const std::string line = "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n  8\n0\n 10\n0\n 20\n0\n 11\n1\n 21\n1\n  0\nENDSEC\n  0\nEOF\n";
+    EXPECT_EQ(read_dxf_text(line, "in.dxf").passes.size(), 1u);
+    const auto message = [](const std::string& text) -> std::string {
+        try {
+            read_dxf_text(text, "in.dxf");
+        } catch (const ParseError& e) {
+            return e.what();
+        }
+        return "no ParseError";
+    };
+    EXPECT_EQ(message("999\ndxflib\n" + line),
+              "in.dxf:1:1: error: comment 'dxflib' without a version, expected 'dxflib X.Y.Z.W' or another comment");
+    EXPECT_EQ(message("999\ndxflib" + std::string(1, '\0') + " 3.26.4.0\n" + line),
+              "in.dxf:2:1: error: NUL byte, expected a text DXF file");
+    EXPECT_EQ(read_dxf_text("999\ndxflib 3.26.4.0\n" + line, "in.dxf").passes.size(), 1u);
+}

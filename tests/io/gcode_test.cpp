@@ -400,3 +400,32 @@ TEST(GcodeBadInput, CliExitsWithStatus2AndWritesNothing) {
     EXPECT_FALSE(fs::exists(dir / "out.ngc"));
     fs::remove_all(dir);
 }
+
+// Found by the gcode fuzz target (tests/fuzz/regressions/gcode): a G or M
+// number beyond int (G0314098297) was cast to int, undefined behaviour.
+TEST(GcodeBadInput, FuzzFoundCodeBeyondIntIsAnUnknownWord) {
+    using tpsmooth::io::detail::code_times_ten;
+    EXPECT_EQ(code_times_ten(314098297.0), -1);
+    EXPECT_EQ(code_times_ten(-2235961059.0), -1);
+    EXPECT_EQ(code_times_ten(5.1), 51);
+    try {
+        read("G21 G90\nG0314098297 X1\n");
+        ADD_FAILURE() << "no ParseError";
+    } catch (const ParseError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("t.ngc:2:1: error: unknown G-code word G314098297, expected one of", 0), 0u)
+            << e.what();
+    }
+}
+
+// Found by the gcode fuzz target: a G1 pass read in the G19 plane was written
+// as G5, which LinuxCNC (and our reader) accept in G17 only.
+TEST(Gcode, FuzzFoundPassInAnotherPlaneIsWrittenInG17AndThePlaneRestored) {
+    const Program a = read("G19 G91\nG0 X1 Y1 Z0\nG1 X1 Y0 F10\nX1 Y0.1\nM2\n");
+    ASSERT_EQ(a.passes.size(), 1u);
+    const std::string out = write(a);
+    const Program b = read(out);
+    ASSERT_EQ(b.passes.size(), 1u);
+    EXPECT_NE(out.find("G90\nG17\nG5 "), std::string::npos) << out;
+    EXPECT_NE(out.find("\nG19\nG91\n"), std::string::npos) << out;
+    EXPECT_LT(max_control_point_difference(a.passes[0].path, b.passes[0].path), 1e-9);
+}

@@ -9,6 +9,7 @@
 // Writing: R2000 (AC1015), $INSUNITS 4, numbers in shortest round-trip form.
 
 #include <string>
+#include <string_view>
 
 #include "tpsmooth/io/format.hpp"
 
@@ -16,6 +17,8 @@ namespace tpsmooth::io {
 
 // Throws ParseError (the line of the offending group code) or IoError.
 Program read_dxf(const std::string& path, const ReadOptions& options = {});
+// The same from text in memory; `file_name` is used in error messages only.
+Program read_dxf_text(std::string_view text, const std::string& file_name, const ReadOptions& options = {});
 
 // Writes every pass as a SPLINE entity, atomically. Throws IoError.
 void write_dxf(const std::string& path, const Program& program);

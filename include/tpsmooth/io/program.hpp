@@ -18,6 +18,7 @@ namespace tpsmooth::io {
 struct GcodeState {
     bool inch = false;         // G20 active (coordinates in the file are inches)
     bool incremental = false;  // G91 active
+    int plane = 170;           // G17 (170), G18 (180) or G19 (190) active: G5 needs G17
     int motion_after = 1;      // motion mode the source had after the pass (0, 1, 2, 3, 5...)
     std::optional<double> feed;  // F in force, in program units per minute
     Vec3 start_position = Vec3::Zero();  // absolute position before the pass, mm

@@ -42,7 +42,7 @@ LexedLine lex_line(std::string_view text, const std::string& file, int line_numb
 void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out);
 
 // The word's G or M number times ten (G5.1 -> 51, G90.1 -> 901, G1 -> 10);
-// -1 when the number has more than one decimal (G5.12).
+// -1 when the number has more than one decimal (G5.12) or is beyond 10^8.
 int code_times_ten(double value);
 
 // Fixed-point text for G-code: at most `decimals` decimals, trailing zeros
