@@ -19,6 +19,11 @@ if(TPSMOOTH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(TPSMOOTH_FUZZ "Build the libFuzzer targets (clang) instead of the CLI, tests and benchmarks" OFF)
+if(TPSMOOTH_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()
+
 include(cmake/warnings.cmake)
 
 # Every dependency is a Debian package found on the system; nothing is fetched.
@@ -45,6 +50,11 @@ add_executable(tpsmooth_cli ${TPSMOOTH_CLI_SOURCES})
 set_target_properties(tpsmooth_cli PROPERTIES OUTPUT_NAME tpsmooth)
 target_link_libraries(tpsmooth_cli PRIVATE tpsmooth CLI11::CLI11 nlohmann_json::nlohmann_json)
 tpsmooth_warnings(tpsmooth_cli)
+
+if(TPSMOOTH_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 if(TPSMOOTH_BUILD_TESTS)
   enable_testing()

@@ -1,8 +1,9 @@
 # tpsmooth: the two commands of a fresh Debian 12 machine (as root).
 #   make demo   install missing packages, build (Release), smooth a bundled example
-#   make test   same set-up, then every test through ctest
+#   make test   same set-up, then every test through ctest, then each fuzz target briefly
 # Also: make build, make bench (Google Benchmark, not part of the tests),
-#   make test-sanitize (the whole suite under AddressSanitizer + UBSan), make clean.
+#   make test-sanitize (the whole suite under AddressSanitizer + UBSan),
+#   make fuzz (each libFuzzer target for FUZZ_SECONDS), make clean.
 
 BUILD_DIR ?= build
 JOBS      ?= $(shell nproc)
@@ -15,9 +16,12 @@ BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-js
 # Debian packages only the tests need: LinuxCNC's rs274 interpreter judges our
 # G-code; headless Chromium renders the HTML report. Installed without
 # recommends, which would pull a real-time kernel.
-TEST_PACKAGES := linuxcnc-uspace chromium
+# Also clang and its libFuzzer / sanitizer runtimes for the fuzz targets
+# (with libstdc++, so the Debian fmt and dxflib link as they are).
+FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
+TEST_PACKAGES := linuxcnc-uspace chromium $(FUZZ_PACKAGES)
 
-.PHONY: all deps deps-test configure build demo test test-sanitize bench clean
+.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench clean
 
 all: build
 
@@ -39,6 +43,9 @@ deps:
 deps-test: deps
 	$(call apt_install_missing,$(TEST_PACKAGES),--no-install-recommends)
 
+deps-fuzz: deps
+	$(call apt_install_missing,$(FUZZ_PACKAGES),--no-install-recommends)
+
 configure: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
 
@@ -51,6 +58,9 @@ demo: build
 test: deps-test configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) fuzz-build
+	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
+	tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer;
 # any report fails the run.
@@ -60,6 +70,22 @@ test-sanitize: deps-test
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (tests/fuzz): the G-code, DXF, JSON and CSV readers and
+# smoothing what they accept, built with clang, ASan and UBSan. `make fuzz`
+# replays the committed inputs, then fuzzes each target for FUZZ_SECONDS;
+# `make test` does the same for FUZZ_TEST_SECONDS each.
+FUZZ_DIR          ?= build-fuzz
+FUZZ_TARGETS      ?= gcode dxf json csv smooth
+FUZZ_SECONDS      ?= 300
+FUZZ_TEST_SECONDS ?= 20
+fuzz-build: deps-fuzz
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_FUZZ=ON
+	cmake --build $(FUZZ_DIR) -j $(JOBS)
+
+fuzz: fuzz-build
+	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
+	tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench
