@@ -21,7 +21,8 @@ inline constexpr double arc_to_cubic = 1e-4;
 // Points closer than this (mm) are the same point: repeated points in a point
 // list are dropped before interpolation.
 inline constexpr double same_point = 1e-9;
-// Largest coordinate magnitude (mm) a point-list reader accepts: beyond it a
+// Largest coordinate magnitude (mm; in G-code, program units, for the words
+// X Y Z I J K P Q R) the CSV and G-code readers accept: beyond it a
 // double no longer resolves same_point, and chord-length parameters of
 // distinct points can round to equal knots.
 inline constexpr double max_coordinate = 1e6;

@@ -117,11 +117,6 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
     if (text.substr(0, 18) == "AutoCAD Binary DXF")
         fail(file, 1, "binary DXF, expected an ASCII DXF file");
 
-    // dxflib reads lines as C strings: a NUL would silently cut a value short.
-    if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
-        fail(file, static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n')) + 1,
-             "NUL byte, expected a text DXF file");
-
     std::vector<std::string_view> lines;
     std::size_t from = 0;
     while (from < text.size()) {
@@ -148,6 +143,9 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
                              "every group code",
                              *code));
         const Group g{static_cast<int>(*code), trim(lines[i + 1]), line};
+        // dxflib reads lines as C strings: a NUL would silently cut the value short.
+        if (g.value.find('\0') != std::string_view::npos)
+            fail(file, line + 1, fmt::format("NUL byte in the value of group code {}, expected a text DXF file", g.code));
         switch (kind_of(g.code)) {
             case ValueKind::real: {
                 const auto v = parse_real(g.value);
@@ -717,7 +715,10 @@ Program read_dxf_text(std::string_view text_view, const std::string& path, const
 
     Collector collector;
     {
-        std::istringstream in(text);
+        // dxflib reads on past EOF (and hung on what followed it): it gets
+        // only what the scan checked, which ends with the "0 EOF" group.
+        const Group& eof = s.groups.back();
+        std::istringstream in(text.substr(0, static_cast<std::size_t>(eof.value.data() + eof.value.size() - text.data())) + "\n");
         DL_Dxf dxf;
         if (!dxf.in(in, &collector)) throw IoError(path, "dxflib could not read the file, expected a DXF file");
     }

@@ -9,6 +9,7 @@
 
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
+#include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io::detail {
 namespace {
@@ -140,6 +141,12 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
         if (!std::isfinite(value))
             fail(begin, fmt::format("number of {} is not finite ({}), expected a finite decimal number", letter,
                                     digits()));
+        // Coordinates beyond it lose same_point resolution, and a G1 polyline
+        // of such a spline within `chord` would have millions of points.
+        if (std::string_view("XYZIJKPQR").find(letter) != std::string_view::npos &&
+            std::abs(value) > tol::max_coordinate)
+            fail(begin, fmt::format("number of {} is {}, expected at most {:g} in magnitude", letter, digits(),
+                                    tol::max_coordinate));
         out.words.push_back({letter, value, static_cast<int>(begin) + 1, begin, j});
         i = j;
     }

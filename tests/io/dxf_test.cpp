@@ -405,6 +405,15 @@ TEST(Dxf, FuzzFoundDxflibCommentWithoutVersionAndNulBytesAreParseErrors) {
     EXPECT_EQ(message("999\ndxflib\n" + line),
               "in.dxf:1:1: error: comment 'dxflib' without a version, expected 'dxflib X.Y.Z.W' or another comment");
     EXPECT_EQ(message("999\ndxflib" + std::string(1, '\0') + " 3.26.4.0\n" + line),
-              "in.dxf:2:1: error: NUL byte, expected a text DXF file");
+              "in.dxf:2:1: error: NUL byte in the value of group code 999, expected a text DXF file");
     EXPECT_EQ(read_dxf_text("999\ndxflib 3.26.4.0\n" + line, "in.dxf").passes.size(), 1u);
+}
+
+// Found by the dxf fuzz target (regressions/dxf/after_eof_hung_dxflib.dxf):
+// dxflib read on past "0 EOF" and hung in a SPLINE's knot data on what
+// followed; the groups after EOF are not DXF and are not read at all.
+TEST(Dxf, FuzzFoundGroupsAfterEofAreNotRead) {
+    const std::string line = "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n  8\n0\n 10\n0\n 20\n0\n 11\n1\n 21\n1\n  0\nENDSEC\n  0\nEOF\n";
+    const Program p = read_dxf_text(line + "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\n5\n 20\n5\n 11\n6\n 21\n6\n", "in.dxf");
+    EXPECT_EQ(p.passes.size(), 1u);
 }

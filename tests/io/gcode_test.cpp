@@ -429,3 +429,13 @@ TEST(Gcode, FuzzFoundPassInAnotherPlaneIsWrittenInG17AndThePlaneRestored) {
     EXPECT_NE(out.find("\nG19\nG91\n"), std::string::npos) << out;
     EXPECT_LT(max_control_point_difference(a.passes[0].path, b.passes[0].path), 1e-9);
 }
+
+// Found by the gcode fuzz target: X61895542145 read, and writing the 3-D pass
+// as G1 within 0.001 mm took minutes (millions of points).
+TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
+    expect_error("G21\nG1 X61895542145 F100\n",
+                 "t.ngc:2:4: error: number of X is 61895542145, expected at most 1e+06 in magnitude");
+    expect_error("G21\nG2 X0 Y0 I-1000000.5 J0 F100\n",
+                 "t.ngc:2:10: error: number of I is -1000000.5, expected at most 1e+06 in magnitude");
+    EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG1 X1000000 Y-1000000 F100\nM2\n").passes.size(), 1u);
+}

@@ -34,7 +34,8 @@ struct LexedLine {
 };
 
 // Throws ParseError(file, line_number, column, ...) for what the reader does
-// not accept: missing or non-finite numbers, exponent notation, parameters
+// not accept: missing or non-finite numbers, X Y Z I J K P Q R beyond
+// tol::max_coordinate, exponent notation, parameters
 // (#), expressions ([ ]), O-words, unclosed or nested comments, stray
 // characters.
 LexedLine lex_line(std::string_view text, const std::string& file, int line_number);
