@@ -4,11 +4,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace tpsmooth;
-    io::Program program;
-    if (!fuzz::accepted([&] { program = io::read_csv(fuzz::as_text(data, size), "fuzz.csv"); })) return 0;
-    fuzz::check_program(program);
-    fuzz::check_written_reads_back(
-        program, [](std::ostream& out, const io::Program& p) { io::write_csv(out, p); },
-        [](const std::string& text) { return io::read_csv(text, "written.csv"); });
-    return 0;
+    return fuzz::read_write_read(
+        data, size, [](std::string_view text) { return io::read_csv(text, "fuzz.csv"); },
+        [](std::ostream& out, const io::Program& p) { io::write_csv(out, p); });
 }

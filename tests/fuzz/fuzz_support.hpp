@@ -96,4 +96,14 @@ void check_written_reads_back(const io::Program& program, Write&& write, Read&& 
     }
 }
 
+// A reader target: read, check the program, write it and read it back.
+template <class Read, class Write>
+int read_write_read(const std::uint8_t* data, std::size_t size, Read&& read, Write&& write) {
+    io::Program program;
+    if (!accepted([&] { program = read(as_text(data, size)); })) return 0;
+    check_program(program);
+    check_written_reads_back(program, write, read);
+    return 0;
+}
+
 }  // namespace tpsmooth::fuzz

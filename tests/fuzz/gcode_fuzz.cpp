@@ -4,11 +4,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace tpsmooth;
-    io::Program program;
-    if (!fuzz::accepted([&] { program = io::read_gcode(fuzz::as_text(data, size), "fuzz.ngc"); })) return 0;
-    fuzz::check_program(program);
-    fuzz::check_written_reads_back(
-        program, [](std::ostream& out, const io::Program& p) { io::write_gcode(out, p); },
-        [](const std::string& text) { return io::read_gcode(text, "written.ngc"); });
-    return 0;
+    return fuzz::read_write_read(
+        data, size, [](std::string_view text) { return io::read_gcode(text, "fuzz.ngc"); },
+        [](std::ostream& out, const io::Program& p) { io::write_gcode(out, p); });
 }
