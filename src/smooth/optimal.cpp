@@ -298,7 +298,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 }
             }
             if (out.converged) break;
-            if (used >= max_iterations) {
+            // No Newton step taken (start not strictly feasible, or no descent at
+            // this t): another call would do the same forever.
+            if (used >= max_iterations || out.iterations == 0) {
                 all_converged = false;
                 break;
             }
