@@ -324,14 +324,15 @@ double acceleration_only_time(const VelocityLimitCurve& c, const FeedLimits& lim
     std::vector<double> u(c.vlim);
     u.front() = 0.0;
     u.back() = 0.0;
-    for (std::size_t k = 0; k + 1 < n; ++k)
-        u[k + 1] = std::min(u[k + 1], std::sqrt(u[k] * u[k] + 2.0 * A * (c.s[k + 1] - c.s[k])));
-    for (std::size_t k = n - 1; k > 0; --k)
-        u[k - 1] = std::min(u[k - 1], std::sqrt(u[k] * u[k] + 2.0 * A * (c.s[k] - c.s[k - 1])));
+    // Samples on a zero-length stretch can be out of order by rounding: a
+    // negative ds would make the square roots NaN.
+    const auto gap = [&](std::size_t k) { return std::max(0.0, c.s[k + 1] - c.s[k]); };
+    for (std::size_t k = 0; k + 1 < n; ++k) u[k + 1] = std::min(u[k + 1], std::sqrt(u[k] * u[k] + 2.0 * A * gap(k)));
+    for (std::size_t k = n - 1; k > 0; --k) u[k - 1] = std::min(u[k - 1], std::sqrt(u[k] * u[k] + 2.0 * A * gap(k - 1)));
     double t = 0.0;
     for (std::size_t k = 0; k + 1 < n; ++k) {
         // Full acceleration from u[k] meets full braking to u[k+1] at speed vc.
-        const double ds = c.s[k + 1] - c.s[k];
+        const double ds = gap(k);
         const double vc = std::sqrt(0.5 * (u[k] * u[k] + u[k + 1] * u[k + 1]) + A * ds);
         t += (2.0 * vc - u[k] - u[k + 1]) / A;
     }
