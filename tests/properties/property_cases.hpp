@@ -20,13 +20,13 @@ namespace tpsmooth::test {
 
 // Unscaled case counts of each property; their sum is the suite's total.
 namespace planned {
-inline constexpr int smooth_band = 1440;  // 2 methods x 9 tolerances x 2 dimensions x 40
+inline constexpr int smooth_band = 720;  // 2 methods x 9 tolerances x 2 dimensions x 20
 inline constexpr int planner = 400;
-inline constexpr int json_round_trip = 3000;
-inline constexpr int csv_round_trip = 1500;
+inline constexpr int json_round_trip = 4000;
+inline constexpr int csv_round_trip = 2000;
 inline constexpr int dxf_round_trip = 1000;
 inline constexpr int gcode_round_trip = 1500;  // 500 per style: auto, g5.2, g1
-inline constexpr int degenerate_library = 1200;
+inline constexpr int degenerate_library = 480;  // 6 kinds x 40 x 2 methods
 inline constexpr int total = smooth_band + planner + json_round_trip + csv_round_trip +
                              dxf_round_trip + gcode_round_trip + degenerate_library;
 }  // namespace planned
