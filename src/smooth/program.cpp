@@ -173,6 +173,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
         throw Error(fmt::format("error: tolerance {}, expected a positive finite number of mm", R));
     SmoothOptions o = options.smooth;
     if (!o.fix_ends) o.fix_ends = true;  // joints between passes stay where they were
+    if (!o.curvature_rounds) o.curvature_rounds = 0;  // throughput: the energy stage alone
 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
     const double allowance = (as_polyline ? options.chord : 0.0) + pass.programmed_error;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -302,5 +303,30 @@ TEST(ProgramSmooth, ParallelForRethrowsTheLowestIndex) {
         } catch (const Error& e) {
             EXPECT_STREQ(e.what(), "index 37");
         }
+    }
+}
+
+// Given a program and the optimal method, when no curvature rounds are asked
+// for, then each pass is the energy stage alone (the same bits as
+// smooth_path with curvature_rounds = 0), and an explicit count reaches the
+// smoother (the same bits as smooth_path with that count).
+TEST(ProgramSmooth, CurvatureRoundsDefaultToTheEnergyStage) {
+    const std::string file = TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc";
+    const io::Program read = io::read_gcode(tpsmooth::test::slurp(file), file);
+    ASSERT_FALSE(read.passes.empty());
+    const io::Pass& pass = read.passes[0];
+    for (const std::optional<int> rounds : {std::optional<int>{}, std::optional<int>{12}}) {
+        smooth::ProgramOptions o = options(R, 1);
+        o.method = smooth::Method::optimal;
+        o.smooth.curvature_rounds = rounds;
+        const smooth::PassOutcome got = smooth::smooth_pass(pass, o);
+        ASSERT_FALSE(got.unchanged) << got.note;
+        smooth::SmoothOptions direct;
+        direct.tolerance = got.tolerance_used;
+        direct.fix_ends = true;
+        direct.curvature_rounds = rounds.value_or(0);
+        const smooth::SmoothResult want = smooth::smooth_path(pass.path, smooth::Method::optimal, direct);
+        EXPECT_EQ(got.result.path.control_points(), want.path.control_points()) << rounds.value_or(0);
+        EXPECT_EQ(got.result.iterations, want.iterations);
     }
 }

@@ -25,6 +25,11 @@ struct SmoothOptions {
     std::optional<bool> fix_ends;  // default: paper moves them (eq. 3.4), optimal keeps them
     int refine = 0;              // optimal: extra knots per span
     bool fix_tangents = false;   // optimal: keep the end tangents
+    // Optimal: rounds of the curvature stage after the energy solve. Unset:
+    // the optimal method's own default for one path; whole programs
+    // (smooth/program.hpp) default to 0, the energy stage alone, which plans
+    // at least as fast and costs 4-6x less CPU (README, optimal method).
+    std::optional<int> curvature_rounds;
 };
 
 // Throws Error for a tolerance that is not positive and finite, Unsupported
