@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <ostream>
 #include <regex>
 #include <sstream>
@@ -51,7 +52,15 @@ inline Rs274Result run_rs274(const std::string& program) {
     // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
     const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + rs274 +
                             " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
-    const int raw = std::system(cmd.c_str());
+    int raw = std::system(cmd.c_str());
+    // Once in a CI run rs274 died of SIGBUS (status 135) on a file it had
+    // accepted a moment before and accepted on every rerun, while the machine
+    // was installing packages. A signal death is run once more and said on
+    // stderr; a second one fails the test.
+    if (WIFEXITED(raw) && WEXITSTATUS(raw) > 128) {
+        std::cerr << "rs274 died of signal " << WEXITSTATUS(raw) - 128 << " in " << dir << ": run again\n";
+        raw = std::system(cmd.c_str());
+    }
     Rs274Result r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     std::istringstream err(slurp(dir / "stderr.txt"));

@@ -27,8 +27,9 @@ struct SmoothOptions {
     bool fix_tangents = false;   // optimal: keep the end tangents
     // Optimal: rounds of the curvature stage after the energy solve. Unset:
     // the optimal method's own default for one path; whole programs
-    // (smooth/program.hpp) default to 0, the energy stage alone, which plans
-    // at least as fast and costs 4-6x less CPU (README, optimal method).
+    // (smooth/program.hpp) default to 0, the energy stage alone, which
+    // machines faster (cases 3 and 4 at R = 0.25) and costs 4-6x less CPU
+    // (README, smooth).
     std::optional<int> curvature_rounds;
 };
 
