@@ -3,7 +3,8 @@
 #   make test   same set-up, then every test through ctest, then each fuzz target briefly
 # Also: make build, make bench (Google Benchmark, not part of the tests),
 #   make test-sanitize (the whole suite under AddressSanitizer + UBSan),
-#   make fuzz (each libFuzzer target for FUZZ_SECONDS), make clean.
+#   make fuzz (each libFuzzer target for FUZZ_SECONDS), make occt-compare
+#   (OpenCASCADE point fitting against the optimal method), make clean.
 
 BUILD_DIR ?= build
 JOBS      ?= $(shell nproc)
@@ -21,7 +22,7 @@ BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-js
 FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
 TEST_PACKAGES := linuxcnc-uspace chromium $(FUZZ_PACKAGES)
 
-.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench clean
+.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench occt-compare clean
 
 all: build
 
@@ -90,6 +91,15 @@ fuzz: fuzz-build
 bench: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench
 	$(BUILD_DIR)/bin/tpsmooth_bench
+
+# OpenCASCADE's GeomAPI_PointsToBSpline against the optimal method on the five
+# cases (bench/occt_compare.cpp): only this target needs OpenCASCADE.
+OCCT_PACKAGES := libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+occt-compare: deps
+	$(call apt_install_missing,$(OCCT_PACKAGES),--no-install-recommends)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_occt_compare
+	$(BUILD_DIR)/bin/tpsmooth_occt_compare examples/cases/*.json
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -10,3 +10,13 @@ add_executable(tpsmooth_make_raster make_raster.cpp)
 target_link_libraries(tpsmooth_make_raster PRIVATE fmt::fmt)
 tpsmooth_warnings(tpsmooth_make_raster)
 set_target_properties(tpsmooth_make_raster PROPERTIES EXCLUDE_FROM_ALL TRUE)
+# OpenCASCADE's point fitting against the optimal method (make occt-compare);
+# only where OpenCASCADE is installed, never part of the tests.
+find_package(OpenCASCADE QUIET COMPONENTS FoundationClasses ModelingData ModelingAlgorithms)
+if(OpenCASCADE_FOUND)
+  add_executable(tpsmooth_occt_compare occt_compare.cpp)
+  target_include_directories(tpsmooth_occt_compare SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(tpsmooth_occt_compare PRIVATE tpsmooth TKGeomAlgo TKGeomBase TKG3d TKMath TKernel)
+  tpsmooth_warnings(tpsmooth_occt_compare)
+  set_target_properties(tpsmooth_occt_compare PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
