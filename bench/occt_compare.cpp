@@ -57,14 +57,15 @@ std::vector<Vec3> dense(const BSpline& s, int per_span = 64) {
     return out;
 }
 
+double distance_to_segment(const Vec3& a, const Vec3& b, const Vec3& q) {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    return (a + (len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0) * ab - q).norm();
+}
+
 double distance_to_polyline(const std::vector<Vec3>& poly, const Vec3& q) {
     double best = 1e300;
-    for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
-        const Vec3 d = poly[i + 1] - poly[i];
-        const double l2 = d.squaredNorm();
-        const double t = l2 > 0 ? std::clamp((q - poly[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
-        best = std::min(best, (poly[i] + t * d - q).norm());
-    }
+    for (std::size_t i = 0; i + 1 < poly.size(); ++i) best = std::min(best, distance_to_segment(poly[i], poly[i + 1], q));
     return best;
 }
 
