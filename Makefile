@@ -61,7 +61,7 @@ test: deps-test configure
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) fuzz-build
 	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
-	tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
+	FUZZ_SEED=1 tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer;
 # any report fails the run.

@@ -622,6 +622,21 @@ void GcodeLineReader::Reader::process(std::string_view text) {
 
     const int column = motion_word != nullptr ? motion_word->column : line.words.front().column;
     const std::string name = g_name(mode);
+    // RS274NGC has no use for these words beside G0/G1 (it stops: "I word
+    // with no G2 or G3 to use it"). Kept, they would become a line of their
+    // own in a rewrite, splitting the pass where it did not split (fuzzing).
+    if (mode == mode_rapid || mode == mode_line) {
+        const bool other_codes = !g_codes.empty() || word('M') != nullptr;
+        for (const Word& x : line.words) {
+            const char l = x.letter;
+            const bool never_used = l == 'I' || l == 'J' || l == 'K';
+            const bool unused = (l == 'P' || l == 'Q' || l == 'R') && !other_codes;
+            if (never_used || unused) {
+                fail(x.column, fmt::format("{} word with {}, expected it only with G2, G3, G5, G5.1 or a G-code "
+                                           "that takes it", l, name));
+            }
+        }
+    }
     const double s = scale();
     bool stop_code = false;  // M0 M1 M2 M30 M60 run after the motion of their line
     for (const Word& x : line.words) {

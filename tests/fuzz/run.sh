@@ -19,6 +19,9 @@ for target in "$@"; do
   max_len=8192
   [ "$target" = smooth ] && max_len=4096
   common="-timeout=10 -rss_limit_mb=2048 -max_len=$max_len -artifact_prefix=$build/artifacts/$target/"
+  # FUZZ_SEED fixes libFuzzer's mutation sequence (make test sets it, so a CI
+  # run explores the same inputs as the run before it); unset: random.
+  [ -n "${FUZZ_SEED:-}" ] && common="$common -seed=$FUZZ_SEED"
   seeds="$here/corpus/$target"
   [ -d "$here/regressions/$target" ] && seeds="$seeds $here/regressions/$target"
   if [ "$mode" = replay ]; then

@@ -439,3 +439,17 @@ TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
                  "t.ngc:2:10: error: number of I is -1000000.5, expected at most 1e+06 in magnitude");
     EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG1 X1000000 Y-1000000 F100\nM2\n").passes.size(), 1u);
 }
+
+// Found by the gcode fuzz target in CI: "G1 X12 I8 Z-1.1" read, the I word
+// became a line of its own in the rewrite and the pass split there. RS274NGC
+// rejects I/J/K beside G0/G1, and P/Q/R when no other code on the line takes
+// them; so do we. With G64 on the line, its P is kept.
+TEST(GcodeBadInput, FuzzFoundArcWordsBesideG1AreAnError) {
+    expect_error("G21 G90\nG0 X0 Y0\nG1 X12 I8 Z-1.1 F100\n",
+                 "t.ngc:3:8: error: I word with G1, expected it only with G2, G3, G5, G5.1 or a G-code that takes it");
+    expect_error("G21 G90\nG0 X0 Y0\nG1 X1 F100\nX17 Y8 P-0.5 Q-0.1\n",
+                 "t.ngc:4:8: error: P word with G1, expected it only with G2, G3, G5, G5.1 or a G-code that takes it");
+    expect_error("G21 G90\nG0 X0 Y0 K2\n",
+                 "t.ngc:2:10: error: K word with G0, expected it only with G2, G3, G5, G5.1 or a G-code that takes it");
+    EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG64 P0.01 G1 X10 Y0 F100\nX20 Y1\nM2\n").passes.size(), 1u);
+}

@@ -3,13 +3,14 @@
 // a test judge: run it on a program, read its canonical moves, and say which
 // moves a written program means.
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <ostream>
 #include <regex>
 #include <sstream>
@@ -52,15 +53,13 @@ inline Rs274Result run_rs274(const std::string& program) {
     // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
     const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + rs274 +
                             " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
-    int raw = std::system(cmd.c_str());
-    // Once in a CI run rs274 died of SIGBUS (status 135) on a file it had
-    // accepted a moment before and accepted on every rerun, while the machine
-    // was installing packages. A signal death is run once more and said on
-    // stderr; a second one fails the test.
-    if (WIFEXITED(raw) && WEXITSTATUS(raw) > 128) {
-        std::cerr << "rs274 died of signal " << WEXITSTATUS(raw) - 128 << " in " << dir << ": run again\n";
-        raw = std::system(cmd.c_str());
-    }
+    // rs274 keeps its tool table in a memory-mapped file of a fixed name
+    // shared by every rs274 process: two at once (ctest -j) clobber it —
+    // SIGBUS, or "Requested tool 1 not found". One rs274 at a time.
+    const int lock = ::open((fs::temp_directory_path() / "tpsmooth-rs274.lock").c_str(), O_CREAT | O_RDWR, 0666);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    const int raw = std::system(cmd.c_str());
+    if (lock >= 0) ::close(lock);  // releases the lock
     Rs274Result r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     std::istringstream err(slurp(dir / "stderr.txt"));
