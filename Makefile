@@ -61,7 +61,7 @@ test: deps-test configure
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) fuzz-build
 	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
-	FUZZ_SEED=1 tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
+	FUZZ_SEED=1 FUZZ_RUNS=$(FUZZ_TEST_RUNS) tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer;
 # any report fails the run.
@@ -80,6 +80,7 @@ FUZZ_DIR          ?= build-fuzz
 FUZZ_TARGETS      ?= gcode dxf json csv smooth
 FUZZ_SECONDS      ?= 300
 FUZZ_TEST_SECONDS ?= 20
+FUZZ_TEST_RUNS    ?= 5000
 fuzz-build: deps-fuzz
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j $(JOBS)

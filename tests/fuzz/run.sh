@@ -22,6 +22,9 @@ for target in "$@"; do
   # FUZZ_SEED fixes libFuzzer's mutation sequence (make test sets it, so a CI
   # run explores the same inputs as the run before it); unset: random.
   [ -n "${FUZZ_SEED:-}" ] && common="$common -seed=$FUZZ_SEED"
+  # FUZZ_RUNS bounds the executions too: with the seed, make test's run is
+  # the same sequence of inputs on every machine, however fast.
+  [ -n "${FUZZ_RUNS:-}" ] && common="$common -runs=$FUZZ_RUNS"
   seeds="$here/corpus/$target"
   [ -d "$here/regressions/$target" ] && seeds="$seeds $here/regressions/$target"
   if [ "$mode" = replay ]; then
