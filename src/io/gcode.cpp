@@ -10,7 +10,8 @@
 //   ((MSG, ...)), a block-delete line, and at a corner sharper than
 //   ReadOptions::break_angle_deg between the end tangent of one move and the
 //   start tangent of the next (the corner point ends one pass and starts the
-//   next).
+//   next), and at the writer's pass break line `(tpsmooth: pass break)`,
+//   which is dropped (the writer makes it again where passes meet).
 // - Blank lines, plain comment lines and zero-length moves inside a pass are
 //   absorbed by it (not reproduced by the writer); after the pass's last move
 //   they stay verbatim lines.
@@ -482,6 +483,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (line.percent) {
         close_run();
         verbatim(text);
+        return;
+    }
+    if (detail::is_pass_break(line)) {
+        if (in_nurbs_) fail(1, "pass break inside a G5.2 NURBS block, expected X Y P control points or G5.3");
+        close_run();  // dropped: the writer puts it back between the two passes
         return;
     }
     if (line.empty()) {

@@ -186,4 +186,19 @@ bool is_active_comment(const Comment& comment) {
            head == "PROBEOPEN" || head == "PROBECLOSE" || head == "ABORT";
 }
 
+bool is_pass_break(const LexedLine& line) {
+    if (!line.empty() || line.block_delete || line.percent || line.comments.size() != 1) return false;
+    std::string squeezed;
+    for (const char c : line.comments.front().text)
+        if (!is_space(c)) squeezed.push_back(upper(c));
+    return squeezed == "TPSMOOTH:PASSBREAK";
+}
+
+bool is_absorbed(const LexedLine& line) {
+    if (!line.empty() || line.block_delete || line.percent) return false;
+    for (const Comment& c : line.comments)
+        if (is_active_comment(c)) return false;
+    return !is_pass_break(line);
+}
+
 }  // namespace tpsmooth::io::detail

@@ -10,6 +10,9 @@
 //   and a following verbatim line relies on the modal G1/G0 (axis words
 //   without a motion word), a bare `G1` (or `G0`) restores it: LinuxCNC
 //   accepts it as a zero-length move.
+// - A pass that follows another with only lines our reader absorbs between
+//   them (blank lines, plain comments) is preceded by detail::pass_break_line,
+//   so that it reads back as a pass of its own (see gcode_lexer.hpp).
 // - XY passes (BSpline::is_planar()), style automatic: degree 1 as G1 (exact),
 //   degree 2 as one G5.1 per Bezier segment, degree 3 as one G5 per Bezier
 //   segment (explicit I J P Q each time: exact), degree >= 4 as G5.2 NURBS
@@ -246,6 +249,13 @@ void GcodeItemWriter::settle(bool modal_needed) {
 }
 
 void GcodeItemWriter::verbatim(const std::string& text) {
+    if (after_pass_) {
+        try {
+            after_pass_ = detail::is_absorbed(detail::lex_line(text, "", 0));
+        } catch (const ParseError&) {
+            after_pass_ = false;  // not G-code we read: it would not read back as part of a pass
+        }
+    }
     if (restore_) {
         const std::optional<bool> needed = relies_on_modal_motion(text);
         if (!needed) {
@@ -259,6 +269,7 @@ void GcodeItemWriter::verbatim(const std::string& text) {
 
 void GcodeItemWriter::pass(const Pass& pass) {
     settle(false);
+    if (after_pass_) out_ << detail::pass_break_line << '\n';
     const GcodeState& state = pass.gcode;
     PassWriter writer(out_, state.inch, options_);
     if (state.incremental) out_ << "G90\n";
@@ -277,6 +288,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (state.incremental) out_ << "G91\n";
     const int after = state.motion_after;
     if (after != mode && (after == 0 || after == 10)) restore_ = after;
+    after_pass_ = true;
 }
 
 void GcodeItemWriter::finish() {

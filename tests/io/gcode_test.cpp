@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/core.h>
+
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
@@ -452,4 +454,47 @@ TEST(GcodeBadInput, FuzzFoundArcWordsBesideG1AreAnError) {
     expect_error("G21 G90\nG0 X0 Y0 K2\n",
                  "t.ngc:2:10: error: K word with G0, expected it only with G2, G3, G5, G5.1 or a G-code that takes it");
     EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG64 P0.01 G1 X10 Y0 F100\nX20 Y1\nM2\n").passes.size(), 1u);
+}
+
+// Found by the gcode fuzz target: passes split at a corner of the G1 chords
+// (31 degrees here, break angle 30) were written as G5 chains whose tangents
+// meet at less than 30 degrees, so the reread merged them. The writer now
+// puts its pass break comment between passes that meet.
+TEST(GcodeWriter, FuzzFoundPassesSplitAtACornerStaySplitWhenReadBack) {
+    // The chords after the corner turn on by 10 degrees each, so the
+    // interpolating spline leaves the corner at less than their 31 degrees.
+    const double deg = std::numbers::pi / 180.0;
+    std::string text = "G21 G90 G17\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\n(a comment)\n";
+    Vec3 at(10, 0, 0);
+    for (const double a : {31.0, 41.0, 51.0}) {
+        at += Vec3(std::cos(a * deg), std::sin(a * deg), 0);
+        text += fmt::format("X{:.6f} Y{:.6f}\n", at.x(), at.y());
+    }
+    text += "M2\n";
+    const Program p = read(text);
+    ASSERT_EQ(p.passes.size(), 2u);
+    const std::string out = write(p);
+    EXPECT_NE(out.find("\n(a comment)\n(tpsmooth: pass break)\nG5 "), std::string::npos) << out;
+    const Program back = read(out);
+    EXPECT_EQ(back.passes.size(), 2u) << out;
+    EXPECT_EQ(verbatim_lines(back), verbatim_lines(p));
+    EXPECT_EQ(write(back), out);
+    // Without the break line the written tangents merge the passes: the
+    // reason for it (if this fails, the case no longer exercises the fix).
+    std::string bare = out;
+    bare.erase(bare.find("(tpsmooth: pass break)\n"), 23);
+    EXPECT_EQ(read(bare).passes.size(), 1u) << bare;
+    // A pass after a line that ends passes anyway gets no break line.
+    EXPECT_EQ(write(read("G21 G90 G17\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nG0 Z5\nG1 X20 Y1\nX30 Y1\nM2\n"))
+                  .find("pass break"),
+              std::string::npos);
+}
+
+TEST(Gcode, PassBreakLineEndsAPassAndIsDropped) {
+    const Program p = read("G21 G90 G17\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\n( TPSmooth : Pass Break )\nX20 Y0\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    EXPECT_EQ(p.passes[1].path.front(), Vec3(10, 0, 0));
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90 G17", "G0 X0 Y0 Z0", "<pass 0>", "<pass 1>", "M2"}));
+    // Any other comment there is absorbed by the pass.
+    EXPECT_EQ(read("G21 G90 G17\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\n(tpsmooth: pass)\nX20 Y0\nM2\n").passes.size(), 1u);
 }

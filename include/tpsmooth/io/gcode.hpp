@@ -74,6 +74,7 @@ private:
     WriteOptions options_;
     std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
     std::vector<std::string> held_;   // lines after the pass, not yet decided
+    bool after_pass_ = false;         // only absorbed lines since the last pass
 };
 
 }  // namespace tpsmooth::io

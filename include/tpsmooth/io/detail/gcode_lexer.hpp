@@ -54,4 +54,15 @@ std::string format_number(double value, int decimals);
 // (LOG...), (PROBEOPEN...), (PROBECLOSE), (ABORT, ...).
 bool is_active_comment(const Comment& comment);
 
+// The line the writer puts between two passes that meet with nothing between
+// them (a feed run split at a corner sharper than the break angle). A comment
+// to the controller; to our reader the end of a pass, then dropped. Without
+// it a reread would judge the corner by the written G5 tangents, not the G1
+// chords it was split at, and could merge the passes.
+inline constexpr std::string_view pass_break_line = "(tpsmooth: pass break)";
+// The line is pass_break_line (case and spaces inside the comment aside).
+bool is_pass_break(const LexedLine& line);
+// A line our reader absorbs into a pass around it: blank or plain comments.
+bool is_absorbed(const LexedLine& line);
+
 }  // namespace tpsmooth::io::detail
