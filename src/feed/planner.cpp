@@ -107,11 +107,13 @@ double speed_bound(const Segment& g, double x) {
     return std::min({g.vp, std::sqrt(g.v0 * g.v0 + A2 * x), std::sqrt(g.v1 * g.v1 + A2 * (g.length - x))});
 }
 
-// True when the sample may exceed vlim: the exact speed only when the bound
-// (with a margin for rounding) does not already settle it.
+// True when the sample exceeds vlim, with its speed in v. The cheap bound
+// (with a margin for rounding) and then the closed-form faster_than settle
+// nearly every sample; the exact speed (a cubic solve) only for those above.
 bool above_vlim(const Segment& g, double x, double vlim, double& v) {
     const double limit = vlim * (1.0 + tol::feed_vlim_rel);
     if (speed_bound(g, x) * (1.0 + 1e-9) < limit) return false;
+    if (!g.faster_than(x, limit * (1.0 - 1e-12))) return false;
     v = g.speed_at_distance(x);
     return v > limit;
 }

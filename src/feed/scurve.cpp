@@ -109,6 +109,28 @@ Ramp::Position Ramp::position_at_distance(double x) const {
 
 double Ramp::time_at_distance(double x) const { return position_at_distance(x).tau; }
 
+double Ramp::distance_at_speed(double v) const {
+    const bool rising = v1 >= v0;
+    const double sg = rising ? 1.0 : -1.0;
+    // Speed change from v0, clamped to the ramp's.
+    const double dv = std::clamp(sg * (v - v0), 0.0, std::abs(v1 - v0));
+    const double dv_jerk = 0.5 * peak_accel * tj;  // change over one jerk phase
+    if (dv <= dv_jerk) {
+        const double tau = jerk > 0.0 ? std::sqrt(2.0 * dv / jerk) : 0.0;
+        return v0 * tau + sg * jerk * tau * tau * tau / 6.0;
+    }
+    const double s1 = v0 * tj + sg * jerk * tj * tj * tj / 6.0;
+    const double vj = v0 + sg * dv_jerk;
+    if (dv <= dv_jerk + peak_accel * ta) {
+        const double u = peak_accel > 0.0 ? (dv - dv_jerk) / peak_accel : 0.0;
+        return s1 + vj * u + 0.5 * sg * peak_accel * u * u;
+    }
+    // The last jerk phase, timed back from the end: v = v1 - sg J w^2 / 2.
+    const double rest = std::max(0.0, std::abs(v1 - v0) - dv);
+    const double w = jerk > 0.0 ? std::sqrt(2.0 * rest / jerk) : 0.0;
+    return distance() - (v1 * w - sg * jerk * w * w * w / 6.0);
+}
+
 double ramp_distance(double v0, double v1, const FeedLimits& limits) {
     return Ramp::make(v0, v1, limits.accel, limits.jerk).distance();
 }
@@ -184,6 +206,14 @@ MotionState Segment::at(double tau) const {
     MotionState m = down.at(tau - t_up - t_cruise);
     m.s += up.distance() + cruise;
     return m;
+}
+
+bool Segment::faster_than(double x, double v) const {
+    const double d_up = up.distance();
+    // The speed rises from v0 with x on the way up and falls to v1 on the way down.
+    if (x <= d_up) return v < v0 || (v < vp && x > up.distance_at_speed(v));
+    if (x <= d_up + cruise) return vp > v;
+    return v < v1 || (v < vp && x - d_up - cruise < down.distance_at_speed(v));
 }
 
 double Segment::speed_at_distance(double x) const {

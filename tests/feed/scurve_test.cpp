@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "tpsmooth/feed/scurve.hpp"
 
@@ -71,4 +73,42 @@ TEST(FeedScurve, SegmentLowersThePeakUntilItFits) {
     EXPECT_NEAR(g.vp, std::cbrt(20000.0 / 4.0), 1e-10);
     EXPECT_NEAR(g.cruise, 0.0, 1e-12);
     EXPECT_NEAR(g.at(g.duration()).s, 1.0, 1e-12);
+}
+
+// distance_at_speed against the ramp's own state at(tau): rising and falling,
+// with and without reaching A, in every phase.
+TEST(FeedScurve, DistanceAtSpeedInvertsTheRampsSpeed) {
+    for (const auto& [v0, v1] : {std::pair{0.0, 400.0}, {400.0, 0.0}, {50.0, 60.0}, {60.0, 50.0}, {10.0, 10.0}}) {
+        const Ramp r = Ramp::make(v0, v1, paper.accel, paper.jerk);
+        for (int k = 0; k <= 40; ++k) {
+            const MotionState m = r.at(r.duration() * k / 40.0);
+            if (v0 != v1) {
+                EXPECT_NEAR(r.distance_at_speed(m.v), m.s, 1e-9 * (1.0 + r.distance())) << v0 << ' ' << v1 << ' ' << k;
+            }
+        }
+        // Speeds beyond the ramp's clamp to its ends.
+        EXPECT_NEAR(r.distance_at_speed(std::min(v0, v1) - 1.0), v1 >= v0 ? 0.0 : r.distance(), 1e-12);
+        EXPECT_NEAR(r.distance_at_speed(std::max(v0, v1) + 1.0), v1 >= v0 ? r.distance() : 0.0, 1e-12);
+    }
+}
+
+// faster_than against the exact speed on dense samples of segments with and
+// without cruise: the same answer wherever the speed is not within 1e-9 of v.
+TEST(FeedScurve, FasterThanAgreesWithTheExactSpeed) {
+    int checked = 0;
+    for (const auto& [v0, v1, length, cap] : {std::tuple{0.0, 0.0, 1.0, 400.0}, {0.0, 0.0, 50.0, 400.0},
+                                               {30.0, 5.0, 2.0, 400.0}, {120.0, 300.0, 40.0, 350.0},
+                                               {200.0, 200.0, 3.0, 200.0}}) {
+        const Segment g = Segment::make(v0, v1, length, cap, paper);
+        for (int i = 0; i <= 200; ++i) {
+            const double x = length * i / 200.0;
+            const double v = g.speed_at_distance(x);
+            for (double limit : {0.0, 4.0, 17.0, 31.0, 100.0, 199.0, 250.0, 301.0, 349.9, 500.0}) {
+                if (std::abs(v - limit) <= 1e-9 * (1.0 + limit)) continue;
+                EXPECT_EQ(g.faster_than(x, limit), v > limit) << v0 << ' ' << v1 << ' ' << x << ' ' << limit;
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GT(checked, 9000);
 }

@@ -42,6 +42,10 @@ struct Ramp {
         double v = 0.0;
     };
     Position position_at_distance(double x) const;
+    // The distance at which the ramp's speed is v (clamped to [v0, v1] or
+    // [v1, v0]): closed form, since the speed is monotone in time and each
+    // phase's speed is a square or a line in its local time.
+    double distance_at_speed(double v) const;
 };
 
 // Distance the ramp v0 -> v1 needs.
@@ -65,6 +69,10 @@ struct Segment {
     double duration() const;
     MotionState at(double tau) const;        // tau in [0, duration()], s from the segment start
     double speed_at_distance(double x) const;  // x in [0, length]
+    // Whether the speed at distance x exceeds v: speed_at_distance(x) > v up
+    // to rounding, without solving for the time (the planner's vlim check
+    // asks this at every sample; distance_at_speed is a closed form).
+    bool faster_than(double x, double v) const;
 };
 
 }  // namespace tpsmooth::feed
