@@ -7,6 +7,10 @@
 #include <optional>
 #include <string>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -57,7 +61,24 @@ void require_finite_numbers(CLI::App& app) {
 
 }  // namespace
 
+namespace {
+
+// Smoothing a program allocates and frees the same large buffers for every
+// pass (banded systems, vlim samples: megabytes each). By default glibc gives
+// the freed top of the heap back to the kernel and takes fresh zeroed pages
+// on the next pass: on a 10^5-line raster 81 000 page faults and ~11 % of the
+// CPU. A top pad of 64 MiB keeps that much freed memory in the heap (2 800
+// page faults); only pages in use count in the resident size.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+    mallopt(M_TOP_PAD, 64 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+    keep_freed_memory();
     CLI::App app{"tpsmooth: smooth CNC tool paths inside their tolerance band, with a proof", "tpsmooth"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "tpsmooth 0.1.0");

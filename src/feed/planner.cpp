@@ -107,13 +107,21 @@ double speed_bound(const Segment& g, double x) {
     return std::min({g.vp, std::sqrt(g.v0 * g.v0 + A2 * x), std::sqrt(g.v1 * g.v1 + A2 * (g.length - x))});
 }
 
-// True when the sample exceeds vlim, with its speed in v. The cheap bound
-// (with a margin for rounding) and then the closed-form faster_than settle
-// nearly every sample; the exact speed (a cubic solve) only for those above.
+// A sample that may exceed vlim, from cheap tests alone: the speed bound
+// (with a margin for rounding), then the closed-form faster_than with a
+// margin for its own rounding. Returns the bound, 0 when the sample is under.
+double may_exceed(const Segment& g, double x, double limit) {
+    const double bound = speed_bound(g, x) * (1.0 + 1e-9);
+    if (bound < limit || !g.faster_than(x, limit * (1.0 - 1e-9))) return 0.0;
+    return bound;
+}
+
+double vlim_with_margin(double vlim) { return vlim * (1.0 + tol::feed_vlim_rel); }
+
+// True when the sample exceeds vlim, with its exact speed (a cubic solve) in v.
 bool above_vlim(const Segment& g, double x, double vlim, double& v) {
-    const double limit = vlim * (1.0 + tol::feed_vlim_rel);
-    if (speed_bound(g, x) * (1.0 + 1e-9) < limit) return false;
-    if (!g.faster_than(x, limit * (1.0 - 1e-12))) return false;
+    const double limit = vlim_with_margin(vlim);
+    if (may_exceed(g, x, limit) == 0.0) return false;
     v = g.speed_at_distance(x);
     return v > limit;
 }
@@ -123,15 +131,32 @@ struct Violation {
     double ratio = 1.0;  // vlim / v at the worst sample, < 1
 };
 
-// The worst sample of a segment above vlim, if any.
+// The worst sample of a segment above vlim (lowest vlim / v, the first of
+// equals), if any. The exact speed is needed only where vlim / bound, a lower
+// bound of the ratio, does not rule the sample out: first at the sample with
+// the lowest such bound, which sets a good worst early, then wherever the
+// bound is not above the worst so far. Same answer as solving every sample.
 std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
-    std::optional<Violation> worst;
+    std::size_t seed = b;
+    double seed_low = std::numeric_limits<double>::infinity();
     for (std::size_t m = a + 1; m < b; ++m) {
-        double v = 0.0;
-        if (above_vlim(g, c.s[m] - c.s[a], c.vlim[m], v)) {
-            const double r = c.vlim[m] / v;
-            if (!worst || r < worst->ratio) worst = Violation{m, r};
-        }
+        const double bound = may_exceed(g, c.s[m] - c.s[a], vlim_with_margin(c.vlim[m]));
+        if (bound > 0.0 && c.vlim[m] / bound < seed_low) seed_low = c.vlim[m] / bound, seed = m;
+    }
+    if (seed == b) return std::nullopt;
+    std::optional<Violation> worst;
+    auto consider = [&](std::size_t m) {
+        const double v = g.speed_at_distance(c.s[m] - c.s[a]);
+        if (!(v > vlim_with_margin(c.vlim[m]))) return;
+        const double r = c.vlim[m] / v;
+        if (!worst || r < worst->ratio || (r == worst->ratio && m < worst->sample)) worst = Violation{m, r};
+    };
+    consider(seed);
+    for (std::size_t m = a + 1; m < b; ++m) {
+        if (m == seed) continue;
+        const double bound = may_exceed(g, c.s[m] - c.s[a], vlim_with_margin(c.vlim[m]));
+        if (bound == 0.0 || (worst && c.vlim[m] / bound > worst->ratio)) continue;
+        consider(m);
     }
     return worst;
 }
