@@ -19,26 +19,30 @@ double velocity_limit(double kappa, const FeedLimits& limits) {
 namespace detail {
 namespace {
 
-// One Bezier span with its first and second hodographs, evaluated by de
-// Casteljau in the local parameter u in [0, 1].
+// One Bezier span with its first and second hodographs in power form
+// (coefficients of u^k, u in [0, 1]), evaluated by Horner's rule: this is the
+// planner's inner loop (each sample interval costs 10 speeds and a kappa),
+// and Horner needs p multiply-adds per coordinate where de Casteljau needs
+// p(p-1)/2 interpolations.
 class SpanEval {
 public:
     SpanEval(const Bezier& b) : t0_(b.t0), t1_(b.t1) {
         const int p = b.degree();
+        std::array<Vec3, 8> h1{};  // Bezier points of the first hodograph
+        for (int i = 0; i < p; ++i) h1[at(i)] = p * (b.points[at(i) + 1] - b.points[at(i)]);
         n1_ = p;
-        for (int i = 0; i < p; ++i) d1_[static_cast<std::size_t>(i)] = p * (b.points[static_cast<std::size_t>(i) + 1] - b.points[static_cast<std::size_t>(i)]);
-        n2_ = p - 1;
-        for (int i = 0; i < n2_; ++i)
-            d2_[static_cast<std::size_t>(i)] = (p - 1) * (d1_[static_cast<std::size_t>(i) + 1] - d1_[static_cast<std::size_t>(i)]);
+        power_form(h1, n1_, c1_);
+        n2_ = std::max(p - 1, 0);
+        for (int k = 1; k < n1_; ++k) c2_[at(k - 1)] = k * c1_[at(k)];  // derivative of the power form
     }
     double t_at(double u) const { return t0_ + u * (t1_ - t0_); }
-    double speed(double u) const { return casteljau(d1_, n1_, u).norm(); }
+    double speed(double u) const { return horner(c1_, n1_, u).norm(); }
     double kappa(double u) const {
-        const Vec3 r1 = casteljau(d1_, n1_, u);
+        const Vec3 r1 = horner(c1_, n1_, u);
         const double sp = r1.norm();
         // tol::tiny_speed is per unit of the spline's own parameter.
         if (sp < tol::tiny_speed * (t1_ - t0_) || n2_ <= 0) return 0.0;
-        const Vec3 r2 = casteljau(d2_, n2_, u);
+        const Vec3 r2 = horner(c2_, n2_, u);
         return r1.cross(r2).norm() / (sp * sp * sp);
     }
     // 5-point Gauss-Legendre arc length over [a, b].
@@ -54,18 +58,31 @@ public:
     }
 
 private:
-    static Vec3 casteljau(const std::array<Vec3, 8>& pts, int n, double u) {
+    static std::size_t at(int i) { return static_cast<std::size_t>(i); }
+    // Bezier points q[0..n) of degree n-1 -> power coefficients:
+    // c_k = C(n-1, k) sum_i (-1)^(k-i) C(k, i) q_i.
+    static void power_form(const std::array<Vec3, 8>& q, int n, std::array<Vec3, 8>& c) {
+        const int d = n - 1;
+        for (int k = 0; k <= d; ++k) {
+            Vec3 sum = Vec3::Zero();
+            double binom_ki = 1.0;  // C(k, i)
+            for (int i = 0; i <= k; ++i) {
+                sum += ((k - i) % 2 == 0 ? binom_ki : -binom_ki) * q[at(i)];
+                binom_ki = binom_ki * (k - i) / (i + 1);
+            }
+            double binom_dk = 1.0;  // C(d, k)
+            for (int i = 0; i < k; ++i) binom_dk = binom_dk * (d - i) / (i + 1);
+            c[at(k)] = binom_dk * sum;
+        }
+    }
+    static Vec3 horner(const std::array<Vec3, 8>& c, int n, double u) {
         if (n <= 0) return Vec3::Zero();
-        // Only the n points in use are copied (this is the planner's inner loop).
-        std::array<Vec3, 8> q;
-        for (int i = 0; i < n; ++i) q[static_cast<std::size_t>(i)] = pts[static_cast<std::size_t>(i)];
-        for (int r = 1; r < n; ++r)
-            for (int i = 0; i < n - r; ++i)
-                q[static_cast<std::size_t>(i)] = (1.0 - u) * q[static_cast<std::size_t>(i)] + u * q[static_cast<std::size_t>(i) + 1];
-        return q[0];
+        Vec3 r = c[at(n - 1)];
+        for (int k = n - 2; k >= 0; --k) r = r * u + c[at(k)];
+        return r;
     }
     double t0_, t1_;
-    std::array<Vec3, 8> d1_{}, d2_{};
+    std::array<Vec3, 8> c1_{}, c2_{};
     int n1_ = 0, n2_ = 0;
 };
 
@@ -138,6 +155,10 @@ VelocityLimitCurve sample_velocity_limit(const BSpline& path, const FeedLimits& 
     VelocityLimitCurve curve;
     const std::vector<Bezier> spans = path.to_bezier();
     std::vector<detail::LocalSample> local;
+    // At least 8 samples a span; growing by doubling would copy them all.
+    curve.s.reserve(spans.size() * 12 + 1);
+    curve.vlim.reserve(spans.size() * 12 + 1);
+    curve.t.reserve(spans.size() * 12 + 1);
     double s0 = 0.0;
     for (std::size_t k = 0; k < spans.size(); ++k) {
         const detail::SpanEval span(spans[k]);
