@@ -80,7 +80,7 @@ FUZZ_DIR          ?= build-fuzz
 FUZZ_TARGETS      ?= gcode dxf json csv smooth
 FUZZ_SECONDS      ?= 300
 FUZZ_TEST_SECONDS ?= 20
-FUZZ_TEST_RUNS    ?= 5000
+FUZZ_TEST_RUNS    ?= 20000
 fuzz-build: deps-fuzz
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_FUZZ=ON
 	cmake --build $(FUZZ_DIR) -j $(JOBS)

@@ -602,6 +602,14 @@ public:
 
 private:
     void add(int line, int end_line, BSpline s) {
+        // The same bound as the G-code and CSV readers, in mm after $INSUNITS
+        // and the extrusion transform (what the writers must handle).
+        double far = 0.0;
+        for (const Vec3& c : s.control_points()) far = std::max(far, c.cwiseAbs().maxCoeff());
+        if (far > tol::max_coordinate)
+            fail(file_, line,
+                 fmt::format("entity reaches a coordinate of {:.6g} mm, expected at most {:g} mm in magnitude", far,
+                             tol::max_coordinate));
         Pass p(std::move(s), static_cast<std::size_t>(line));
         p.source_line_end = static_cast<std::size_t>(end_line);
         passes_.push_back(std::move(p));

@@ -294,6 +294,12 @@ Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const
         if (word == nullptr) continue;
         const double v = word->value * scale();
         end[a] = incremental_ ? end[a] + v : v;
+        // The lexer bounds each number in the file's units; G91 sums and G20
+        // values in mm can still leave the range every writer handles.
+        if (std::abs(end[a]) > tol::max_coordinate) {
+            fail(word->column, fmt::format("{} position {:.6g} mm{}, expected at most {:g} mm in magnitude", axes[a],
+                                           end[a], incremental_ ? " (sum of G91 moves)" : "", tol::max_coordinate));
+        }
     }
     return end;
 }

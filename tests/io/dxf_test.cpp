@@ -122,9 +122,11 @@ TEST(Dxf, WriteThenReadKeepsDegreeKnotsAndControlPointsOfEveryDegreeAndDimension
     EXPECT_EQ(back.units, "mm");
 }
 
-TEST(Dxf, WriteKeepsTinyAndHugeCoordinatesThatDxflibsRealFormatWouldLose) {
-    // Given coordinates dxflib's "%.16f" turns into 0 (1e-20) or overflows on (1e250).
-    const BSpline s(1, {0, 0, 1, 1}, {Vec3(1.2345678901234567e-20, -3e-17, 0), Vec3(9.876543210987654e250, 0.1, 0)});
+TEST(Dxf, WriteKeepsTinyAndLargeCoordinatesThatDxflibsRealFormatWouldLose) {
+    // Given coordinates dxflib's "%.16f" turns into 0 (1e-20) or rounds
+    // (17 significant digits at the largest magnitude the readers accept,
+    // tol::max_coordinate; beyond it reading is an error, tested below).
+    const BSpline s(1, {0, 0, 1, 1}, {Vec3(1.2345678901234567e-20, -3e-17, 0), Vec3(9.8765432109876543e5, 0.1, 0)});
     Program p;
     p.passes.emplace_back(s);
     TempDir dir;
@@ -416,4 +418,27 @@ TEST(Dxf, FuzzFoundGroupsAfterEofAreNotRead) {
     const std::string line = "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n  8\n0\n 10\n0\n 20\n0\n 11\n1\n 21\n1\n  0\nENDSEC\n  0\nEOF\n";
     const Program p = read_dxf_text(line + "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\n5\n 20\n5\n 11\n6\n 21\n6\n", "in.dxf");
     EXPECT_EQ(p.passes.size(), 1u);
+}
+
+// The coordinate bound of the G-code and CSV readers holds for DXF too, in mm
+// after $INSUNITS: 2e6 mm directly, and 50 000 in = 1.27e6 mm.
+TEST(Dxf, CoordinatesBeyondMaxCoordinateAreParseErrors) {
+    const auto entities = [](const std::string& x1) {
+        return "  0\nSECTION\n  2\nENTITIES\n  0\nLWPOLYLINE\n  8\n0\n 90\n2\n 10\n0\n 20\n0\n 10\n" + x1 +
+               "\n 20\n1\n  0\nENDSEC\n  0\nEOF\n";
+    };
+    const auto message = [](const std::string& text) -> std::string {
+        try {
+            read_dxf_text(text, "in.dxf");
+        } catch (const ParseError& e) {
+            return e.what();
+        }
+        return "no ParseError";
+    };
+    EXPECT_EQ(read_dxf_text(entities("1000000"), "in.dxf").passes.size(), 1u);
+    EXPECT_EQ(message(entities("2000000")),
+              "in.dxf:5:1: error: entity reaches a coordinate of 2e+06 mm, expected at most 1e+06 mm in magnitude");
+    const std::string inch = "  0\nSECTION\n  2\nHEADER\n  9\n$INSUNITS\n 70\n1\n  0\nENDSEC\n";
+    EXPECT_EQ(message(inch + entities("50000")),
+              "in.dxf:15:1: error: entity reaches a coordinate of 1.27e+06 mm, expected at most 1e+06 mm in magnitude");
 }

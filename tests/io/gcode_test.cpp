@@ -440,6 +440,11 @@ TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
     expect_error("G21\nG2 X0 Y0 I-1000000.5 J0 F100\n",
                  "t.ngc:2:10: error: number of I is -1000000.5, expected at most 1e+06 in magnitude");
     EXPECT_EQ(read("G21 G90\nG0 X0 Y0 Z0\nG1 X1000000 Y-1000000 F100\nM2\n").passes.size(), 1u);
+    // Each number within the bound, the position beyond it: 2 x 600 000 mm in
+    // G91, and 50 000 inch = 1 270 000 mm.
+    expect_error("G21 G91\nG1 X600000 F100\nX600000\n",
+                 "t.ngc:3:1: error: X position 1.2e+06 mm (sum of G91 moves), expected at most 1e+06 mm in magnitude");
+    expect_error("G20 G90\nG1 Y50000 F100\n", "t.ngc:2:4: error: Y position 1.27e+06 mm, expected at most 1e+06 mm in magnitude");
 }
 
 // Found by the gcode fuzz target in CI: "G1 X12 I8 Z-1.1" read, the I word
