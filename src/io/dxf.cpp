@@ -118,13 +118,7 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
         fail(file, 1, "binary DXF, expected an ASCII DXF file");
 
     std::vector<std::string_view> lines;
-    std::size_t from = 0;
-    while (from < text.size()) {
-        std::size_t nl = text.find('\n', from);
-        if (nl == std::string_view::npos) nl = text.size();
-        lines.push_back(text.substr(from, nl - from));
-        from = nl + 1;
-    }
+    for_each_line(text, [&](std::string_view line) { lines.push_back(line); });
 
     std::vector<Group> groups;
     groups.reserve(lines.size() / 2);

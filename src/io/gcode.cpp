@@ -904,13 +904,7 @@ std::function<void(GcodeItem&&)> collect_into(Program& program) {
 Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options) {
     Program program;
     GcodeLineReader reader(file_name, options, collect_into(program));
-    std::size_t begin = 0;
-    while (begin < text.size()) {
-        std::size_t end = text.find('\n', begin);
-        if (end == std::string_view::npos) end = text.size();
-        reader.line(text.substr(begin, end - begin));
-        begin = end + 1;
-    }
+    detail::for_each_line(text, [&](std::string_view line) { reader.line(line); });
     reader.finish();
     program.units = reader.units();
     return program;

@@ -26,6 +26,19 @@ inline std::string_view without_bom(std::string_view text) {
     return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
 }
 
+// Calls fn(line) for each '\n'-terminated line of `text` (without the '\n';
+// a last line without one too, no empty line after a final '\n').
+template <class Fn>
+void for_each_line(std::string_view text, Fn&& fn) {
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+        std::size_t end = text.find('\n', begin);
+        if (end == std::string_view::npos) end = text.size();
+        fn(text.substr(begin, end - begin));
+        begin = end + 1;
+    }
+}
+
 // `s` with every byte outside printable ASCII written as \xHH, so that a
 // message quoting binary garbage stays one readable line.
 std::string printable(std::string_view s);
