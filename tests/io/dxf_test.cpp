@@ -389,6 +389,19 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
     }
 }
 
+namespace {
+// The message of the ParseError reading `text` throws, or "no ParseError".
+std::string parse_error_of(const std::string& text) {
+    try {
+        read_dxf_text(text, "in.dxf");
+    } catch (const ParseError& e) {
+        return e.what();
+    }
+    return "no ParseError";
+}
+}  // namespace
+
+
 // Found by the dxf fuzz target (tests/fuzz/regressions/dxf): dxflib reads a
 // "999 dxflib" comment as its version stamp and threw std::out_of_range
 // ("internal error", status 1) when the version was missing or cut short by
@@ -396,17 +409,9 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
 TEST(Dxf, FuzzFoundDxflibCommentWithoutVersionAndNulBytesAreParseErrors) {
     const std::string line = "  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n  8\n0\n 10\n0\n 20\n0\n 11\n1\n 21\n1\n  0\nENDSEC\n  0\nEOF\n";
     EXPECT_EQ(read_dxf_text(line, "in.dxf").passes.size(), 1u);
-    const auto message = [](const std::string& text) -> std::string {
-        try {
-            read_dxf_text(text, "in.dxf");
-        } catch (const ParseError& e) {
-            return e.what();
-        }
-        return "no ParseError";
-    };
-    EXPECT_EQ(message("999\ndxflib\n" + line),
+    EXPECT_EQ(parse_error_of("999\ndxflib\n" + line),
               "in.dxf:1:1: error: comment 'dxflib' without a version, expected 'dxflib X.Y.Z.W' or another comment");
-    EXPECT_EQ(message("999\ndxflib" + std::string(1, '\0') + " 3.26.4.0\n" + line),
+    EXPECT_EQ(parse_error_of("999\ndxflib" + std::string(1, '\0') + " 3.26.4.0\n" + line),
               "in.dxf:2:1: error: NUL byte in the value of group code 999, expected a text DXF file");
     EXPECT_EQ(read_dxf_text("999\ndxflib 3.26.4.0\n" + line, "in.dxf").passes.size(), 1u);
 }
@@ -427,18 +432,10 @@ TEST(Dxf, CoordinatesBeyondMaxCoordinateAreParseErrors) {
         return "  0\nSECTION\n  2\nENTITIES\n  0\nLWPOLYLINE\n  8\n0\n 90\n2\n 10\n0\n 20\n0\n 10\n" + x1 +
                "\n 20\n1\n  0\nENDSEC\n  0\nEOF\n";
     };
-    const auto message = [](const std::string& text) -> std::string {
-        try {
-            read_dxf_text(text, "in.dxf");
-        } catch (const ParseError& e) {
-            return e.what();
-        }
-        return "no ParseError";
-    };
     EXPECT_EQ(read_dxf_text(entities("1000000"), "in.dxf").passes.size(), 1u);
-    EXPECT_EQ(message(entities("2000000")),
+    EXPECT_EQ(parse_error_of(entities("2000000")),
               "in.dxf:5:1: error: entity reaches a coordinate of 2e+06 mm, expected at most 1e+06 mm in magnitude");
     const std::string inch = "  0\nSECTION\n  2\nHEADER\n  9\n$INSUNITS\n 70\n1\n  0\nENDSEC\n";
-    EXPECT_EQ(message(inch + entities("50000")),
+    EXPECT_EQ(parse_error_of(inch + entities("50000")),
               "in.dxf:15:1: error: entity reaches a coordinate of 1.27e+06 mm, expected at most 1e+06 mm in magnitude");
 }
