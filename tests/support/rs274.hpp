@@ -53,9 +53,10 @@ inline Rs274Result run_rs274(const std::string& program) {
     // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
     const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + rs274 +
                             " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
-    // rs274 keeps its tool table in a memory-mapped file of a fixed name
-    // shared by every rs274 process: two at once (ctest -j) clobber it —
-    // SIGBUS, or "Requested tool 1 not found". One rs274 at a time.
+    // rs274 keeps its tool table in a memory-mapped file of a fixed name,
+    // $HOME/.tool.mmap (libtooldata's tool_mmap_creator; each run rewrites
+    // it), shared by every rs274 process of the user: two at once (ctest -j)
+    // clobber it — SIGBUS, or "Requested tool 1 not found". One at a time.
     const int lock = ::open((fs::temp_directory_path() / "tpsmooth-rs274.lock").c_str(), O_CREAT | O_RDWR, 0666);
     if (lock >= 0) ::flock(lock, LOCK_EX);
     const int raw = std::system(cmd.c_str());
