@@ -1,8 +1,6 @@
 #include "tpsmooth/io/csv.hpp"
 
-#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <ostream>
 #include <string>
 
@@ -10,6 +8,7 @@
 
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/numbers.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -42,17 +41,6 @@ std::vector<Field> split_fields(std::string_view line) {
     return out;
 }
 
-std::optional<double> parse_number(std::string_view s) {
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ptr != s.data() + s.size() || s.empty()) return std::nullopt;
-    // Out of range (1e400, 1e-400): strtod's +-HUGE_VAL (then "not finite") or 0.
-    if (ec == std::errc::result_out_of_range) return std::strtod(std::string(s).c_str(), nullptr);
-    if (ec != std::errc()) return std::nullopt;
-    return v;
-}
-
 struct Block {
     std::vector<Vec3> points;
     int first_line = 0;
@@ -81,7 +69,7 @@ Program read_csv(std::string_view text, const std::string& file) {
         }
         const auto fields = split_fields(line);
         // A header is a first line whose first field is not a number.
-        if (!seen_data && blocks.empty() && cur.points.empty() && !parse_number(fields.front().text)) {
+        if (!seen_data && blocks.empty() && cur.points.empty() && !detail::parse_real(fields.front().text)) {
             seen_data = true;
             continue;
         }
@@ -99,7 +87,7 @@ Program read_csv(std::string_view text, const std::string& file) {
             if (fields[c].text.empty())
                 throw ParseError(file, line_no, fields[c].column,
                                  fmt::format("missing {} coordinate, expected a number", axis[c]));
-            const auto v = parse_number(fields[c].text);
+            const auto v = detail::parse_real(fields[c].text);
             if (!v)
                 throw ParseError(file, line_no, fields[c].column,
                                  fmt::format("'{}' is not a number, expected a decimal coordinate", fields[c].text));

@@ -26,6 +26,7 @@
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
+#include "tpsmooth/io/detail/numbers.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -84,17 +85,6 @@ ValueKind kind_of(int code) {
         in(440, 459) || in(1060, 1071))
         return ValueKind::integer;
     return ValueKind::text;
-}
-
-std::optional<double> parse_real(std::string_view s) {
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ptr != s.data() + s.size() || s.empty()) return std::nullopt;
-    // Out of range (1e400, 1e-400): strtod's +-HUGE_VAL (then "not finite") or 0.
-    if (ec == std::errc::result_out_of_range) return std::strtod(std::string(s).c_str(), nullptr);
-    if (ec != std::errc()) return std::nullopt;
-    return v;
 }
 
 std::optional<long long> parse_integer(std::string_view s) {
