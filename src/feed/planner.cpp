@@ -137,13 +137,20 @@ struct Violation {
 // the lowest such bound, which sets a good worst early, then wherever the
 // bound is not above the worst so far. Same answer as solving every sample.
 std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
-    std::size_t seed = b;
-    double seed_low = std::numeric_limits<double>::infinity();
+    struct Candidate {
+        std::size_t sample;
+        double low;  // vlim / bound <= vlim / v
+    };
+    thread_local std::vector<Candidate> candidates;  // reused: one check per segment per round
+    candidates.clear();
+    std::size_t seed = 0;
     for (std::size_t m = a + 1; m < b; ++m) {
         const double bound = may_exceed(g, c.s[m] - c.s[a], vlim_with_margin(c.vlim[m]));
-        if (bound > 0.0 && c.vlim[m] / bound < seed_low) seed_low = c.vlim[m] / bound, seed = m;
+        if (bound == 0.0) continue;
+        candidates.push_back({m, c.vlim[m] / bound});
+        if (candidates.back().low < candidates[seed].low) seed = candidates.size() - 1;
     }
-    if (seed == b) return std::nullopt;
+    if (candidates.empty()) return std::nullopt;
     std::optional<Violation> worst;
     auto consider = [&](std::size_t m) {
         const double v = g.speed_at_distance(c.s[m] - c.s[a]);
@@ -151,12 +158,10 @@ std::optional<Violation> check(const Segment& g, const VelocityLimitCurve& c, st
         const double r = c.vlim[m] / v;
         if (!worst || r < worst->ratio || (r == worst->ratio && m < worst->sample)) worst = Violation{m, r};
     };
-    consider(seed);
-    for (std::size_t m = a + 1; m < b; ++m) {
-        if (m == seed) continue;
-        const double bound = may_exceed(g, c.s[m] - c.s[a], vlim_with_margin(c.vlim[m]));
-        if (bound == 0.0 || (worst && c.vlim[m] / bound > worst->ratio)) continue;
-        consider(m);
+    consider(candidates[seed].sample);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+        if (k == seed || (worst && candidates[k].low > worst->ratio)) continue;
+        consider(candidates[k].sample);
     }
     return worst;
 }
