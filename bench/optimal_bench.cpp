@@ -29,12 +29,13 @@ BSpline noisy_path(std::size_t n, unsigned seed = 42) {
     return BSpline(3, tpsmooth::clamped_knots(3, 0.0, static_cast<double>(n - 3), interior), pts);
 }
 
-void BM_SmoothOptimal(benchmark::State& state) {
+void run_optimal(benchmark::State& state, int curvature_rounds) {
     const BSpline in = noisy_path(static_cast<std::size_t>(state.range(0)));
     int iterations = 0;
     double certified = 0.0;
     for (auto _ : state) {
-        const auto res = tpsmooth::smooth::smooth_optimal(in, {.tolerance = 0.05});
+        const auto res = tpsmooth::smooth::smooth_optimal(
+            in, {.tolerance = 0.05, .curvature_rounds = curvature_rounds});
         iterations = res.iterations;
         certified = res.deviation_certified;
         benchmark::DoNotOptimize(res.path.control_points().data());
@@ -44,6 +45,15 @@ void BM_SmoothOptimal(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
     state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_SmoothOptimal)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+// The default options (12 curvature rounds for a single path). Capped at
+// 10^5: the rounds' planner checks make 10^6 minutes long, and a G-code
+// program (the only place paths get that long) runs energy-only anyway.
+void BM_SmoothOptimal(benchmark::State& state) { run_optimal(state, tpsmooth::smooth::OptimalOptions{}.curvature_rounds); }
+BENCHMARK(BM_SmoothOptimal)->RangeMultiplier(10)->Range(1000, 100000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+// Energy stage only (curvature_rounds = 0, what G-code programs run).
+void BM_SmoothOptimalEnergy(benchmark::State& state) { run_optimal(state, 0); }
+BENCHMARK(BM_SmoothOptimalEnergy)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
 }  // namespace
