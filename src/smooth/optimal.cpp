@@ -166,9 +166,10 @@ PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, st
 BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const std::vector<double>& w) {
     const auto p = static_cast<std::size_t>(basis.degree());
     BandMatrix h(basis.size(), p);
+    std::array<double, max_p1 * max_p1> hs{};
     for (std::size_t s = 0; s < rows.spans(); ++s) {
         const std::size_t k = rows.knot_index(s);
-        const auto hs = detail::span_energy(basis, k);
+        detail::span_energy(basis, k, hs.data());
         for (std::size_t a = 0; a <= p; ++a)
             for (std::size_t c = 0; c <= a; ++c) h.at(k - p + a, a - c) += w[s] * hs[a * (p + 1) + c];
     }
@@ -292,7 +293,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             if (adapts < 6) {
                 const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces != rows.all_pieces()) {
-                    rows = ConstraintRows(basis, pieces);
+                    rows = ConstraintRows(rows, pieces);
                     ++adapts;
                     if (used < max_iterations) continue;
                 }
@@ -320,7 +321,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 all_converged = all_converged && out.converged;
                 const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces == rows.all_pieces()) break;
-                ConstraintRows next(basis, pieces);
+                ConstraintRows next(rows, pieces);
                 transfer(rows, next, state, dim, radius);
                 rows = std::move(next);
             }

@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 
+#include <fmt/core.h>
+
+#include "tpsmooth/error.hpp"
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
@@ -23,15 +26,145 @@ double centring_tol(std::size_t m) { return std::max(1e-4, 1e-3 * static_cast<do
 constexpr double armijo = 0.25;
 constexpr int max_backtracks = 60;
 
-}  // namespace
 
-AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
-                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
-                          std::vector<double>& x, double& t) {
+// The per-row work of a Newton step with the degree P and the dimension D
+// fixed at compile time (unrolled loops, no integer division by a runtime p),
+// in the same order of floating operations as ConstraintRows' own loops.
+template <std::size_t P, std::size_t D>
+struct Kernel {
+    static constexpr std::size_t P1 = P + 1, LD = P1 * D, BW = LD - 1;
+
+    // Row l of a span cut into `pieces`: its row of the subdivision table.
+    static const double* table_row(const double* t, std::size_t l, std::size_t pieces) {
+        const std::size_t j = l / P == pieces ? l / P - 1 : l / P;
+        const std::size_t i = l - j * P;
+        return &t[(j * P1 + i) * P1];
+    }
+
+    // y = A x (ConstraintRows::apply).
+    static void apply(const ConstraintRows& a, const std::vector<double>& x, std::vector<double>& y) {
+        y.resize(a.rows() * D);
+        for (std::size_t s = 0; s < a.spans(); ++s) {
+            const std::size_t k0 = a.knot_index(s) - P;
+            const double* e = a.extraction(s);
+            double b[P1 * D];
+            for (std::size_t i = 0; i < P1; ++i)
+                for (std::size_t c = 0; c < D; ++c) {
+                    double v = 0.0;
+                    for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
+                    b[i * D + c] = v;
+                }
+            const double* t = a.piece_table(s);
+            const auto pieces = static_cast<std::size_t>(a.pieces(s));
+            const std::size_t r0 = a.span_begin(s), rn = a.span_end(s) - r0;
+            double* out = &y[r0 * D];
+            for (std::size_t l = 0; l < rn; ++l) {
+                const double* w = table_row(t, l, pieces);
+                for (std::size_t c = 0; c < D; ++c) {
+                    double v = 0.0;
+                    for (std::size_t q = 0; q < P1; ++q) v += w[q] * b[q * D + c];
+                    out[l * D + c] = v;
+                }
+            }
+        }
+    }
+
+    // grad = A^T (2 y_r / s_r) and k += sum_r w_r w_r^T (x) M_r, in one sweep
+    // over the rows: M_r = 2 I / s + 4 y y^T / s^2 (the Hessian of
+    // -log(R^2 - |y|^2)); per span the local (p+1) D block, then one scatter.
+    static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, double r2,
+                          std::vector<double>& grad, BandMatrix& k) {
+        grad.assign(a.vars() * D, 0.0);
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t k0 = a.knot_index(sp) - P;
+            const double* e = a.extraction(sp);
+            const double* t = a.piece_table(sp);
+            const auto pieces = static_cast<std::size_t>(a.pieces(sp));
+            double iso[P1 * P1] = {};
+            double rank[LD * LD] = {};
+            double b[P1 * D] = {};
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            for (std::size_t l = 0; l < rn; ++l) {
+                const double* tw = table_row(t, l, pieces);
+                const double* yr = &y[(r0 + l) * D];
+                double nn = 0.0;
+                for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
+                const double s = r2 - nn;
+                double gw[D];
+                for (std::size_t c = 0; c < D; ++c) gw[c] = 2.0 * yr[c] / s;
+                for (std::size_t q = 0; q < P1; ++q)
+                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * gw[c];
+                double wt[P1];
+                for (std::size_t c = 0; c < P1; ++c) {
+                    double v = 0.0;
+                    for (std::size_t q = 0; q < P1; ++q) v += tw[q] * e[q * P1 + c];
+                    wt[c] = v;
+                }
+                const double inv = 1.0 / s;
+                const double two = 2.0 * inv;  // v = (2/s) w (x) y, so v v^T carries 4/s^2
+                double v[LD];
+                for (std::size_t aa = 0; aa < P1; ++aa) {
+                    for (std::size_t c = 0; c < D; ++c) v[aa * D + c] = two * wt[aa] * yr[c];
+                    for (std::size_t bb = 0; bb <= aa; ++bb) iso[aa * P1 + bb] += two * wt[aa] * wt[bb];
+                }
+                for (std::size_t i = 0; i < LD; ++i)
+                    for (std::size_t j = 0; j <= i; ++j) rank[i * LD + j] += v[i] * v[j];
+            }
+            for (std::size_t i = 0; i < LD; ++i)
+                for (std::size_t j = 0; j <= i; ++j) {
+                    double v = rank[i * LD + j];
+                    if (i % D == j % D) v += iso[(i / D) * P1 + j / D];
+                    k.at(k0 * D + i, i - j) += v;
+                }
+            for (std::size_t i = 0; i < P1; ++i)
+                for (std::size_t j = 0; j < P1; ++j)
+                    for (std::size_t c = 0; c < D; ++c) grad[(k0 + j) * D + c] += e[i * P1 + j] * b[i * D + c];
+        }
+    }
+
+    // ldlt_factor(k, true) with the bandwidth fixed.
+    static void factor(BandMatrix& l) {
+        for (std::size_t j = 0; j < l.n; ++j) {
+            double* lj = &l.a[j * (BW + 1)];
+            for (std::size_t kk = std::min(BW, j); kk >= 1; --kk) {
+                const std::size_t c = j - kk;
+                const double* lc = &l.a[c * (BW + 1)];
+                double v = lj[kk];
+                for (std::size_t m = kk + 1; m <= BW && m <= j; ++m) v -= lj[m] * lc[m - kk] * l.a[(j - m) * (BW + 1)];
+                lj[kk] = v / lc[0];
+            }
+            const double diag = lj[0];
+            double d = diag;
+            for (std::size_t kk = 1; kk <= BW && kk <= j; ++kk) d -= lj[kk] * lj[kk] * l.a[(j - kk) * (BW + 1)];
+            if (diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
+            if (!(d > 0.0))
+                throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
+            lj[0] = d;
+        }
+    }
+
+    // ldlt_solve(l, b, 1) with the bandwidth fixed.
+    static void solve(const BandMatrix& l, std::vector<double>& b) {
+        const std::size_t n = l.n;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double* li = &l.a[i * (BW + 1)];
+            for (std::size_t kk = 1; kk <= BW && kk <= i; ++kk) b[i] -= li[kk] * b[i - kk];
+        }
+        for (std::size_t i = 0; i < n; ++i) b[i] /= l.a[i * (BW + 1)];
+        for (std::size_t i = n; i-- > 0;)
+            for (std::size_t kk = 1; kk <= BW && i + kk < n; ++kk) b[i] -= l.a[(i + kk) * (BW + 1) + kk] * b[i + kk];
+    }
+};
+
+template <std::size_t P, std::size_t D>
+AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                         const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t) {
+    using K = Kernel<P, D>;
+    constexpr std::size_t dim = D;
     // h: one n x n block per coordinate, or (h_interleaved) the whole
     // (n dim) x (n dim) matrix on interleaved coordinates.
     const std::size_t hd_dim = st.h_interleaved ? 1 : dim;
-    const std::size_t n = st.h_interleaved ? h.n / dim : h.n, m = a.rows(), p = a.degree();
+    const std::size_t n = st.h_interleaved ? h.n / dim : h.n, m = a.rows();
     const std::size_t nd = n * dim;
     const double r2 = st.radius * st.radius;
     AdmmOutcome out;
@@ -41,18 +174,17 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
         out.converged = true;
         return out;
     }
-    std::vector<double> y, hx, grad(nd), dx, ad, hd, w(m * dim);
-    a.apply(x, y, dim);
+    // Every buffer lives across the Newton steps (one band matrix, factored
+    // in place); nothing is allocated per step.
+    std::vector<double> y, hx, grad(nd), dx(nd), ad, hd;
+    K::apply(a, x, y);
     h.multiply(x, hx, hd_dim);
     double f = 0.0;
     for (std::size_t i = 0; i < nd; ++i) f += x[i] * (0.5 * hx[i] + g[i]);
     // Initial t: the gap bound m / t starts at E(0) / 2, the energy scale.
     if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0);
-    const std::size_t bw = dim * (p + 1) - 1;
-    std::array<double, max_p1> wt{};
-    std::array<double, max_p1 * max_p1> iso{};           // per span: sum 2/s w w^T, lower
-    std::array<double, max_p1 * max_p1 * 9> rank{};      // per span: sum v v^T, lower
-    std::array<double, max_p1 * 3> v{};
+    constexpr std::size_t bw = K::BW;
+    BandMatrix k(nd, bw);
     const double newton_done = centring_tol(m);
     const double growth = barrier_growth;
     int centrings = 0;
@@ -80,20 +212,9 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
     int steps = 0;
     while (true) {
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
-            // Gradient t (H x + g) + A^T (2 y / s) and the Hessian.
-            for (std::size_t r = 0; r < m; ++r) {
-                double nn = 0.0;
-                for (std::size_t c = 0; c < dim; ++c) nn += y[r * dim + c] * y[r * dim + c];
-                const double s = r2 - nn;
-                for (std::size_t c = 0; c < dim; ++c) w[r * dim + c] = 2.0 * y[r * dim + c] / s;
-            }
-            a.apply_transpose(w, grad, dim);
-            for (std::size_t i = 0; i < n; ++i)
-                for (std::size_t c = 0; c < dim; ++c) {
-                    const std::size_t q = i * dim + c;
-                    grad[q] = fixed[i] ? 0.0 : grad[q] + t * (hx[q] + g[q]);
-                }
-            BandMatrix k(nd, bw);
+            // Gradient t (H x + g) + A^T (2 y / s) and the Hessian t H + the
+            // barrier's (Kernel::grad_hess).
+            std::fill(k.a.begin(), k.a.end(), 0.0);
             if (st.h_interleaved) {
                 for (std::size_t i = 0; i < nd; ++i)
                     for (std::size_t b = 0; b <= h.bw && b <= i; ++b) k.at(i, b) += t * h.at(i, b);
@@ -102,36 +223,12 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
                     for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
                         for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
             }
-            // Per span: the local (p+1) dim block of sum_r w_r w_r^T (x) M_r,
-            // M_r = 2 I / s + 4 y y^T / s^2 (Hessian of -log(R^2 - |y|^2)),
-            // then one scatter into the band.
-            for (std::size_t sp = 0; sp < a.spans(); ++sp) {
-                const std::size_t k0 = a.knot_index(sp) - p;
-                const std::size_t ld = (p + 1) * dim;
-                std::fill_n(iso.begin(), max_p1 * (p + 1), 0.0);
-                std::fill_n(rank.begin(), ld * ld, 0.0);
-                for (std::size_t r = a.span_begin(sp); r < a.span_end(sp); ++r) {
-                    a.row_weights(sp, r - a.span_begin(sp), wt.data());
-                    const double* yr = &y[r * dim];
-                    double nn = 0.0;
-                    for (std::size_t c = 0; c < dim; ++c) nn += yr[c] * yr[c];
-                    const double inv = 1.0 / (r2 - nn);
-                    const double two = 2.0 * inv;  // v = (2/s) w (x) y, so v v^T carries 4/s^2
-                    for (std::size_t aa = 0; aa <= p; ++aa) {
-                        for (std::size_t c = 0; c < dim; ++c) v[aa * dim + c] = two * wt[aa] * yr[c];
-                        for (std::size_t bb = 0; bb <= aa; ++bb) iso[aa * max_p1 + bb] += two * wt[aa] * wt[bb];
-                    }
-                    for (std::size_t i = 0; i < ld; ++i)
-                        for (std::size_t j = 0; j <= i; ++j) rank[i * ld + j] += v[i] * v[j];
+            K::grad_hess(a, y, r2, grad, k);
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t c = 0; c < dim; ++c) {
+                    const std::size_t q = i * dim + c;
+                    grad[q] = fixed[i] ? 0.0 : grad[q] + t * (hx[q] + g[q]);
                 }
-                for (std::size_t i = 0; i < ld; ++i)
-                    for (std::size_t j = 0; j <= i; ++j) {
-                        const std::size_t aa = i / dim, bb = j / dim;
-                        double v = rank[i * ld + j];
-                        if (i % dim == j % dim) v += iso[aa * max_p1 + bb];
-                        k.at(k0 * dim + i, i - j) += v;
-                    }
-            }
             for (std::size_t i = 0; i < n; ++i) {
                 if (!fixed[i]) continue;
                 for (std::size_t c = 0; c < dim; ++c) {
@@ -143,14 +240,15 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
                     k.at(q, 0) = 1.0;
                 }
             }
-            dx = grad;
-            BandLdlt(std::move(k), true).solve(dx, 1);
+            K::factor(k);
+            std::copy(grad.begin(), grad.end(), dx.begin());
+            K::solve(k, dx);
             double lambda2 = 0.0;
             for (std::size_t i = 0; i < nd; ++i) lambda2 += grad[i] * dx[i], dx[i] = -dx[i];
             ++steps;
             if (0.5 * lambda2 <= newton_done) break;
             // Line search on F = t f + phi along dx, feasibility first.
-            a.apply(dx, ad, dim);
+            K::apply(a, dx, ad);
             h.multiply(dx, hd, hd_dim);
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
@@ -198,6 +296,34 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
     // Every iterate is strictly feasible: no primal residual.
     out.primal = 0.0;
     return out;
+}
+
+}  // namespace
+
+AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
+                          std::vector<double>& x, double& t) {
+    const std::size_t p = a.degree();
+    if (dim == 3) {
+        switch (p) {
+            case 1: return barrier_impl<1, 3>(h, g, fixed, a, st, x, t);
+            case 2: return barrier_impl<2, 3>(h, g, fixed, a, st, x, t);
+            case 3: return barrier_impl<3, 3>(h, g, fixed, a, st, x, t);
+            case 4: return barrier_impl<4, 3>(h, g, fixed, a, st, x, t);
+            case 5: return barrier_impl<5, 3>(h, g, fixed, a, st, x, t);
+            case 6: return barrier_impl<6, 3>(h, g, fixed, a, st, x, t);
+            default: return barrier_impl<7, 3>(h, g, fixed, a, st, x, t);
+        }
+    }
+    switch (p) {
+        case 1: return barrier_impl<1, 2>(h, g, fixed, a, st, x, t);
+        case 2: return barrier_impl<2, 2>(h, g, fixed, a, st, x, t);
+        case 3: return barrier_impl<3, 2>(h, g, fixed, a, st, x, t);
+        case 4: return barrier_impl<4, 2>(h, g, fixed, a, st, x, t);
+        case 5: return barrier_impl<5, 2>(h, g, fixed, a, st, x, t);
+        case 6: return barrier_impl<6, 2>(h, g, fixed, a, st, x, t);
+        default: return barrier_impl<7, 2>(h, g, fixed, a, st, x, t);
+    }
 }
 
 }  // namespace tpsmooth::smooth::detail

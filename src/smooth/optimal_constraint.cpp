@@ -21,21 +21,29 @@ ConstraintRows::ConstraintRows(const BSpline& basis, std::vector<int> pieces)
       vars_(basis.size()),
       spans_(nonempty_spans(basis)),
       pieces_(std::move(pieces)) {
+    const std::size_t q = (p_ + 1) * (p_ + 1);
+    extraction_.resize(spans_.size() * q);
+    for (std::size_t s = 0; s < spans_.size(); ++s) bezier_extraction(basis, spans_[s], &extraction_[s * q]);
+    set_pieces();
+}
+
+ConstraintRows::ConstraintRows(const ConstraintRows& base, std::vector<int> pieces)
+    : p_(base.p_), vars_(base.vars_), spans_(base.spans_), pieces_(std::move(pieces)), extraction_(base.extraction_) {
+    set_pieces();
+}
+
+void ConstraintRows::set_pieces() {
     if (pieces_.size() != spans_.size())
         throw InvalidSpline(fmt::format("{} piece counts for {} spans, expected one per span", pieces_.size(),
                                         spans_.size()));
-    tables_.resize(max_log_pieces + 1);
-    offset_.resize(spans_.size() + 1, 0);
-    const std::size_t q = (p_ + 1) * (p_ + 1);
-    extraction_.resize(spans_.size() * q);
+    tables_.assign(max_log_pieces + 1, {});
+    offset_.assign(spans_.size() + 1, 0);
     for (std::size_t s = 0; s < spans_.size(); ++s) {
         const int m = pieces_[s];
         if (m < 1 || !std::has_single_bit(static_cast<unsigned>(m)) || std::bit_width(static_cast<unsigned>(m)) > max_log_pieces + 1)
             throw InvalidSpline(fmt::format("{} pieces in span {}, expected a power of two <= 64", m, s));
         auto& t = tables_[static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1)];
         if (t.empty()) t = subdivision_table(static_cast<int>(p_), m);
-        const auto e = bezier_extraction(basis, spans_[s]);
-        std::copy(e.begin(), e.end(), extraction_.begin() + static_cast<long>(s * q));
         offset_[s + 1] = offset_[s] + static_cast<std::size_t>(m) * p_ + (s + 1 == spans_.size() ? 1 : 0);
     }
 }

@@ -1,5 +1,6 @@
 // The bending energy of a B-spline as an exact banded quadratic form in its
 // control points, and the banded LDL^T that solves with it.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -51,6 +52,17 @@ Gauss gauss_legendre(int q) {
         g.w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
     }
     return g;
+}
+
+// Computed once per order (Newton on P_q per node is not free, and every
+// span asks for the same nodes).
+const Gauss& gauss_nodes(int q) {
+    static const std::array<Gauss, 9> table = [] {
+        std::array<Gauss, 9> t{};
+        for (int i = 1; i <= 8; ++i) t[static_cast<std::size_t>(i)] = gauss_legendre(i);
+        return t;
+    }();
+    return table[static_cast<std::size_t>(q)];
 }
 
 }  // namespace
@@ -131,41 +143,42 @@ void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, 
     }
 }
 
-BandLdlt::BandLdlt(BandMatrix a, bool clamp_pivots) : l_(std::move(a)) {
-    const std::size_t bw = l_.bw;
-    for (std::size_t j = 0; j < l_.n; ++j) {
+void ldlt_factor(BandMatrix& l, bool clamp_pivots) {
+    const std::size_t bw = l.bw;
+    for (std::size_t j = 0; j < l.n; ++j) {
         // Row j of L against the rows above it (only within the band).
         for (std::size_t k = std::min(bw, j); k >= 1; --k) {
             const std::size_t c = j - k;  // column
-            double v = l_.at(j, k);
-            for (std::size_t m = k + 1; m <= bw && m <= j; ++m) {
-                const std::size_t col = j - m;  // shared column: L(j,col) L(c,col) D(col)
-                if (c - col > bw) continue;
-                v -= l_.at(j, m) * l_.at(c, c - col) * l_.at(col, 0);
-            }
-            l_.at(j, k) = v / l_.at(c, 0);
+            double v = l.at(j, k);
+            // Shared column col = j - m: L(j,col) L(c,col) D(col).
+            for (std::size_t m = k + 1; m <= bw && m <= j; ++m) v -= l.at(j, m) * l.at(c, m - k) * l.at(j - m, 0);
+            l.at(j, k) = v / l.at(c, 0);
         }
-        const double diag = l_.at(j, 0);
+        const double diag = l.at(j, 0);
         double d = diag;
-        for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l_.at(j, k) * l_.at(j, k) * l_.at(j - k, 0);
+        for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l.at(j, k) * l.at(j, k) * l.at(j - k, 0);
         if (clamp_pivots && diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
         if (!(d > 0.0))
             throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
-        l_.at(j, 0) = d;
+        l.at(j, 0) = d;
     }
 }
 
-void BandLdlt::solve(std::vector<double>& b, std::size_t dim) const {
-    const std::size_t n = l_.n, bw = l_.bw;
+void ldlt_solve(const BandMatrix& l, std::vector<double>& b, std::size_t dim) {
+    const std::size_t n = l.n, bw = l.bw;
     for (std::size_t i = 0; i < n; ++i)
         for (std::size_t k = 1; k <= bw && k <= i; ++k)
-            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l_.at(i, k) * b[(i - k) * dim + c];
+            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l.at(i, k) * b[(i - k) * dim + c];
     for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] /= l_.at(i, 0);
+        for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] /= l.at(i, 0);
     for (std::size_t i = n; i-- > 0;)
         for (std::size_t k = 1; k <= bw && i + k < n; ++k)
-            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l_.at(i + k, k) * b[(i + k) * dim + c];
+            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l.at(i + k, k) * b[(i + k) * dim + c];
 }
+
+BandLdlt::BandLdlt(BandMatrix a, bool clamp_pivots) : l_(std::move(a)) { ldlt_factor(l_, clamp_pivots); }
+
+void BandLdlt::solve(std::vector<double>& b, std::size_t dim) const { ldlt_solve(l_, b, dim); }
 
 std::vector<std::size_t> nonempty_spans(const BSpline& s) {
     const auto& u = s.knots();
@@ -177,15 +190,15 @@ std::vector<std::size_t> nonempty_spans(const BSpline& s) {
     return out;
 }
 
-std::vector<double> span_energy(const BSpline& s, std::size_t k) {
+void span_energy(const BSpline& s, std::size_t k, double* h) {
     const auto p = static_cast<std::size_t>(s.degree());
     const std::size_t r = std::min<std::size_t>(2, p);
     const auto& u = s.knots();
     const double a = u[k], b = u[k + 1];
     // Q^(r) has degree p - r on the span; its square 2(p - r): exact with
     // p - r + 1 Gauss nodes.
-    const Gauss g = gauss_legendre(static_cast<int>(p - r + 1));
-    std::vector<double> h((p + 1) * (p + 1), 0.0);
+    const Gauss& g = gauss_nodes(static_cast<int>(p - r + 1));
+    std::fill_n(h, (p + 1) * (p + 1), 0.0);
     for (int q = 0; q < g.q; ++q) {
         const auto uq = static_cast<std::size_t>(q);
         const double t = 0.5 * (a + b) + 0.5 * (b - a) * g.x[uq];
@@ -194,6 +207,12 @@ std::vector<double> span_energy(const BSpline& s, std::size_t k) {
         for (std::size_t i = 0; i <= p; ++i)
             for (std::size_t j = 0; j <= p; ++j) h[i * (p + 1) + j] += w * d[i] * d[j];
     }
+}
+
+std::vector<double> span_energy(const BSpline& s, std::size_t k) {
+    const auto p = static_cast<std::size_t>(s.degree());
+    std::vector<double> h((p + 1) * (p + 1));
+    span_energy(s, k, h.data());
     return h;
 }
 
@@ -201,19 +220,19 @@ double bending_energy(const BSpline& s) {
     const auto p = static_cast<std::size_t>(s.degree());
     const auto& pts = s.control_points();
     double e = 0.0;
+    std::array<double, max_p1 * max_p1> h{};
     for (const std::size_t k : nonempty_spans(s)) {
-        const auto h = span_energy(s, k);
+        span_energy(s, k, h.data());
         for (std::size_t i = 0; i <= p; ++i)
             for (std::size_t j = 0; j <= p; ++j) e += h[i * (p + 1) + j] * pts[k - p + i].dot(pts[k - p + j]);
     }
     return e;
 }
 
-std::vector<double> bezier_extraction(const BSpline& s, std::size_t k) {
+void bezier_extraction(const BSpline& s, std::size_t k, double* out) {
     const auto p = static_cast<std::size_t>(s.degree());
     const auto& u = s.knots();
     const double a = u[k], b = u[k + 1];
-    std::vector<double> out((p + 1) * (p + 1), 0.0);
     // De Boor on coefficient vectors: the blossom f(a^{p-i} b^i) as weights.
     for (std::size_t i = 0; i <= p; ++i) {
         std::array<std::array<double, max_p1>, max_p1> d{};
@@ -228,6 +247,12 @@ std::vector<double> bezier_extraction(const BSpline& s, std::size_t k) {
         }
         for (std::size_t c = 0; c <= p; ++c) out[i * (p + 1) + c] = d[p][c];
     }
+}
+
+std::vector<double> bezier_extraction(const BSpline& s, std::size_t k) {
+    const auto p = static_cast<std::size_t>(s.degree());
+    std::vector<double> out((p + 1) * (p + 1));
+    bezier_extraction(s, k, out.data());
     return out;
 }
 

@@ -31,6 +31,11 @@ struct BandMatrix {
 
 // A = L D L^T in band storage (no pivoting: A must be positive definite;
 // throws InvalidSpline naming the pivot otherwise). O(n bw^2).
+// The factorization of BandLdlt in place (a becomes L below the diagonal, D
+// on it) and its solve, for callers that refactor one buffer many times.
+void ldlt_factor(BandMatrix& a, bool clamp_pivots);
+void ldlt_solve(const BandMatrix& l, std::vector<double>& b, std::size_t dim);
+
 class BandLdlt {
 public:
     // clamp_pivots: a pivot below 1e-14 of its diagonal entry is raised to
@@ -58,6 +63,7 @@ std::vector<std::size_t> nonempty_spans(const BSpline& s);
 // points k-p..k in the i-th Bezier point (blossom f(a^{p-i} b^i)).
 // (p+1) x (p+1), row-major.
 std::vector<double> bezier_extraction(const BSpline& s, std::size_t k);
+void bezier_extraction(const BSpline& s, std::size_t k, double* out);
 
 // Control points of the piece [j/M, (j+1)/M] of a degree-p Bezier as weights
 // of its p+1 points: table[(j * (p+1) + i) * (p+1) + l]. M >= 1.
@@ -66,6 +72,7 @@ std::vector<double> subdivision_table(int p, int pieces);
 // Local Gram matrices of integral over span k of N_a^(r)(t) N_b^(r)(t) dt,
 // r = min(2, p), exact (Gauss-Legendre with p - r + 1 nodes): (p+1)^2.
 std::vector<double> span_energy(const BSpline& s, std::size_t k);
+void span_energy(const BSpline& s, std::size_t k, double* out);
 
 // The energy integral |Q^(r)|^2 dt of a spline, by the same quadrature
 // (r = min(2, p)): the objective the optimizer reports.
@@ -81,6 +88,8 @@ namespace tpsmooth::smooth::detail {
 class ConstraintRows {
 public:
     ConstraintRows(const BSpline& basis, std::vector<int> pieces);
+    // The same spans with other piece counts (no new Bezier extraction).
+    ConstraintRows(const ConstraintRows& base, std::vector<int> pieces);
     std::size_t rows() const { return offset_.back(); }
     std::size_t spans() const { return spans_.size(); }
     std::size_t span_begin(std::size_t s) const { return offset_[s]; }
@@ -100,9 +109,15 @@ public:
     // in row span_begin(s) + l.
     void row_weights(std::size_t s, std::size_t l, double* w) const;
     std::size_t degree() const { return p_; }
+    std::size_t vars() const { return vars_; }
+    // Span s's Bezier extraction ((p+1)^2, row-major) and its subdivision
+    // table (subdivision_table(p, pieces(s))).
+    const double* extraction(std::size_t s) const { return &extraction_[s * (p_ + 1) * (p_ + 1)]; }
+    const double* piece_table(std::size_t s) const { return table(pieces_[s]).data(); }
 
 private:
     const std::vector<double>& table(int m) const;
+    void set_pieces();  // offsets and tables of pieces_, checked
 
     std::size_t p_;
     std::size_t vars_;
