@@ -179,9 +179,8 @@ BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const
 // More pieces where the constraint is active and the hull is loose; returns
 // the new piece counts (equal to the old ones when nothing changes).
 std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, std::size_t p,
-                              std::size_t dim, double radius) {
+                              std::size_t dim, double radius, std::vector<double>& ax) {
     std::vector<int> pieces = rows.all_pieces();
-    std::vector<double> ax;
     rows.apply(delta, ax, dim);
     std::array<double, max_p1 * 3> b{};
     for (std::size_t s = 0; s < rows.spans(); ++s) {
@@ -273,6 +272,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     bool all_converged = true;
 
     double barrier_t = 0.0;
+    detail::BarrierWorkspace work;
+    std::vector<double> ax;  // adapt_pieces' rows
     // One centring at a time, refining the pieces between centrings: finer
     // pieces' points are convex combinations of the coarser ones, so x stays
     // strictly feasible and the path goes on at the same t (no restart).
@@ -281,7 +282,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         while (true) {
             settings.max_centrings = 1;
             settings.max_iterations = max_iterations - used;
-            const auto out = detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t);
+            const auto out = detail::barrier_solve(h, g, fixed, rows, dim, settings, state.x, barrier_t, work);
             used += out.iterations;
             res.iterations += out.iterations;
             // Not strictly feasible (rounding at the boundary after a
@@ -291,7 +292,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 break;
             }
             if (adapts < 6) {
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius, ax);
                 if (pieces != rows.all_pieces()) {
                     rows = ConstraintRows(rows, pieces);
                     ++adapts;
@@ -319,7 +320,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
                 res.iterations += out.iterations;
                 all_converged = all_converged && out.converged;
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius, ax);
                 if (pieces == rows.all_pieces()) break;
                 ConstraintRows next(rows, pieces);
                 transfer(rows, next, state, dim, radius);
@@ -395,6 +396,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         state.x = best_delta;
         settings.h_interleaved = true;
         const bool energy_converged = all_converged;  // a round's iteration cap is not a failure
+        std::vector<double> round_start;
         for (int round = 0; round < o.curvature_rounds; ++round) {
             const double mean = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
             auto model = detail::curvature_model(cs, q, n, dim, o.curvature_floor * std::max(mean, 1e-12));
@@ -435,8 +437,14 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             // Warm start: the barrier path joins at a gap of a few % of the
             // model's value instead of starting from the analytic centre.
             barrier_t = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * model_value);
+            round_start = state.x;
+            const std::size_t rows_before = rows.rows();
             run_barrier(h, g, std::min(o.max_iterations, o.curvature_max_iterations));
             ++res.rounds;
+            // A round that moved nothing (and refined no piece) leaves every
+            // input of the next round as it was: the rest would repeat it
+            // bit for bit (the same candidate again), so stop here.
+            if (state.x == round_start && rows.rows() == rows_before) break;
             for (std::size_t i = 0; i < q.size(); ++i) q[i] = pv[i] + state.x[i];
             const double m_new = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
             const PathMeasure after = measure(rows, q, p, dim, o);

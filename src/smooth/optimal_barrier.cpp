@@ -158,7 +158,8 @@ struct Kernel {
 
 template <std::size_t P, std::size_t D>
 AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
-                         const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t) {
+                         const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t,
+                         BarrierWorkspace& work) {
     using K = Kernel<P, D>;
     constexpr std::size_t dim = D;
     // h: one n x n block per coordinate, or (h_interleaved) the whole
@@ -176,7 +177,8 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     }
     // Every buffer lives across the Newton steps (one band matrix, factored
     // in place); nothing is allocated per step.
-    std::vector<double> y, hx, grad(nd), dx(nd), ad, hd;
+    std::vector<double>&y = work.y, &hx = work.hx, &grad = work.grad, &dx = work.dx, &ad = work.ad, &hd = work.hd;
+    dx.resize(nd);
     K::apply(a, x, y);
     h.multiply(x, hx, hd_dim);
     double f = 0.0;
@@ -184,7 +186,8 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     // Initial t: the gap bound m / t starts at E(0) / 2, the energy scale.
     if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0);
     constexpr std::size_t bw = K::BW;
-    BandMatrix k(nd, bw);
+    BandMatrix& k = work.k;
+    if (k.n != nd || k.bw != bw) k = BandMatrix(nd, bw);
     const double newton_done = centring_tol(m);
     const double growth = barrier_growth;
     int centrings = 0;
@@ -303,26 +306,33 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
                           std::vector<double>& x, double& t) {
+    BarrierWorkspace work;
+    return barrier_solve(h, g, fixed, a, dim, st, x, t, work);
+}
+
+AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
+                          std::vector<double>& x, double& t, BarrierWorkspace& work) {
     const std::size_t p = a.degree();
     if (dim == 3) {
         switch (p) {
-            case 1: return barrier_impl<1, 3>(h, g, fixed, a, st, x, t);
-            case 2: return barrier_impl<2, 3>(h, g, fixed, a, st, x, t);
-            case 3: return barrier_impl<3, 3>(h, g, fixed, a, st, x, t);
-            case 4: return barrier_impl<4, 3>(h, g, fixed, a, st, x, t);
-            case 5: return barrier_impl<5, 3>(h, g, fixed, a, st, x, t);
-            case 6: return barrier_impl<6, 3>(h, g, fixed, a, st, x, t);
-            default: return barrier_impl<7, 3>(h, g, fixed, a, st, x, t);
+            case 1: return barrier_impl<1, 3>(h, g, fixed, a, st, x, t, work);
+            case 2: return barrier_impl<2, 3>(h, g, fixed, a, st, x, t, work);
+            case 3: return barrier_impl<3, 3>(h, g, fixed, a, st, x, t, work);
+            case 4: return barrier_impl<4, 3>(h, g, fixed, a, st, x, t, work);
+            case 5: return barrier_impl<5, 3>(h, g, fixed, a, st, x, t, work);
+            case 6: return barrier_impl<6, 3>(h, g, fixed, a, st, x, t, work);
+            default: return barrier_impl<7, 3>(h, g, fixed, a, st, x, t, work);
         }
     }
     switch (p) {
-        case 1: return barrier_impl<1, 2>(h, g, fixed, a, st, x, t);
-        case 2: return barrier_impl<2, 2>(h, g, fixed, a, st, x, t);
-        case 3: return barrier_impl<3, 2>(h, g, fixed, a, st, x, t);
-        case 4: return barrier_impl<4, 2>(h, g, fixed, a, st, x, t);
-        case 5: return barrier_impl<5, 2>(h, g, fixed, a, st, x, t);
-        case 6: return barrier_impl<6, 2>(h, g, fixed, a, st, x, t);
-        default: return barrier_impl<7, 2>(h, g, fixed, a, st, x, t);
+        case 1: return barrier_impl<1, 2>(h, g, fixed, a, st, x, t, work);
+        case 2: return barrier_impl<2, 2>(h, g, fixed, a, st, x, t, work);
+        case 3: return barrier_impl<3, 2>(h, g, fixed, a, st, x, t, work);
+        case 4: return barrier_impl<4, 2>(h, g, fixed, a, st, x, t, work);
+        case 5: return barrier_impl<5, 2>(h, g, fixed, a, st, x, t, work);
+        case 6: return barrier_impl<6, 2>(h, g, fixed, a, st, x, t, work);
+        default: return barrier_impl<7, 2>(h, g, fixed, a, st, x, t, work);
     }
 }
 

@@ -178,6 +178,17 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
                           std::vector<double>& x, double& t);
 
+// The buffers of barrier_solve (rows * dim and vars * dim vectors, the band
+// matrix), kept by a caller that solves many times on paths of the same
+// size: no allocation (nor first-touch page faults) per call.
+struct BarrierWorkspace {
+    std::vector<double> y, hx, grad, dx, ad, hd;
+    BandMatrix k;
+};
+AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
+                          std::vector<double>& x, double& t, BarrierWorkspace& work);
+
 }  // namespace tpsmooth::smooth::detail
 
 namespace tpsmooth::smooth::detail {
