@@ -179,14 +179,15 @@ BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const
 // More pieces where the constraint is active and the hull is loose; returns
 // the new piece counts (equal to the old ones when nothing changes).
 std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, std::size_t p,
-                              std::size_t dim, double radius, std::vector<double>& ax) {
+                              std::size_t dim, double radius) {
     std::vector<int> pieces = rows.all_pieces();
-    rows.apply(delta, ax, dim);
     std::array<double, max_p1 * 3> b{};
+    std::array<double, (max_pieces * max_degree + 1) * 3> ax{};  // one span's rows
     for (std::size_t s = 0; s < rows.spans(); ++s) {
         if (pieces[s] >= max_pieces) continue;
+        rows.span_rows(s, delta, dim, ax.data());
         double hull = 0.0;
-        for (std::size_t r = rows.span_begin(s); r < rows.span_end(s); ++r) {
+        for (std::size_t r = 0; r < rows.span_end(s) - rows.span_begin(s); ++r) {
             double nn = 0.0;
             for (std::size_t c = 0; c < dim; ++c) nn += ax[r * dim + c] * ax[r * dim + c];
             hull = std::max(hull, std::sqrt(nn));
@@ -273,7 +274,6 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
 
     double barrier_t = 0.0;
     detail::BarrierWorkspace work;
-    std::vector<double> ax;  // adapt_pieces' rows
     // One centring at a time, refining the pieces between centrings: finer
     // pieces' points are convex combinations of the coarser ones, so x stays
     // strictly feasible and the path goes on at the same t (no restart).
@@ -292,7 +292,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 break;
             }
             if (adapts < 6) {
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius, ax);
+                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces != rows.all_pieces()) {
                     rows = ConstraintRows(rows, pieces);
                     ++adapts;
@@ -320,7 +320,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
                 res.iterations += out.iterations;
                 all_converged = all_converged && out.converged;
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius, ax);
+                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces == rows.all_pieces()) break;
                 ConstraintRows next(rows, pieces);
                 transfer(rows, next, state, dim, radius);

@@ -41,31 +41,100 @@ struct Kernel {
         return &t[(j * P1 + i) * P1];
     }
 
-    // y = A x (ConstraintRows::apply).
-    static void apply(const ConstraintRows& a, const std::vector<double>& x, std::vector<double>& y) {
-        y.resize(a.rows() * D);
-        for (std::size_t s = 0; s < a.spans(); ++s) {
-            const std::size_t k0 = a.knot_index(s) - P;
-            const double* e = a.extraction(s);
-            double b[P1 * D];
-            for (std::size_t i = 0; i < P1; ++i)
-                for (std::size_t c = 0; c < D; ++c) {
-                    double v = 0.0;
-                    for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
-                    b[i * D + c] = v;
-                }
-            const double* t = a.piece_table(s);
-            const auto pieces = static_cast<std::size_t>(a.pieces(s));
-            const std::size_t r0 = a.span_begin(s), rn = a.span_end(s) - r0;
-            double* out = &y[r0 * D];
-            for (std::size_t l = 0; l < rn; ++l) {
-                const double* w = table_row(t, l, pieces);
-                for (std::size_t c = 0; c < D; ++c) {
-                    double v = 0.0;
-                    for (std::size_t q = 0; q < P1; ++q) v += w[q] * b[q * D + c];
-                    out[l * D + c] = v;
-                }
+    static constexpr std::size_t max_span_rows = 64 * P + 1;
+
+    // The rows of span s of A x into out (ConstraintRows::apply's loops):
+    // the line search recomputes A dx span by span instead of storing it.
+    static void span_rows(const ConstraintRows& a, std::size_t s, const double* x, double* out) {
+        const std::size_t k0 = a.knot_index(s) - P;
+        const double* e = a.extraction(s);
+        double b[P1 * D];
+        for (std::size_t i = 0; i < P1; ++i)
+            for (std::size_t c = 0; c < D; ++c) {
+                double v = 0.0;
+                for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
+                b[i * D + c] = v;
             }
+        const double* t = a.piece_table(s);
+        const auto pieces = static_cast<std::size_t>(a.pieces(s));
+        const std::size_t rn = a.span_end(s) - a.span_begin(s);
+        for (std::size_t l = 0; l < rn; ++l) {
+            const double* w = table_row(t, l, pieces);
+            for (std::size_t c = 0; c < D; ++c) {
+                double v = 0.0;
+                for (std::size_t q = 0; q < P1; ++q) v += w[q] * b[q * D + c];
+                out[l * D + c] = v;
+            }
+        }
+    }
+
+    static void apply(const ConstraintRows& a, const std::vector<double>& x, std::vector<double>& y) {
+        // Every entry is overwritten: when the rows outgrow y (a refinement),
+        // free it first and leave room for the next refinements, instead of
+        // a doubling copy that holds both (the peak memory at 10^6 points).
+        const std::size_t size = a.rows() * D;
+        if (y.capacity() < size) {
+            std::vector<double>().swap(y);
+            y.reserve(size + size / 4);
+        }
+        y.resize(size);
+        for (std::size_t s = 0; s < a.spans(); ++s) span_rows(a, s, x.data(), &y[a.span_begin(s) * D]);
+    }
+
+    // -sum_r log(R^2 - |y_r + alpha (A d)_r|^2) (d: none when null), or
+    // false when a row leaves the open ball.
+    static bool barrier(const ConstraintRows& a, const std::vector<double>& y, const double* d, double alpha,
+                        double r2, double& phi) {
+        phi = 0.0;
+        double ad[max_span_rows * D];
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            if (d) span_rows(a, sp, d, ad);
+            for (std::size_t l = 0; l < rn; ++l) {
+                double nn = 0.0;
+                for (std::size_t c = 0; c < D; ++c) {
+                    const double v = y[(r0 + l) * D + c] + (d ? alpha * ad[l * D + c] : 0.0);
+                    nn += v * v;
+                }
+                const double s = r2 - nn;
+                if (!(s > 0.0)) return false;
+                phi -= std::log(s);
+            }
+        }
+        return true;
+    }
+
+    // The largest alpha <= 1 (times 0.99) keeping every row of y + alpha A d
+    // inside the ball: a quadratic in alpha per row.
+    static double max_step(const ConstraintRows& a, const std::vector<double>& y, const double* d, double r2) {
+        double alpha = 1.0;
+        double ad[max_span_rows * D];
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            span_rows(a, sp, d, ad);
+            for (std::size_t l = 0; l < rn; ++l) {
+                double yy = 0.0, yd = 0.0, dd = 0.0;
+                for (std::size_t c = 0; c < D; ++c) {
+                    const double yc = y[(r0 + l) * D + c], ac = ad[l * D + c];
+                    yy += yc * yc;
+                    yd += yc * ac;
+                    dd += ac * ac;
+                }
+                if (dd <= 0.0) continue;
+                const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
+                alpha = std::min(alpha, 0.99 * root);
+            }
+        }
+        return alpha;
+    }
+
+    // y += alpha A d.
+    static void advance(const ConstraintRows& a, std::vector<double>& y, const double* d, double alpha) {
+        double ad[max_span_rows * D];
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            span_rows(a, sp, d, ad);
+            for (std::size_t i = 0; i < rn * D; ++i) y[r0 * D + i] += alpha * ad[i];
         }
     }
 
@@ -177,7 +246,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     }
     // Every buffer lives across the Newton steps (one band matrix, factored
     // in place); nothing is allocated per step.
-    std::vector<double>&y = work.y, &hx = work.hx, &grad = work.grad, &dx = work.dx, &ad = work.ad, &hd = work.hd;
+    std::vector<double>&y = work.y, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
     dx.resize(nd);
     K::apply(a, x, y);
     h.multiply(x, hx, hd_dim);
@@ -191,27 +260,8 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     const double newton_done = centring_tol(m);
     const double growth = barrier_growth;
     int centrings = 0;
-    auto barrier = [&](const std::vector<double>& yy, const std::vector<double>* dd, double alpha, bool& ok) {
-        double phi = 0.0;
-        ok = true;
-        for (std::size_t r = 0; r < m; ++r) {
-            double nn = 0.0;
-            for (std::size_t c = 0; c < dim; ++c) {
-                const double v = yy[r * dim + c] + (dd ? alpha * (*dd)[r * dim + c] : 0.0);
-                nn += v * v;
-            }
-            const double s = r2 - nn;
-            if (!(s > 0.0)) {
-                ok = false;
-                return 0.0;
-            }
-            phi -= std::log(s);
-        }
-        return phi;
-    };
-    bool ok = true;
-    double phi = barrier(y, nullptr, 0.0, ok);
-    if (!ok) return out;  // not strictly feasible: the caller starts from x = 0
+    double phi = 0.0;
+    if (!K::barrier(a, y, nullptr, 0.0, r2, phi)) return out;  // not strictly feasible: the caller starts from x = 0
     int steps = 0;
     while (true) {
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
@@ -251,35 +301,23 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
             ++steps;
             if (0.5 * lambda2 <= newton_done) break;
             // Line search on F = t f + phi along dx, feasibility first.
-            K::apply(a, dx, ad);
             h.multiply(dx, hd, hd_dim);
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
-            // Largest step keeping every row inside the ball (a quadratic in
-            // alpha per row), then 0.99 of it: one log sweep per step, usually.
-            double alpha = 1.0;
-            for (std::size_t r = 0; r < m; ++r) {
-                double yy = 0.0, yd = 0.0, dd = 0.0;
-                for (std::size_t c = 0; c < dim; ++c) {
-                    yy += y[r * dim + c] * y[r * dim + c];
-                    yd += y[r * dim + c] * ad[r * dim + c];
-                    dd += ad[r * dim + c] * ad[r * dim + c];
-                }
-                if (dd <= 0.0) continue;
-                const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
-                alpha = std::min(alpha, 0.99 * root);
-            }
+            // Largest step keeping every row inside the ball, then halving
+            // (Armijo): one barrier sweep per step, usually. A dx is
+            // recomputed per sweep, never stored (memory: one row vector).
+            double alpha = K::max_step(a, y, dx.data(), r2);
             double phi_new = 0.0;
             int bt = 0;
             for (; bt < max_backtracks; ++bt, alpha *= 0.5) {
-                phi_new = barrier(y, &ad, alpha, ok);
-                if (!ok) continue;
+                if (!K::barrier(a, y, dx.data(), alpha, r2, phi_new)) continue;
                 const double f_new = f + alpha * fd + 0.5 * alpha * alpha * dhd;
                 if (t * f_new + phi_new <= t * f + phi - armijo * alpha * lambda2) break;
             }
             if (bt == max_backtracks) break;  // no progress possible at this t
             for (std::size_t i = 0; i < nd; ++i) x[i] += alpha * dx[i], hx[i] += alpha * hd[i];
-            for (std::size_t i = 0; i < m * dim; ++i) y[i] += alpha * ad[i];
+            K::advance(a, y, dx.data(), alpha);
             f += alpha * fd + 0.5 * alpha * alpha * dhd;
             phi = phi_new;
         }
@@ -293,7 +331,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
         }
         if (steps >= st.max_iterations) break;
         t *= growth;
-        phi = barrier(y, nullptr, 0.0, ok);
+        K::barrier(a, y, nullptr, 0.0, r2, phi);
         if (st.max_centrings > 0 && ++centrings >= st.max_centrings) break;
     }
     // Every iterate is strictly feasible: no primal residual.

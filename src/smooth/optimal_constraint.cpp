@@ -22,8 +22,9 @@ ConstraintRows::ConstraintRows(const BSpline& basis, std::vector<int> pieces)
       spans_(nonempty_spans(basis)),
       pieces_(std::move(pieces)) {
     const std::size_t q = (p_ + 1) * (p_ + 1);
-    extraction_.resize(spans_.size() * q);
-    for (std::size_t s = 0; s < spans_.size(); ++s) bezier_extraction(basis, spans_[s], &extraction_[s * q]);
+    auto e = std::make_shared<std::vector<double>>(spans_.size() * q);
+    for (std::size_t s = 0; s < spans_.size(); ++s) bezier_extraction(basis, spans_[s], &(*e)[s * q]);
+    extraction_ = std::move(e);
     set_pieces();
 }
 
@@ -54,7 +55,7 @@ const std::vector<double>& ConstraintRows::table(int m) const {
 
 void ConstraintRows::bezier_points(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const {
     const std::size_t k0 = spans_[s] - p_;
-    const double* e = &extraction_[s * (p_ + 1) * (p_ + 1)];
+    const double* e = extraction(s);
     for (std::size_t i = 0; i <= p_; ++i)
         for (std::size_t c = 0; c < dim; ++c) {
             double v = 0.0;
@@ -63,25 +64,26 @@ void ConstraintRows::bezier_points(std::size_t s, const std::vector<double>& x, 
         }
 }
 
-void ConstraintRows::apply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
-    y.resize(rows() * dim);
+void ConstraintRows::span_rows(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const {
     std::array<double, max_p1 * 3> b{};
-    for (std::size_t s = 0; s < spans_.size(); ++s) {
-        bezier_points(s, x, dim, b.data());
-        const auto& t = table(pieces_[s]);
-        double* out = &y[offset_[s] * dim];
-        const std::size_t n = offset_[s + 1] - offset_[s];
-        for (std::size_t l = 0; l < n; ++l) {
-            const std::size_t j = l / p_ == static_cast<std::size_t>(pieces_[s]) ? l / p_ - 1 : l / p_;
-            const std::size_t i = l - j * p_;
-            const double* w = &t[(j * (p_ + 1) + i) * (p_ + 1)];
-            for (std::size_t c = 0; c < dim; ++c) {
-                double v = 0.0;
-                for (std::size_t a = 0; a <= p_; ++a) v += w[a] * b[a * dim + c];
-                out[l * dim + c] = v;
-            }
+    bezier_points(s, x, dim, b.data());
+    const auto& t = table(pieces_[s]);
+    const std::size_t n = offset_[s + 1] - offset_[s];
+    for (std::size_t l = 0; l < n; ++l) {
+        const std::size_t j = l / p_ == static_cast<std::size_t>(pieces_[s]) ? l / p_ - 1 : l / p_;
+        const std::size_t i = l - j * p_;
+        const double* w = &t[(j * (p_ + 1) + i) * (p_ + 1)];
+        for (std::size_t c = 0; c < dim; ++c) {
+            double v = 0.0;
+            for (std::size_t a = 0; a <= p_; ++a) v += w[a] * b[a * dim + c];
+            out[l * dim + c] = v;
         }
     }
+}
+
+void ConstraintRows::apply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
+    y.resize(rows() * dim);
+    for (std::size_t s = 0; s < spans_.size(); ++s) span_rows(s, x, dim, &y[offset_[s] * dim]);
 }
 
 void ConstraintRows::apply_transpose(const std::vector<double>& y, std::vector<double>& out, std::size_t dim) const {
@@ -100,7 +102,7 @@ void ConstraintRows::apply_transpose(const std::vector<double>& y, std::vector<d
                 for (std::size_t c = 0; c < dim; ++c) b[a * dim + c] += w[a] * in[l * dim + c];
         }
         const std::size_t k0 = spans_[s] - p_;
-        const double* e = &extraction_[s * (p_ + 1) * (p_ + 1)];
+        const double* e = extraction(s);
         for (std::size_t i = 0; i <= p_; ++i)
             for (std::size_t j = 0; j <= p_; ++j)
                 for (std::size_t c = 0; c < dim; ++c) out[(k0 + j) * dim + c] += e[i * (p_ + 1) + j] * b[i * dim + c];
@@ -112,7 +114,7 @@ void ConstraintRows::row_weights(std::size_t s, std::size_t l, double* w) const 
     const std::size_t j = l / p_ == static_cast<std::size_t>(pieces_[s]) ? l / p_ - 1 : l / p_;
     const std::size_t i = l - j * p_;
     const double* tw = &t[(j * (p_ + 1) + i) * (p_ + 1)];
-    const double* e = &extraction_[s * (p_ + 1) * (p_ + 1)];
+    const double* e = extraction(s);
     for (std::size_t c = 0; c <= p_; ++c) {
         double v = 0.0;
         for (std::size_t a = 0; a <= p_; ++a) v += tw[a] * e[a * (p_ + 1) + c];

@@ -159,6 +159,35 @@ TEST(OptimalParts, ConstraintRowsArePointsOfDAndTransposeIsAdjoint) {
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(atax[i], atay[i], 1e-10 * (1.0 + std::abs(atay[i])));
 }
 
+TEST(OptimalParts, RefinedRowsShareTheExtractionAndEqualFreshRows) {
+    // Given rows built from a spline and the same spans re-cut from them
+    // (what the adaptive refinement does); then both give the same points
+    // of D, the same as Bezier::split of the span's segment (a second method).
+    const BSpline d = random_spline(3, 10, 21);
+    const std::size_t spans = nonempty_spans(d).size();
+    const ConstraintRows coarse(d, std::vector<int>(spans, 4));
+    std::vector<int> pieces(spans, 4);
+    pieces[2] = 16;
+    const ConstraintRows fresh(d, pieces), recut(coarse, pieces);
+    ASSERT_EQ(recut.rows(), fresh.rows());
+    std::vector<double> x(d.size() * 2), yf, yr;
+    for (std::size_t i = 0; i < d.size(); ++i)
+        for (std::size_t c = 0; c < 2; ++c) x[i * 2 + c] = d.control_points()[i][static_cast<long>(c)];
+    fresh.apply(x, yf, 2);
+    recut.apply(x, yr, 2);
+    EXPECT_EQ(yf, yr);
+    // Span 2 cut into 16: the first point of its piece 1 is the spline at a + (b - a) / 16.
+    const auto& u = d.knots();
+    const std::size_t k = recut.knot_index(2);
+    const Vec3 p = d.eval(u[k] + (u[k + 1] - u[k]) / 16.0);
+    std::vector<double> span(recut.span_end(2) - recut.span_begin(2));
+    std::vector<double> rows_of_span((64 * 3 + 1) * 2);
+    recut.span_rows(2, x, 2, rows_of_span.data());
+    EXPECT_LT((Vec3(rows_of_span[3 * 2], rows_of_span[3 * 2 + 1], 0.0) - p).norm(), 1e-12);
+    for (std::size_t l = 0; l < span.size() * 2; ++l)
+        EXPECT_EQ(rows_of_span[l], yr[recut.span_begin(2) * 2 + l]);
+}
+
 TEST(OptimalParts, SampleCurvatureMatchesTheSplinesOwnCurvature) {
     // kappa from the sample weights against |Q' x Q''| / |Q'|^3 evaluated
     // by the spline itself (de Boor), in 2-D and 3-D.

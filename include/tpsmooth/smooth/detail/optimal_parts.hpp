@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
@@ -99,6 +100,9 @@ public:
     std::size_t knot_index(std::size_t s) const { return spans_[s]; }
     // Bezier points of span s of the spline with control points x (dim-interleaved).
     void bezier_points(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const;
+    // The rows of span s of A x (span_end(s) - span_begin(s) points, at
+    // most 64 p + 1) into out.
+    void span_rows(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const;
     // y = A x (rows * dim), out = A^T y (vars * dim).
     void apply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const;
     void apply_transpose(const std::vector<double>& y, std::vector<double>& out, std::size_t dim) const;
@@ -112,7 +116,7 @@ public:
     std::size_t vars() const { return vars_; }
     // Span s's Bezier extraction ((p+1)^2, row-major) and its subdivision
     // table (subdivision_table(p, pieces(s))).
-    const double* extraction(std::size_t s) const { return &extraction_[s * (p_ + 1) * (p_ + 1)]; }
+    const double* extraction(std::size_t s) const { return &(*extraction_)[s * (p_ + 1) * (p_ + 1)]; }
     const double* piece_table(std::size_t s) const { return table(pieces_[s]).data(); }
 
 private:
@@ -124,7 +128,7 @@ private:
     std::vector<std::size_t> spans_;
     std::vector<int> pieces_;
     std::vector<std::size_t> offset_;
-    std::vector<double> extraction_;  // per span, (p+1)^2
+    std::shared_ptr<const std::vector<double>> extraction_;  // per span, (p+1)^2; shared by refinements
     std::vector<std::vector<double>> tables_;  // index log2(M)
 };
 
@@ -178,11 +182,11 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
                           std::vector<double>& x, double& t);
 
-// The buffers of barrier_solve (rows * dim and vars * dim vectors, the band
-// matrix), kept by a caller that solves many times on paths of the same
-// size: no allocation (nor first-touch page faults) per call.
+// The buffers of barrier_solve (one rows * dim vector, vars * dim vectors,
+// the band matrix), kept by a caller that solves many times on paths of the
+// same size: no allocation (nor first-touch page faults) per call.
 struct BarrierWorkspace {
-    std::vector<double> y, hx, grad, dx, ad, hd;
+    std::vector<double> y, hx, grad, dx, hd;
     BandMatrix k;
 };
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
