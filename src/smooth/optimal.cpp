@@ -24,10 +24,18 @@
 //   M_s^-2, so the optimizer may use nearly all of the band (DESIGN.md,
 //   "Certifying the band"). M_s doubles where the constraint is active and
 //   its hull still leaves a gap to the sampled curve.
-// - ADMM leaves a small constraint residual: the final certificate is
-//   max_norm_bound(D), and if it exceeds R, Delta is scaled by < 1. D is
-//   linear in Delta, so the scaled D is exactly the scaled bound, and by
-//   convexity the energy stays below the input's.
+// - The final certificate is max_norm_bound(D), an independent hull bound
+//   (its own subdivision, not the rows'): the barrier's iterates are strictly
+//   feasible for the rows, ADMM leaves a small residual, and either may
+//   exceed it by a hair. Then Delta is scaled by < 1: D is linear in Delta,
+//   so the scaled D is exactly the scaled bound, and by convexity the energy
+//   stays below the input's (the noisy benchmark path: backed off by 5e-5
+//   .. 5e-4).
+// - Cost (bench/optimal_bench.cpp): the barrier's Newton steps are all of
+//   it; each is a few sweeps over the rows (gradient and Hessian in one,
+//   the step bound, the barrier per line-search trial) and one banded
+//   factorization, with the degree and dimension fixed at compile time and
+//   every buffer kept across steps and solves (optimal_barrier.cpp).
 #include "tpsmooth/smooth/optimal.hpp"
 
 #include <algorithm>

@@ -6,17 +6,24 @@
 // Formulation (see src/smooth/optimal.cpp for the why):
 //   variables   Delta_i = Q_i - P_i on P's knots (after `refine` extra knots
 //               per span, inserted into P first, eq. 2.5 needs one basis);
-//   objective   sum_s w_s * integral over span s of |Q''(t)|^2 dt: an exact
-//               banded quadratic form (Gauss quadrature per span); round 0
-//               has w = 1, later rounds reweight toward the curvature peaks
-//               that set the feedrate (IRLS);
 //   constraint  every control point of D's Bezier segments, each split into
-//               M_s uniform pieces, lies in the ball |c| <= R (linear in
-//               Delta); M_s doubles where the constraint is active and the
-//               hull is loose. Feasible => |D(t)| <= R by the convex hull
-//               property;
-//   solver      log-barrier Newton (block-banded LDL^T) or ADMM (one
-//               banded LDL^T), O(n) per iteration either way;
+//               M_s uniform pieces (M_s = 4, doubled up to 64 where the
+//               constraint is active and the hull is loose), lies in the
+//               ball |c| <= R (linear in Delta). Feasible => |D(t)| <= R by
+//               the convex hull property;
+//   stage 1     energy: sum_s w_s * integral over span s of |Q''(t)|^2 dt,
+//               an exact banded quadratic form (Gauss quadrature per span);
+//               w = 1 (peak_rounds = 0, the default; later peak rounds
+//               reweight toward the curvature peaks, IRLS);
+//   stage 2     curvature (curvature_rounds, default 12; 0 = energy only):
+//               Gauss-Newton IRLS rounds on the mean of kappa at samples,
+//               warm-started from stage 1, a round kept only when the feed
+//               planner confirms the time saving; the rounds stop early at
+//               one that moves nothing;
+//   solver      log-barrier Newton on the block-banded Hessian (default;
+//               banded LDL^T, O(n) time and memory per step, 30-65 steps
+//               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
+//               stage 1 only);
 //   certificate max_norm_bound(D) <= R, else Delta is scaled toward 0
 //               (D is linear in Delta) until it holds.
 
@@ -67,14 +74,14 @@ struct OptimalOptions {
     OptimalSolver solver = OptimalSolver::barrier;
 };
 
-// SmoothResult (path, iterations = ADMM iterations over every round,
-// deviations, curvature averages at `precision`, reverted, note) plus the
-// optimizer's own figures.
+// SmoothResult (path, iterations = Newton steps, or ADMM iterations, over
+// every round, deviations, curvature averages at `precision`, reverted,
+// note) plus the optimizer's own figures.
 struct OptimalResult : SmoothResult {
     double energy_before = 0.0;  // integral |P''|^2 dt on the refined input
     double energy_after = 0.0;   // integral |Q''|^2 dt
     double scale = 1.0;          // back-off factor applied to Delta (1 = none)
-    int rounds = 0;              // objective rounds run (1 + reweightings)
+    int rounds = 0;              // objective rounds run (1 + peak reweightings + curvature rounds run)
     int best_round = -1;         // the round kept (-1: none, reverted)
     bool curvature_stage = false;  // the kept round is a curvature round (objective: mean kappa)
 };
