@@ -405,8 +405,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         settings.h_interleaved = true;
         const bool energy_converged = all_converged;  // a round's iteration cap is not a failure
         std::vector<double> round_start;
+        double mean = energy_mean;  // of q, the start of each round (the last round's m_new)
         for (int round = 0; round < o.curvature_rounds; ++round) {
-            const double mean = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
             auto model = detail::curvature_model(cs, q, n, dim, o.curvature_floor * std::max(mean, 1e-12));
             BandMatrix& h = model.h;
             // Proximal term mu |x - x_k|^2: the linearization holds near q
@@ -458,6 +458,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             const PathMeasure after = measure(rows, q, p, dim, o);
             if (m_new < energy_mean && m_new <= input_mean && after.time <= time_cap)
                 candidates.push_back({m_new, res.rounds - 1, state.x});
+            mean = m_new;
         }
         settings.h_interleaved = false;
         all_converged = energy_converged;
