@@ -86,9 +86,12 @@ void check_options(const BSpline& in, const OptimalOptions& o) {
         throw InvalidSpline(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
     if (!(o.curvature_floor > 0.0) || !(o.curvature_proximal > 0.0) || !(o.curvature_warm_gap > 0.0) ||
         !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) ||
-        !(o.curvature_estimate_keep >= 0.0 && o.curvature_estimate_keep <= 1.0) || o.curvature_max_iterations < 1)
-        throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, "
-                            "time keep in [0, 1], max iterations >= 1)");
+        !(o.curvature_share_grow >= 1.0 && std::isfinite(o.curvature_share_grow)) ||
+        !(o.curvature_share_shrink > 0.0 && o.curvature_share_shrink <= 1.0) || !(o.curvature_stop >= 0.0) ||
+        !(o.curvature_energy_share >= 0.0 && std::isfinite(o.curvature_energy_share)) || o.curvature_max_iterations < 1)
+        throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
+                            "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
+                            "max iterations >= 1)");
     if (!(o.feed > 0.0) || !(o.accel > 0.0) || !(o.jerk > 0.0))
         throw InvalidSpline(
             fmt::format("feed {}, accel {} and jerk {}, expected all > 0", o.feed, o.accel, o.jerk));
@@ -372,123 +375,100 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // The curvature stage: Gauss-Newton IRLS toward the L1 norm of kappa at
     // the samples (the mean that Table 1 reports), warm-started from the
     // energy's solution, each round a barrier QP on the same certified rows
-    // with a proximal term and a share of the bending energy. Measured on the
-    // bench cases (12 rounds): case 4 (zig-zag) goes from +2.5 .. +17 %
-    // average curvature (energy alone) to -12.7 .. -13.8 %, case 1 at R =
-    // 0.125 / 0.25 from +1.4 / +1.6 % to -3.2 / -4.1 %, every row still faster
-    // to machine than the paper's method. Much of case 4's gain is in the
+    // with a proximal term and a share of the bending energy
+    // (detail::curvature_round). Much of case 4's gain is in the
     // parametrization: the rounds move control points along the path so that
     // fewer of the parameter-uniform samples fall on the fillets (the paper's
-    // average is per parameter, not per length). Selecting by the time
-    // estimate alone let slower rounds through on cases 3 and 4 (it ignores
-    // acceleration), so the planner has the last word.
+    // average is per parameter, not per length).
+    //
+    // The planner judges every round: a round whose planned time gives up
+    // more than 1 - curvature_time_keep of the energy solution's planned
+    // saving is undone and the next round starts from the same point with 3x
+    // the energy share (the bending energy is what keeps the energy solution
+    // fast); a round within it is the next start, and the share shrinks by
+    // 0.7, so the rounds go as far toward L1 as the machining time allows.
+    // The result is the lowest mean among those rounds (below the energy
+    // solution's and the input's), else the energy solution. Measured on the
+    // bench (average curvature % improvement; before -> after this rule,
+    // 40 rounds, proximal 3e-4, stop 3e-4):
+    // - the old pre-filter on the steady-state estimate sum ds / vlim
+    //   rejected every round of case 1 at R = 0.025 (+0.2 % estimate) whose
+    //   planned time was *lower* than the energy solution's; without it
+    //   -0.43 -> +1.37 (paper 0.66);
+    // - one fixed share (0.1) with the 55 % rule kept round 1 of case 1 at
+    //   R = 0.25 (4.12 %, paper 4.85); share 0.3 got 7.3 % there but cost
+    //   case 4 its lead (0.29 % at R = 0.125, paper 7.42); the adaptive share
+    //   gets 8.19 % on case 1 and 24-34 % on case 4;
+    // - proximal 0.01 -> 3e-4 (the model's diagonal is dominated by the
+    //   large IRLS weights of straight spans, so 0.01 stalled the fillets):
+    //   case 4 at R = 0.25 13.8 -> 34.3 %;
+    // - the noisy line at R = 0.25 needs ~35 rounds with a vanishing energy
+    //   share to pass 99 % (98.67 at 12 rounds; the total turning the band
+    //   forces is ~0.046 rad, i.e. ~98.97 % at uniform speed, so the last
+    //   part comes from the parametrization); a round that lowers the best
+    //   mean by less than curvature_stop ends the stage.
+    // Tried, not kept: dropping the time rule to 30 % (case 3 at R = 0.025
+    // and case 4 at R = 0.125 then machine slower than the paper's result);
+    // floor 0.01/0.02 (case 4 at 0.125/0.25 fell to 2.7/6.5 %); more Newton
+    // steps per round (no change); a looser warm start (gap 0.2: no change).
     if (o.curvature_rounds > 0 && p >= 2 && o.solver == OptimalSolver::barrier) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
-        std::vector<double> q(pv);
-        for (std::size_t i = 0; i < q.size(); ++i) q[i] += best_delta[i];
-        const double energy_mean = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
-        struct Candidate {
-            double mean;
-            int round;
-            std::vector<double> delta;
+        std::vector<double> q(pv.size());
+        auto mean_of = [&](const std::vector<double>& delta) {
+            for (std::size_t i = 0; i < q.size(); ++i) q[i] = pv[i] + delta[i];
+            return detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
         };
-        std::vector<Candidate> candidates;
-        // A candidate round has a mean below the energy solution's and the
-        // input's, and keeps curvature_estimate_keep of the energy solution's
-        // saving in the time estimate.
-        const double input_time = measure(rows, pv, p, dim, o).time;
-        const double time_cap =
-            plain_time + (1.0 - o.curvature_estimate_keep) * std::max(input_time - plain_time, 0.0);
-        const double input_mean = detail::metric_mean(cs, detail::sample_curvature(cs, pv, dim));
-        state.x = best_delta;
+        const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
+        std::vector<Vec3> moved(n);
+        auto planned = [&](const std::vector<double>& delta) {
+            for (std::size_t i = 0; i < n; ++i) {
+                Vec3 v = basis.control_points()[i];
+                for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += delta[i * dim + c];
+                moved[i] = v;
+            }
+            return feed::plan(basis.with_control_points(moved), limits).plan.time();
+        };
+        const double t_energy = planned(best_delta);
+        const double t_input = feed::plan(basis, limits).plan.time();
+        const double cap = t_energy + (1.0 - o.curvature_time_keep) * std::max(t_input - t_energy, 0.0);
+        const double input_mean = mean_of(std::vector<double>(pv.size(), 0.0));
+        double best_mean = mean_of(best_delta);
+        std::vector<double> start = best_delta;
+        double start_mean = best_mean;
+        double share = o.curvature_energy_share;
         settings.h_interleaved = true;
         const bool energy_converged = all_converged;  // a round's iteration cap is not a failure
-        std::vector<double> round_start;
-        double mean = energy_mean;  // of q, the start of each round (the last round's m_new)
         for (int round = 0; round < o.curvature_rounds; ++round) {
-            auto model = detail::curvature_model(cs, q, n, dim, o.curvature_floor * std::max(mean, 1e-12));
-            BandMatrix& h = model.h;
-            // Proximal term mu |x - x_k|^2: the linearization holds near q
-            // only, so each round stays near it (a trust region).
-            double trace = 0.0;
-            for (std::size_t i = 0; i < h.n; ++i) trace += h.at(i, 0);
-            const double mu = o.curvature_proximal * trace / static_cast<double>(h.n);
-            for (std::size_t i = 0; i < h.n; ++i) h.at(i, 0) += mu;
-            // In x = x_k + d: f = x^T h x / 2 + (b - h x_k)^T x, and
-            // model = 2 f + value + x_k^T h x_k - 2 b^T x_k.
-            std::vector<double> hx;
-            h.multiply(state.x, hx, 1);
-            std::vector<double> g(model.b);
-            settings.energy_offset = model.value;
-            for (std::size_t i = 0; i < g.size(); ++i) {
-                g[i] -= hx[i];
-                settings.energy_offset += state.x[i] * hx[i] - 2.0 * model.b[i] * state.x[i];
-            }
-            // Plus eps (P + x)^T H_E (P + x), eps * E(q) = curvature_energy_share * model value:
-            // the bending energy is what keeps the energy solution fast.
-            if (o.curvature_energy_share > 0.0) {
-                std::vector<double> eq, ep;
-                h_energy.multiply(q, eq, dim);
-                h_energy.multiply(pv, ep, dim);
-                double eq_v = 0.0, ep_v = 0.0;
-                for (std::size_t i = 0; i < q.size(); ++i) eq_v += q[i] * eq[i], ep_v += pv[i] * ep[i];
-                const double eps = eq_v > 0.0 ? o.curvature_energy_share * model.value / eq_v : 0.0;
-                for (std::size_t i = 0; i < n; ++i)
-                    for (std::size_t b = 0; b <= h_energy.bw && b <= i; ++b)
-                        for (std::size_t c = 0; c < dim; ++c) h.at(i * dim + c, b * dim) += eps * h_energy.at(i, b);
-                for (std::size_t i = 0; i < g.size(); ++i) g[i] += eps * ep[i];
-                settings.energy_offset += eps * ep_v;
-            }
-            const double model_value = model.value;
-            if (!(model_value > 0.0)) break;  // straight already: nothing to lower
+            const auto qp = detail::curvature_round(cs, pv, start, start_mean, h_energy, dim, o.curvature_floor,
+                                                    o.curvature_proximal, share);
+            if (!(qp.model_value > 0.0)) break;  // straight already: nothing to lower
+            settings.energy_offset = qp.offset;
+            state.x = start;
             // Warm start: the barrier path joins at a gap of a few % of the
             // model's value instead of starting from the analytic centre.
-            barrier_t = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * model_value);
-            round_start = state.x;
-            const std::size_t rows_before = rows.rows();
-            run_barrier(h, g, std::min(o.max_iterations, o.curvature_max_iterations));
+            barrier_t = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);
+            run_barrier(qp.h, qp.g, std::min(o.max_iterations, o.curvature_max_iterations));
             ++res.rounds;
-            // A round that moved nothing (and refined no piece) leaves every
-            // input of the next round as it was: the rest would repeat it
-            // bit for bit (the same candidate again), so stop here.
-            if (state.x == round_start && rows.rows() == rows_before) break;
-            for (std::size_t i = 0; i < q.size(); ++i) q[i] = pv[i] + state.x[i];
-            const double m_new = detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
-            const PathMeasure after = measure(rows, q, p, dim, o);
-            if (m_new < energy_mean && m_new <= input_mean && after.time <= time_cap)
-                candidates.push_back({m_new, res.rounds - 1, state.x});
-            mean = m_new;
+            if (planned(state.x) > cap) {
+                share = std::max(share * o.curvature_share_grow, 1e-3);
+                continue;
+            }
+            start = state.x;
+            share *= o.curvature_share_shrink;
+            const double m_new = mean_of(state.x);
+            start_mean = m_new;
+            if (m_new < best_mean && m_new <= input_mean) {
+                const double gain = (best_mean - m_new) / best_mean;
+                best_delta = state.x;
+                best_mean = m_new;
+                best_round = res.rounds - 1;
+                res.curvature_stage = true;
+                if (gain < o.curvature_stop) break;
+            }
         }
         settings.h_interleaved = false;
         all_converged = energy_converged;
-        // The planner decides: the lowest mean whose planned time keeps
-        // curvature_time_keep of the energy solution's planned saving (the
-        // estimate above ignores acceleration and misjudged cases 3 and 4).
-        std::sort(candidates.begin(), candidates.end(),
-                  [](const Candidate& a, const Candidate& b) { return a.mean < b.mean || (a.mean == b.mean && a.round < b.round); });
-        if (!candidates.empty()) {
-            const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
-            auto planned = [&](const std::vector<double>& delta) {
-                std::vector<Vec3> pts(n);
-                for (std::size_t i = 0; i < n; ++i) {
-                    Vec3 v = basis.control_points()[i];
-                    for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += delta[i * dim + c];
-                    pts[i] = v;
-                }
-                return feed::plan(basis.with_control_points(pts), limits).plan.time();
-            };
-            const double t_energy = planned(best_delta);
-            const double t_input = feed::plan(basis, limits).plan.time();
-            const double cap = t_energy + (1.0 - o.curvature_time_keep) * std::max(t_input - t_energy, 0.0);
-            for (const Candidate& c : candidates)
-                if (planned(c.delta) <= cap) {
-                    best_delta = c.delta;
-                    best_round = c.round;
-                    res.curvature_stage = true;
-                    break;
-                }
-        }
     }
 
     // Certificate and back-off: D(lambda Delta) = lambda D(Delta).

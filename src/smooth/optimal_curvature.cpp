@@ -131,4 +131,41 @@ CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<dou
     return m;
 }
 
+CurvatureRound curvature_round(const CurvatureSamples& cs, const std::vector<double>& pv,
+                               const std::vector<double>& xk, double mean, const BandMatrix& h_energy,
+                               std::size_t dim, double floor_share, double proximal, double energy_share) {
+    const std::size_t n = h_energy.n;
+    std::vector<double> q(pv);
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] += xk[i];
+    CurvatureModel model = curvature_model(cs, q, n, dim, floor_share * std::max(mean, 1e-12));
+    CurvatureRound r{std::move(model.h), std::move(model.b), model.value, model.value};
+    BandMatrix& h = r.h;
+    double trace = 0.0;
+    for (std::size_t i = 0; i < h.n; ++i) trace += h.at(i, 0);
+    const double mu = proximal * trace / static_cast<double>(h.n);
+    for (std::size_t i = 0; i < h.n; ++i) h.at(i, 0) += mu;
+    // In x = x_k + d: f = x^T h x / 2 + (b - h x_k)^T x, and
+    // model = 2 f + value + x_k^T h x_k - 2 b^T x_k.
+    std::vector<double> hx;
+    h.multiply(xk, hx, 1);
+    for (std::size_t i = 0; i < r.g.size(); ++i) {
+        r.offset += xk[i] * hx[i] - 2.0 * r.g[i] * xk[i];
+        r.g[i] -= hx[i];
+    }
+    if (energy_share > 0.0) {
+        std::vector<double> eq, ep;
+        h_energy.multiply(q, eq, dim);
+        h_energy.multiply(pv, ep, dim);
+        double eq_v = 0.0, ep_v = 0.0;
+        for (std::size_t i = 0; i < q.size(); ++i) eq_v += q[i] * eq[i], ep_v += pv[i] * ep[i];
+        const double eps = eq_v > 0.0 ? energy_share * r.model_value / eq_v : 0.0;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t b = 0; b <= h_energy.bw && b <= i; ++b)
+                for (std::size_t c = 0; c < dim; ++c) h.at(i * dim + c, b * dim) += eps * h_energy.at(i, b);
+        for (std::size_t i = 0; i < r.g.size(); ++i) r.g[i] += eps * ep[i];
+        r.offset += eps * ep_v;
+    }
+    return r;
+}
+
 }  // namespace tpsmooth::smooth::detail

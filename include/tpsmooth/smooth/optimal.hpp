@@ -52,18 +52,22 @@ struct OptimalOptions {
                                   // curvature (L1; 6 rounds at -1 lowers Table 1's average, see optimal.cpp)
     // Curvature stage (see optimal.cpp): Gauss-Newton IRLS rounds toward the
     // mean of kappa at the samples, warm-started from the energy's solution.
-    // A round is a candidate when its mean is below the energy solution's and
-    // the input's and it keeps curvature_estimate_keep of the energy
-    // solution's saving in the time estimate; the candidate with the lowest
-    // mean that keeps curvature_time_keep of it in the planned time
-    // (feed::plan) is the result, else the energy solution. 0 rounds: energy only.
-    int curvature_rounds = 12;
+    // A round whose planned time (feed::plan) keeps less than
+    // curvature_time_keep of the energy solution's planned saving is undone
+    // and the energy share multiplied by curvature_share_grow; a round within
+    // it is the next round's start and the share is multiplied by
+    // curvature_share_shrink. The result is the lowest mean of those rounds
+    // (below the energy solution's and the input's), else the energy
+    // solution. 0 rounds: energy only.
+    int curvature_rounds = 40;
     double curvature_floor = 0.05;         // IRLS weights 1 / max(kappa, floor * mean kappa)
-    double curvature_proximal = 0.01;      // mu |x - x_k|^2, mu = this * mean diagonal of the model
-    double curvature_energy_share = 0.1;   // bending energy in each round's model, share of its value
+    double curvature_proximal = 3e-4;      // mu |x - x_k|^2, mu = this * mean diagonal of the model
+    double curvature_energy_share = 0.1;   // first round's bending energy, share of the model's value
+    double curvature_share_grow = 3.0;     // energy share after a round over the time rule (>= 1)
+    double curvature_share_shrink = 0.7;   // ... after a round within it (0 < shrink <= 1)
+    double curvature_stop = 3e-4;          // stop when a kept round lowers the mean by less (relative)
     double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
-    double curvature_estimate_keep = 0.3;  // share of the energy's time saving kept in the estimate
-    double curvature_time_keep = 0.55;     // ... and in the planned time
+    double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per round, at most
     // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
     // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the

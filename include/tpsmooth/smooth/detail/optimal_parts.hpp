@@ -231,4 +231,21 @@ struct CurvatureModel {
 CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t n,
                                std::size_t dim, double floor);
 
+// One curvature round's QP in the control point moves x, around x_k (q = P + x_k,
+// whose metric_mean is `mean`):
+//   x^T h x / 2 + g^T x (+ offset / 2) = the model at q with floor
+//   floor_share * mean kappa, plus mu |x - x_k|^2 (mu = proximal * mean
+//   diagonal of the model: a trust region, the linearization holds near q
+//   only), plus eps (P + x)^T H_E (P + x) with eps E(q) = energy_share *
+//   model value (h_energy: the n x n bending energy, band p).
+struct CurvatureRound {
+    BandMatrix h;
+    std::vector<double> g;
+    double offset = 0.0;
+    double model_value = 0.0;  // 0: straight already
+};
+CurvatureRound curvature_round(const CurvatureSamples& cs, const std::vector<double>& pv,
+                               const std::vector<double>& xk, double mean, const BandMatrix& h_energy,
+                               std::size_t dim, double floor_share, double proximal, double energy_share);
+
 }  // namespace tpsmooth::smooth::detail
