@@ -87,11 +87,11 @@ void check_options(const BSpline& in, const OptimalOptions& o) {
     if (!(o.curvature_floor > 0.0) || !(o.curvature_proximal > 0.0) || !(o.curvature_warm_gap > 0.0) ||
         !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) ||
         !(o.curvature_share_grow >= 1.0 && std::isfinite(o.curvature_share_grow)) ||
-        !(o.curvature_share_shrink > 0.0 && o.curvature_share_shrink <= 1.0) || !(o.curvature_stop >= 0.0) ||
+        !(o.curvature_share_shrink > 0.0 && o.curvature_share_shrink <= 1.0) || !(o.curvature_stop >= 0.0) || o.curvature_patience < 1 ||
         !(o.curvature_energy_share >= 0.0 && std::isfinite(o.curvature_energy_share)) || o.curvature_max_iterations < 1)
         throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
                             "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
-                            "max iterations >= 1)");
+                            "patience and max iterations >= 1)");
     if (!(o.feed > 0.0) || !(o.accel > 0.0) || !(o.jerk > 0.0))
         throw InvalidSpline(
             fmt::format("feed {}, accel {} and jerk {}, expected all > 0", o.feed, o.accel, o.jerk));
@@ -406,7 +406,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     //   share to pass 99 % (98.67 at 12 rounds; the total turning the band
     //   forces is ~0.046 rad, i.e. ~98.97 % at uniform speed, so the last
     //   part comes from the parametrization); a round that lowers the best
-    //   mean by less than curvature_stop ends the stage.
+    //   mean by less than curvature_stop ends the stage, and so do
+    //   curvature_patience rounds without a new best (10: the same 15 rows,
+    //   0.6 of the CPU on case 4; 6 lost case 1 at R = 0.125 5.62 -> 5.25 %).
     // Tried, not kept: dropping the time rule to 30 % (case 3 at R = 0.025
     // and case 4 at R = 0.125 then machine slower than the paper's result);
     // floor 0.01/0.02 (case 4 at 0.125/0.25 fell to 2.7/6.5 %); more Newton
@@ -439,7 +441,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         double share = o.curvature_energy_share;
         settings.h_interleaved = true;
         const bool energy_converged = all_converged;  // a round's iteration cap is not a failure
-        for (int round = 0; round < o.curvature_rounds; ++round) {
+        for (int round = 0, since_best = 0; round < o.curvature_rounds && since_best < o.curvature_patience;
+             ++round, ++since_best) {
             const auto qp = detail::curvature_round(cs, pv, start, start_mean, h_energy, dim, o.curvature_floor,
                                                     o.curvature_proximal, share);
             if (!(qp.model_value > 0.0)) break;  // straight already: nothing to lower
@@ -464,6 +467,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 best_mean = m_new;
                 best_round = res.rounds - 1;
                 res.curvature_stage = true;
+                since_best = -1;
                 if (gain < o.curvature_stop) break;
             }
         }

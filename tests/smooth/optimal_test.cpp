@@ -173,10 +173,14 @@ TEST(SmoothOptimal, ReweightingTowardTheMeanLowersTheAverageCurvature) {
     // Given the noisy line at R = 0.25; when 6 rounds reweight toward the
     // L1 norm of the curvature (exponent -1); then the average curvature is
     // below the plain energy's (measured 0.00178 -> 0.00137 /mm), the band
-    // still holds, and the kept round is a reweighted one.
+    // still holds, and the kept round is a reweighted one. Both without the
+    // curvature stage, which those figures predate: after 40 rounds of it
+    // both paths end near the same average (0.00034 / 0.00037 /mm), which
+    // would hide the reweighting; that the stage alone also beats the plain
+    // energy (measured 0.00048 -> 0.00037) is checked below.
     const BSpline in = noisy_line();
-    const auto plain = smooth_optimal(in, {.tolerance = 0.25});
-    OptimalOptions o{.tolerance = 0.25};
+    const auto plain = smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0});
+    OptimalOptions o{.tolerance = 0.25, .curvature_rounds = 0};
     o.peak_rounds = 6;
     o.peak_exponent = -1.0;
     const auto mean = smooth_optimal(in, o);
@@ -184,6 +188,8 @@ TEST(SmoothOptimal, ReweightingTowardTheMeanLowersTheAverageCurvature) {
     EXPECT_LE(mean.deviation_certified, 0.25);
     EXPECT_GT(mean.best_round, 0);
     EXPECT_LT(curvature_stats(mean.path).average, 0.9 * curvature_stats(plain.path).average);
+    EXPECT_LT(curvature_stats(smooth_optimal(in, {.tolerance = 0.25}).path).average,
+              0.9 * curvature_stats(plain.path).average);
     OptimalOptions bad{.tolerance = 0.25};
     bad.peak_exponent = -3.0;
     EXPECT_THROW((void)smooth_optimal(in, bad), InvalidSpline);

@@ -66,6 +66,7 @@ struct OptimalOptions {
     double curvature_share_grow = 3.0;     // energy share after a round over the time rule (>= 1)
     double curvature_share_shrink = 0.7;   // ... after a round within it (0 < shrink <= 1)
     double curvature_stop = 3e-4;          // stop when a kept round lowers the mean by less (relative)
+    int curvature_patience = 10;           // ... or after this many rounds without a new lowest mean
     double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per round, at most

@@ -1,0 +1,121 @@
+// The optimal method's curvature stage on the bench rows it used to lose
+// (issue 5: below the paper's method in average curvature AND planned time on
+// every case x R), judged against the paper's method run on the same input
+// here, plus determinism, the time rule and its options.
+#include <gtest/gtest.h>
+
+#include "tpsmooth/analysis/metrics.hpp"
+#include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/cases/paper_cases.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/optimal.hpp"
+#include "tpsmooth/smooth/smooth.hpp"
+
+namespace {
+
+using namespace tpsmooth;
+using smooth::OptimalOptions;
+using smooth::smooth_optimal;
+
+struct Row {
+    analysis::PathMetrics paper, optimal;
+    double certified = 0.0;  // recomputed from the result, not the optimizer's own figure
+    bool curvature_stage = false;
+};
+
+// One bench row: both methods with the bench's options on test case `index`.
+Row bench_row(std::size_t index, double r) {
+    const BSpline in = cases::paper_cases()[index].path;
+    smooth::SmoothOptions so;
+    so.tolerance = r;
+    Row row;
+    row.paper = analysis::measure(smooth::smooth_path(in, smooth::Method::paper, so).path);
+    const auto res = smooth_optimal(in, {.tolerance = r});
+    row.optimal = analysis::measure(res.path);
+    row.certified = deviation_bound(res.path, in).certified;
+    row.curvature_stage = res.curvature_stage;
+    return row;
+}
+
+void expect_beats_paper(std::size_t index, double r) {
+    const Row row = bench_row(index, r);
+    EXPECT_TRUE(row.curvature_stage);
+    EXPECT_LT(row.optimal.curvature_avg, row.paper.curvature_avg) << "case " << index + 1 << " R " << r;
+    EXPECT_LT(row.optimal.time, row.paper.time) << "case " << index + 1 << " R " << r;
+    EXPECT_LE(row.certified, r * (1.0 + 1e-9));
+}
+
+TEST(OptimalCurvature, SCurveAtTheTightBandBeatsThePaper) {
+    // Case 1 at R = 0.025: the energy solution raises the average (measured
+    // -0.43 % improvement, paper +0.66 %); the rounds' planned times are
+    // below the energy solution's although the steady-state estimate said
+    // slower (measured +1.37 %, 1.7925 s against the paper's 1.7993 s).
+    expect_beats_paper(0, 0.025);
+}
+
+TEST(OptimalCurvature, SCurveAtTheWideBandBeatsThePaper) {
+    // Case 1 at R = 0.25: one fixed energy share kept round 1 only (4.12 %
+    // against the paper's 4.85 %); the adaptive share gets 8.19 %.
+    expect_beats_paper(0, 0.25);
+}
+
+TEST(OptimalCurvature, ZigZagAtTheWideBandBeatsThePaper) {
+    // Case 4 at R = 0.25: 13.83 % with proximal 0.01 against the paper's
+    // 15.39 %; measured 34.25 % now, and still faster to machine.
+    expect_beats_paper(3, 0.25);
+}
+
+TEST(OptimalCurvature, NoisyLineLosesNinetyNinePercent) {
+    // Issue 5: on the noisy line at R = 0.25 the average curvature falls by
+    // at least 99 % (measured 99.01 %; 98.67 % with 12 rounds).
+    const BSpline in = cases::paper_cases()[4].path;
+    const auto res = smooth_optimal(in, {.tolerance = 0.25});
+    const double before = analysis::measure(in).curvature_avg;
+    EXPECT_LE(analysis::measure(res.path).curvature_avg, 0.01 * before);
+    EXPECT_LE(deviation_bound(res.path, in).certified, 0.25 * (1.0 + 1e-9));
+    const Row row = bench_row(4, 0.25);
+    EXPECT_LT(row.optimal.time, row.paper.time);
+}
+
+TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
+    // The result's planned time keeps curvature_time_keep (55 %) of the
+    // energy solution's planned saving, the energy solution computed here on
+    // its own (curvature_rounds = 0). Case 1 at R = 0.25, where the rule binds
+    // (rounds past it were undone). Slack: the final back-off scales the moves.
+    const BSpline in = cases::paper_cases()[0].path;
+    const double t_input = analysis::measure(in).time;
+    const double t_energy = analysis::measure(smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0}).path).time;
+    const auto res = smooth_optimal(in, {.tolerance = 0.25});
+    ASSERT_TRUE(res.curvature_stage);
+    ASSERT_LT(t_energy, t_input);
+    EXPECT_LE(analysis::measure(res.path).time, (t_energy + 0.45 * (t_input - t_energy)) * (1.0 + 1e-6));
+    // And a rule that keeps all of the saving admits nothing slower than the
+    // energy solution.
+    OptimalOptions strict{.tolerance = 0.25};
+    strict.curvature_time_keep = 1.0;
+    EXPECT_LE(analysis::measure(smooth_optimal(in, strict).path).time, t_energy * (1.0 + 1e-6));
+}
+
+TEST(OptimalCurvature, SameBitsTwice) {
+    const BSpline in = cases::paper_cases()[0].path;
+    const auto a = smooth_optimal(in, {.tolerance = 0.25});
+    const auto b = smooth_optimal(in, {.tolerance = 0.25});
+    EXPECT_EQ(a.path.control_points(), b.path.control_points());
+    EXPECT_EQ(a.best_round, b.best_round);
+    EXPECT_EQ(a.iterations, b.iterations);
+}
+
+TEST(OptimalCurvature, ShareOptionsOutOfRangeThrow) {
+    const BSpline in = cases::paper_cases()[4].path;
+    OptimalOptions grow{.tolerance = 0.1};
+    grow.curvature_share_grow = 0.5;
+    EXPECT_THROW((void)smooth_optimal(in, grow), InvalidSpline);
+    OptimalOptions shrink{.tolerance = 0.1};
+    shrink.curvature_share_shrink = 0.0;
+    EXPECT_THROW((void)smooth_optimal(in, shrink), InvalidSpline);
+    OptimalOptions stop{.tolerance = 0.1};
+    stop.curvature_stop = -1.0;
+    EXPECT_THROW((void)smooth_optimal(in, stop), InvalidSpline);
+}
+
+}  // namespace
