@@ -123,7 +123,7 @@ std::vector<Fit> fits(const BSpline& in, double R) {
         occt(fmt::format("OCCT smoothing {}/{}/{}", w[0], w[1], w[2]),
              [&] { return GeomAPI_PointsToBSpline(pts, w[0], w[1], w[2], occt_max_degree, GeomAbs_C2, R); });
     }
-    for (const int rounds : {12, 0}) {
+    for (const int rounds : {40, 0}) {  // 40: the default for one path
         smooth::SmoothOptions o;
         o.tolerance = R;
         o.curvature_rounds = rounds;

@@ -413,7 +413,7 @@ void register_smooth(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--fix-tangents", args->options.fix_tangents, "Optimal: keep the end tangents");
     cmd->add_option("--curvature-rounds", args->options.curvature_rounds,
-                    "Optimal: rounds of the curvature stage after the energy solve; default 12 for one path, "
+                    "Optimal: rounds of the curvature stage after the energy solve; default 40 for one path, "
                     "0 (energy stage alone) for G-code programs")
         ->check(CLI::Range(0, 100));
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");

@@ -42,7 +42,7 @@ Case random_case(std::mt19937& rng) {
     c.options.fix_tangents = coin(rng) == 1;
     c.options.fix_ends = rng() % 5 != 0;  // mostly the default, one in five free
     if (rng() % 10 == 0) c.options.refine = refine(rng);
-    // The curvature stage (default 12 rounds) on one case in ten keeps the
+    // The curvature stage (default 40 rounds) on one case in ten keeps the
     // suite fast; the energy stage runs on all of them.
     if (rng() % 10 != 0) c.options.curvature_rounds = 0;
     return c;
