@@ -54,8 +54,7 @@ CurvatureSamples curvature_samples(const BSpline& basis, int precision) {
     cs.d2.reserve(count * (p + 1));
     cs.metric.reserve(count);
     auto add = [&](std::size_t k, double t, bool metric) {
-        const auto a = basis_derivatives(u, k, p, t, 1);
-        const auto b = p >= 2 ? basis_derivatives(u, k, p, t, 2) : std::array<double, max_p1>{};
+        const auto [a, b] = basis_derivatives_12(u, k, p, t);
         cs.first.push_back(k - p);
         cs.d1.insert(cs.d1.end(), a.begin(), a.begin() + static_cast<long>(p + 1));
         cs.d2.insert(cs.d2.end(), b.begin(), b.begin() + static_cast<long>(p + 1));

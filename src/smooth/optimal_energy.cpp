@@ -67,10 +67,14 @@ const Gauss& gauss_nodes(int q) {
 
 }  // namespace
 
-// The NURBS Book, algorithm A2.3.
-std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::size_t k, std::size_t p,
-                                             double t, std::size_t r) {
-    std::array<std::array<double, max_p1>, max_p1> ndu{};
+// The NURBS Book, algorithm A2.3, in two parts: the table ndu (basis
+// functions and knot differences) and the r-th derivatives from it, so that
+// two orders at one parameter share the table.
+namespace {
+using Ndu = std::array<std::array<double, max_p1>, max_p1>;
+
+Ndu basis_table(const std::vector<double>& u, std::size_t k, std::size_t p, double t) {
+    Ndu ndu{};
     std::array<double, max_p1> left{}, right{};
     ndu[0][0] = 1.0;
     for (std::size_t j = 1; j <= p; ++j) {
@@ -85,6 +89,10 @@ std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::
         }
         ndu[j][j] = saved;
     }
+    return ndu;
+}
+
+std::array<double, max_p1> derivatives_from(const Ndu& ndu, std::size_t p, std::size_t r) {
     std::array<double, max_p1> out{};
     if (r == 0) {
         for (std::size_t j = 0; j <= p; ++j) out[j] = ndu[j][p];
@@ -126,6 +134,18 @@ std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::
     for (std::size_t kk = 1; kk < r; ++kk) f *= static_cast<double>(p - kk);
     for (std::size_t j = 0; j <= p; ++j) out[j] *= f;
     return out;
+}
+}  // namespace
+
+std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::size_t k, std::size_t p,
+                                             double t, std::size_t r) {
+    return derivatives_from(basis_table(u, k, p, t), p, r);
+}
+
+std::array<std::array<double, max_p1>, 2> basis_derivatives_12(const std::vector<double>& u, std::size_t k,
+                                                               std::size_t p, double t) {
+    const Ndu ndu = basis_table(u, k, p, t);
+    return {derivatives_from(ndu, p, 1), p >= 2 ? derivatives_from(ndu, p, 2) : std::array<double, max_p1>{}};
 }
 
 void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {

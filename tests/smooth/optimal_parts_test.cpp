@@ -188,6 +188,33 @@ TEST(OptimalParts, RefinedRowsShareTheExtractionAndEqualFreshRows) {
         EXPECT_EQ(rows_of_span[l], yr[recut.span_begin(2) * 2 + l]);
 }
 
+TEST(OptimalParts, FirstAndSecondDerivativesFromOneTable) {
+    // Given splines of degree 1..7; when both derivative orders come from one
+    // table; then they are the single-order values bit for bit, and the
+    // weights reproduce the spline's own derivatives (a second method).
+    for (int degree = 1; degree <= 7; ++degree) {
+        const BSpline s = random_spline(degree, 12, 40u + static_cast<unsigned>(degree));
+        const auto p = static_cast<std::size_t>(degree);
+        for (const std::size_t k : nonempty_spans(s)) {
+            const double t = 0.3 * s.knots()[k] + 0.7 * s.knots()[k + 1];
+            const auto [d1, d2] = basis_derivatives_12(s.knots(), k, p, t);
+            EXPECT_EQ(d1, basis_derivatives(s.knots(), k, p, t, 1));
+            if (degree >= 2) {
+                EXPECT_EQ(d2, basis_derivatives(s.knots(), k, p, t, 2));
+            }
+            Vec3 v1 = Vec3::Zero(), v2 = Vec3::Zero();
+            for (std::size_t a = 0; a <= p; ++a) {
+                v1 += d1[a] * s.control_points()[k - p + a];
+                v2 += d2[a] * s.control_points()[k - p + a];
+            }
+            EXPECT_LT((v1 - s.derivative_at(t, 1)).norm(), 1e-9 * (1.0 + v1.norm())) << degree;
+            if (degree >= 2) {
+                EXPECT_LT((v2 - s.derivative_at(t, 2)).norm(), 1e-9 * (1.0 + v2.norm())) << degree;
+            }
+        }
+    }
+}
+
 TEST(OptimalParts, SampleCurvatureMatchesTheSplinesOwnCurvature) {
     // kappa from the sample weights against |Q' x Q''| / |Q'|^3 evaluated
     // by the spline itself (de Boor), in 2-D and 3-D.

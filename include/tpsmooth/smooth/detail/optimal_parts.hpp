@@ -56,6 +56,11 @@ std::array<double, static_cast<std::size_t>(max_degree) + 1> basis_derivatives(c
                                                                                std::size_t k, std::size_t p,
                                                                                double t, std::size_t r);
 
+// The first and second derivatives (the second 0 when p < 2) at one t, with
+// one table: basis_derivatives(.., 1) and (.., 2), the same bits.
+std::array<std::array<double, static_cast<std::size_t>(max_degree) + 1>, 2> basis_derivatives_12(
+    const std::vector<double>& u, std::size_t k, std::size_t p, double t);
+
 // Span table of a spline: the index k of each non-empty span (knots[k] <
 // knots[k+1]); its local control points are k - p .. k.
 std::vector<std::size_t> nonempty_spans(const BSpline& s);
