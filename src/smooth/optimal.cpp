@@ -438,6 +438,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         double best_mean = mean_of(best_delta);
         std::vector<double> start = best_delta;
         double start_mean = best_mean;
+        double start_time = t_energy;  // planned(start)
         double share = o.curvature_energy_share;
         settings.h_interleaved = true;
         const bool energy_converged = all_converged;  // a round's iteration cap is not a failure
@@ -453,13 +454,19 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             barrier_t = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);
             run_barrier(qp.h, qp.g, std::min(o.max_iterations, o.curvature_max_iterations));
             ++res.rounds;
-            if (planned(state.x) > cap) {
+            // A round that moved nothing has its start's plan and mean: no
+            // second plan of the same path (a plan costs more than such a
+            // round; the noisy benchmark path at 10^5: 13.3 s -> 8.8 s).
+            const bool moved = state.x != start;
+            const double t_round = moved ? planned(state.x) : start_time;
+            if (t_round > cap) {
                 share = std::max(share * o.curvature_share_grow, 1e-3);
                 continue;
             }
             start = state.x;
+            start_time = t_round;
             share *= o.curvature_share_shrink;
-            const double m_new = mean_of(state.x);
+            const double m_new = moved ? mean_of(state.x) : start_mean;
             start_mean = m_new;
             if (m_new < best_mean && m_new <= input_mean) {
                 const double gain = (best_mean - m_new) / best_mean;

@@ -15,11 +15,12 @@
 //               an exact banded quadratic form (Gauss quadrature per span);
 //               w = 1 (peak_rounds = 0, the default; later peak rounds
 //               reweight toward the curvature peaks, IRLS);
-//   stage 2     curvature (curvature_rounds, default 12; 0 = energy only):
+//   stage 2     curvature (curvature_rounds, default 40; 0 = energy only):
 //               Gauss-Newton IRLS rounds on the mean of kappa at samples,
-//               warm-started from stage 1, a round kept only when the feed
-//               planner confirms the time saving; the rounds stop early at
-//               one that moves nothing;
+//               warm-started from stage 1, each judged by the feed planner
+//               (a round that gives back too much of the time saving is
+//               undone); they stop at a small gain or after
+//               curvature_patience rounds without a new best;
 //   solver      log-barrier Newton on the block-banded Hessian (default;
 //               banded LDL^T, O(n) time and memory per step, 30-65 steps
 //               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
