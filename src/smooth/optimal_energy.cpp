@@ -148,18 +148,34 @@ std::array<std::array<double, max_p1>, 2> basis_derivatives_12(const std::vector
     return {derivatives_from(ndu, p, 1), p >= 2 ? derivatives_from(ndu, p, 2) : std::array<double, max_p1>{}};
 }
 
-void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
-    y.assign(n * dim, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t c = 0; c < dim; ++c) y[i * dim + c] += at(i, 0) * x[i * dim + c];
+namespace {
+// BandMatrix::multiply with the number of coordinates fixed (D > 0) or not
+// (D = 0, dim at run time); the same operations in the same order.
+template <std::size_t D>
+void band_multiply(const BandMatrix& m, const std::vector<double>& x, std::vector<double>& y, std::size_t dim_rt) {
+    const std::size_t dim = D > 0 ? D : dim_rt, bw = m.bw;
+    y.assign(m.n * dim, 0.0);
+    for (std::size_t i = 0; i < m.n; ++i) {
+        const double* row = &m.a[i * (bw + 1)];
+        for (std::size_t c = 0; c < dim; ++c) y[i * dim + c] += row[0] * x[i * dim + c];
         for (std::size_t k = 1; k <= bw && k <= i; ++k) {
-            const double v = at(i, k);
+            const double v = row[k];
             const std::size_t j = i - k;
             for (std::size_t c = 0; c < dim; ++c) {
                 y[i * dim + c] += v * x[j * dim + c];
                 y[j * dim + c] += v * x[i * dim + c];
             }
         }
+    }
+}
+}  // namespace
+
+void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
+    switch (dim) {
+        case 1: return band_multiply<1>(*this, x, y, 1);
+        case 2: return band_multiply<2>(*this, x, y, 2);
+        case 3: return band_multiply<3>(*this, x, y, 3);
+        default: return band_multiply<0>(*this, x, y, dim);
     }
 }
 
