@@ -69,11 +69,14 @@ int run_analyze(const AnalyzeArgs& args) {
     total.feedrate_avg = total.time > 0.0 ? total.length / total.time : 0.0;
     if (!figures.empty()) total.vlim_min_s = figures[slowest].vlim_min_s;
     if (!args.report.empty() || !args.svg_dir.empty()) {
-        report::ReportData visual{"analyze", args.file, "", args.limits, args.plan, args.precision, {}, {}};
+        report::ReportData visual{"analyze", args.file, "", args.limits, args.plan, args.precision, {}, {}, {}};
+        report::PassCollector collector(visual);
         for (std::size_t i = 0; i < program.passes.size(); ++i) {
             const std::size_t line = program.passes[i].source_line;
-            visual.passes.push_back({line ? fmt::format("pass {} (line {})", i + 1, line) : fmt::format("pass {}", i + 1),
-                                     program.passes[i].path, std::nullopt, 0.0, 0.0, 0.0, 0.0, 0, ""});
+            std::string name = line ? fmt::format("pass {} (line {})", i + 1, line) : fmt::format("pass {}", i + 1);
+            report::PassRow row{i + 1, name, figures[i].length, figures[i].time, std::nullopt, figures[i].curvature_avg, 0.0};
+            collector.add({std::move(name), program.passes[i].path, std::nullopt, 0.0, 0.0, 0.0, 0.0, 0, "", 0},
+                          std::move(row));
         }
         if (!args.report.empty()) report::write_html(args.report, visual);
         if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);

@@ -132,7 +132,7 @@ int run_bench(const BenchArgs& args) {
 
     if (!args.report.empty() || !args.svg_dir.empty()) {
         report::ReportData visual{"bench", "Tables 1 and 2 on the five test cases", "", args.metrics.limits,
-                                  args.metrics.plan, options.precision, {}, {}};
+                                  args.metrics.plan, options.precision, {}, {}, {}};
         for (const Row& r : rows) {
             report::BenchRow b{r.title, r.method, r.tolerance, r.m.curvature_avg, r.curvature_pct, r.m.feedrate_avg,
                                r.feedrate_pct, r.m.time, r.time_saved_pct, r.deviation_certified, r.cpu_seconds,

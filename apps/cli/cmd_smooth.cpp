@@ -193,13 +193,16 @@ PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::P
     throw Error(fmt::format("{}: error: {}", where, msg));
 }
 
-void add_visual(report::ReportData& visual, std::size_t i, const io::Pass& pass, const PassReport& report,
+void add_visual(report::PassCollector& visual, std::size_t i, const io::Pass& pass, const PassReport& report,
                 double tolerance) {
     const smooth::SmoothResult& r = report.result;
-    visual.passes.push_back({pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
-                                              : fmt::format("pass {}", i + 1),
-                             pass.path, r.path, tolerance, r.deviation_certified, r.deviation_sampled,
-                             report.cpu_seconds, r.iterations, r.note});
+    std::string name = pass.source_line ? fmt::format("pass {} (line {})", i + 1, pass.source_line)
+                                        : fmt::format("pass {}", i + 1);
+    report::PassRow row{i + 1, name, report.before.length, report.before.time, report.after.time,
+                        report.before.curvature_avg, report.after.curvature_avg};
+    visual.add({std::move(name), pass.path, r.path, tolerance, r.deviation_certified, r.deviation_sampled,
+                report.cpu_seconds, r.iterations, r.note, 0},
+               std::move(row));
 }
 
 // Bytes of memory one pass of `moves` moves may take while it is smoothed
@@ -210,7 +213,7 @@ constexpr std::size_t bytes_per_move = 4096;
 // G-code to G-code: the file is read, smoothed and written pass by pass,
 // with a bounded window of passes in flight, into the temporary output file.
 std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
-                                         report::ReportData& visual) {
+                                         report::PassCollector& visual) {
     const bool visual_wanted = !args.report.empty() || !args.svg_dir.empty();
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
@@ -254,8 +257,9 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
                         pass->path = r.result.path;
                         writer.pass(*pass);
-                        // Written: only its figures are kept (a two-point placeholder path).
-                        if (!visual_wanted) r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
+                        // Written (and collected for the report): only its figures are
+                        // kept (a two-point placeholder path).
+                        r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
                         reports.push_back(std::move(r));
                         progress.stream(reports.size(), pass_end_bytes, file_bytes);
                     },
@@ -292,10 +296,11 @@ int run_smooth(SmoothArgs& args) {
         popts.chord_everywhere = args.output.write.gcode_style == io::GcodeStyle::g1;
     }
     report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
-                              args.options.precision, {}, {}};
+                              args.options.precision, {}, {}, {}};
+    report::PassCollector collector(visual);
     std::vector<PassReport> reports;
     if (gcode_in && gcode_out) {
-        reports = smooth_streaming(args, popts, visual);
+        reports = smooth_streaming(args, popts, collector);
     } else {
         io::Program program = load(args.in, args.input);
         const std::size_t n = program.passes.size();
@@ -314,7 +319,8 @@ int run_smooth(SmoothArgs& args) {
         }
         reports.reserve(n);
         for (std::size_t i = 0; i < n; ++i) {
-            if (!args.report.empty() || !args.svg_dir.empty()) add_visual(visual, i, program.passes[i], *slots[i], args.options.tolerance);
+            if (!args.report.empty() || !args.svg_dir.empty())
+                add_visual(collector, i, program.passes[i], *slots[i], args.options.tolerance);
             program.passes[i].path = slots[i]->result.path;
             reports.push_back(std::move(*slots[i]));
         }

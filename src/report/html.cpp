@@ -473,19 +473,41 @@ const char* const script = R"(
 
 struct Report {
     std::vector<PassPlots> passes;
+    std::vector<std::size_t> numbers;  // program pass number of each of `passes`
     std::vector<std::pair<std::string, std::string>> bench;
 };
 
 Report build(const ReportData& data) {
     Report r;
     const std::size_t max_points = points_per_plot(data.passes.size());
-    for (std::size_t i = 0; i < data.passes.size(); ++i)
-        r.passes.push_back(pass_plots(data.passes[i], i + 1, data, max_points));
+    for (std::size_t i = 0; i < data.passes.size(); ++i) {
+        const std::size_t number = data.passes[i].number ? data.passes[i].number : i + 1;
+        r.passes.push_back(pass_plots(data.passes[i], number, data, max_points));
+        r.numbers.push_back(number);
+    }
     if (!data.bench.empty()) r.bench = bench_charts(data);
     return r;
 }
 
 }  // namespace
+
+PassCollector::PassCollector(ReportData& data, std::size_t max_plotted)
+    : data_(data), max_plotted_(std::max<std::size_t>(max_plotted, 1)) {}
+
+void PassCollector::add(PassData pass, PassRow row) {
+    pass.number = row.number;
+    data_.passes.push_back(std::move(pass));
+    rows_.push_back(std::move(row));
+    if (data_.passes.size() <= max_plotted_) return;
+    // Drop the plot of the least interesting pass (the later one among equals).
+    auto key = [](const PassRow& r) { return r.time_after ? r.time_before - *r.time_after : r.time_before; };
+    std::size_t drop = 0;
+    for (std::size_t i = 1; i < rows_.size(); ++i)
+        if (key(rows_[i]) <= key(rows_[drop])) drop = i;
+    data_.unplotted.push_back(std::move(rows_[drop]));
+    rows_.erase(rows_.begin() + static_cast<std::ptrdiff_t>(drop));
+    data_.passes.erase(data_.passes.begin() + static_cast<std::ptrdiff_t>(drop));
+}
 
 std::string html(const ReportData& data) {
     const Report r = build(data);
@@ -500,30 +522,48 @@ std::string html(const ReportData& data) {
 
     if (!r.passes.empty()) {
         const bool smoothed = r.passes.front().after.has_value();
-        if (r.passes.size() > 1) {
+        // One row per pass of the program, plotted or not.
+        struct Row {
+            std::size_t number;
+            std::string name;
+            double length, before;
+            std::optional<double> after;
+            std::string curvature_change;
+            bool plotted;
+        };
+        std::vector<Row> rows;
+        for (std::size_t i = 0; i < r.passes.size(); ++i) {
+            const PassPlots& p = r.passes[i];
+            rows.push_back({r.numbers[i], p.name, p.before.length, p.before.time,
+                            p.after ? std::optional<double>(p.after->time) : std::nullopt,
+                            p.after ? pct(p.before.curvature_avg, p.after->curvature_avg) : "", true});
+        }
+        for (const PassRow& u : data.unplotted)
+            rows.push_back({u.number, u.name, u.length, u.time_before, u.time_after,
+                            u.time_after ? pct(u.curvature_before, u.curvature_after) : "", false});
+        if (rows.size() > 1) {
             // Worst first: the most time saved (smooth) or the longest time (analyze).
-            std::vector<std::size_t> order(r.passes.size());
-            std::iota(order.begin(), order.end(), 0);
-            auto key = [&](std::size_t i) {
-                const PassPlots& p = r.passes[i];
-                return p.after ? p.before.time - p.after->time : p.before.time;
-            };
-            std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) > key(b); });
-            out += fmt::format("<h2>Passes ({}), {} first: click one to show it</h2>\n", r.passes.size(),
+            std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.number < b.number; });
+            auto key = [](const Row& w) { return w.after ? w.before - *w.after : w.before; };
+            std::stable_sort(rows.begin(), rows.end(), [&](const Row& a, const Row& b) { return key(a) > key(b); });
+            out += fmt::format("<h2>Passes ({}), {} first: click one to show it</h2>\n", rows.size(),
                                smoothed ? "most time saved" : "longest time");
+            if (!data.unplotted.empty())
+                out += fmt::format("<div class=\"hint\">Plotted: the {} passes with the {}; the other {} are listed "
+                                   "only.</div>\n",
+                                   r.passes.size(), smoothed ? "most time saved" : "longest times",
+                                   data.unplotted.size());
             out += "<table id=\"pass-list\">\n<tr><th>pass</th><th>length (mm)</th><th>time (s)</th>";
             out += smoothed ? "<th>time after (s)</th><th>saved (s)</th><th>curv avg change</th></tr>\n" : "</tr>\n";
             double tb = 0, ta = 0;
-            for (std::size_t i : order) {
-                const PassPlots& p = r.passes[i];
-                tb += p.before.time;
-                out += fmt::format("<tr data-pass=\"{}\"><td>{}</td><td>{:.3f}</td><td>{:.4f}</td>", i + 1,
-                                   xml_escape(p.name), p.before.length, p.before.time);
-                if (p.after) {
-                    ta += p.after->time;
-                    out += fmt::format("<td>{:.4f}</td><td>{:.4f}</td><td>{}</td>", p.after->time,
-                                       p.before.time - p.after->time,
-                                       pct(p.before.curvature_avg, p.after->curvature_avg));
+            for (const Row& w : rows) {
+                tb += w.before;
+                out += w.plotted ? fmt::format("<tr data-pass=\"{}\">", w.number) : std::string("<tr>");
+                out += fmt::format("<td>{}</td><td>{:.3f}</td><td>{:.4f}</td>", xml_escape(w.name), w.length, w.before);
+                if (w.after) {
+                    ta += *w.after;
+                    out += fmt::format("<td>{:.4f}</td><td>{:.4f}</td><td>{}</td>", *w.after, w.before - *w.after,
+                                       w.curvature_change);
                 }
                 out += "</tr>\n";
             }
@@ -535,7 +575,8 @@ std::string html(const ReportData& data) {
                "</label> &nbsp; Plan view: mouse wheel zooms at the cursor, drag pans, double-click resets.</div>\n";
         for (std::size_t i = 0; i < r.passes.size(); ++i) {
             const PassPlots& p = r.passes[i];
-            out += fmt::format("<section class=\"pass\" id=\"pass-{}\">\n<h2>{}</h2>\n", i + 1, xml_escape(p.name));
+            out += fmt::format("<section class=\"pass\" id=\"pass-{}\">\n<h2>{}</h2>\n", r.numbers[i],
+                               xml_escape(p.name));
             out += summary_table(data.passes[i], p);
             out += "<div class=\"plots\">\n";
             for (const auto& [id, svg] : p.svgs) {

@@ -445,6 +445,18 @@ TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
     expect_error("G21 G91\nG1 X600000 F100\nX600000\n",
                  "t.ngc:3:1: error: X position 1.2e+06 mm (sum of G91 moves), expected at most 1e+06 mm in magnitude");
     expect_error("G20 G90\nG1 Y50000 F100\n", "t.ngc:2:4: error: Y position 1.27e+06 mm, expected at most 1e+06 mm in magnitude");
+    // Found by the gcode fuzz target: the end points in range, the circle
+    // not: a full turn of radius 34 118 in = 866 597 mm around X = -866 343 mm
+    // reaches X = -1.73e6 mm (a little beyond: cubic control points).
+    try {
+        read("G20 G90\nG0 X10 Y0 Z0\nG2 X10 Y0 Z-2 I-34118\nM1\n");
+        ADD_FAILURE() << "no error";
+    } catch (const ParseError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("t.ngc:3:1: error: arc reaches a coordinate of 1.73", 0), 0u) << e.what();
+    }
+    // G5 from X = 500 000 with I = 900 000: its first control point is at 1.4e6 mm.
+    expect_error("G21 G90\nG0 X500000 Y0\nG5 X500001 Y0 I900000 J0 P-900000 Q0 F100\n",
+                 "t.ngc:3:1: error: spline reaches a coordinate of 1.4e+06 mm, expected at most 1e+06 mm in magnitude");
 }
 
 // Found by the gcode fuzz target in CI: "G1 X12 I8 Z-1.1" read, the I word

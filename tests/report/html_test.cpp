@@ -186,3 +186,53 @@ TEST(ReportHtml, WritesAtomicallyAndSvgFiles) {
 
 }  // namespace
 }  // namespace tpsmooth::report
+
+namespace tpsmooth::report {
+namespace {
+
+// A pass whose row says it saves `saved` seconds (hand-set figures: the
+// collector ranks by what the caller measured, not by its own plans).
+void add_ranked(PassCollector& c, std::size_t number, double saved) {
+    const BSpline p = BSpline::line(Vec3(0, 0, 0), Vec3(10, 0, 0));
+    c.add(smoothed_pass(fmt::format("pass {}", number), p, p),
+          PassRow{number, fmt::format("pass {}", number), 10.0, 1.0 + saved, 1.0, 0.1, 0.05});
+}
+
+TEST(ReportHtml, CollectorPlotsTheMostTimeSavedAndListsEveryPass) {
+    // Given 12 passes saving 0.0, 0.1, ..., 1.1 s in a scrambled order and
+    // room for 4 plots,
+    ReportData data;
+    data.command = "smooth";
+    PassCollector c(data, 4);
+    const std::size_t order[] = {3, 11, 0, 7, 9, 1, 10, 5, 2, 8, 4, 6};  // saving of pass k+1 is order[k] / 10
+    for (std::size_t k = 0; k < 12; ++k) add_ranked(c, k + 1, 0.1 * static_cast<double>(order[k]));
+    // then the plotted passes are those saving 1.1, 1.0, 0.9 and 0.8 s
+    // (passes 2, 7, 5 and 10), in program order, and the other 8 are rows;
+    ASSERT_EQ(data.passes.size(), 4u);
+    std::vector<std::size_t> plotted;
+    for (const PassData& p : data.passes) plotted.push_back(p.number);
+    EXPECT_EQ(plotted, (std::vector<std::size_t>{2, 5, 7, 10}));
+    EXPECT_EQ(data.unplotted.size(), 8u);
+    // the page lists all 12 (4 clickable: those with plots) and has 4
+    // sections; a listed-only row shows the caller's figures (pass 1: 1.3 s
+    // before, 1.0 s after, 0.3 s saved, curvature 0.1 -> 0.05 /mm).
+    const std::string page = html(data);
+    EXPECT_EQ(test::xml_problem(page, true), "");
+    std::size_t rows = 0, clickable = 0, sections = 0;
+    for (std::size_t at = 0; (at = page.find("<tr><td>pass ", at)) != std::string::npos; ++at) ++rows;
+    for (std::size_t at = 0; (at = page.find("<tr data-pass=", at)) != std::string::npos; ++at) ++clickable;
+    for (std::size_t at = 0; (at = page.find("<section class=\"pass\"", at)) != std::string::npos; ++at) ++sections;
+    EXPECT_EQ(rows + clickable, 12u);
+    EXPECT_EQ(clickable, 4u);
+    EXPECT_EQ(sections, 4u);
+    EXPECT_NE(page.find("id=\"pass-7\""), std::string::npos);
+    EXPECT_EQ(page.find("id=\"pass-1\""), std::string::npos);
+    EXPECT_NE(page.find("<tr><td>pass 1</td><td>10.000</td><td>1.3000</td><td>1.0000</td><td>0.3000</td><td>-50.00 %</td>"),
+              std::string::npos)
+        << page;
+    EXPECT_NE(page.find("Plotted: the 4 passes with the most time saved; the other 8 are listed only."),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace tpsmooth::report

@@ -46,4 +46,43 @@ TEST(ReportCli, AnalyzeWritesReportAndSvgFiles) {
     fs::remove_all(dir);
 }
 
+// A program of more passes than a report plots: every pass is listed, the
+// default 50 with the most time saved are plotted (the memory and the page
+// stay the size of 50 passes however long the program).
+TEST(ReportCli, SmoothOfAProgramWithManyPassesPlotsFiftyAndListsAll) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("tpsmooth_report_many_{}", ::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Given 60 zig-zag passes of 8 G1 moves, pass k with amplitude k/1000 mm
+    // (the larger the zig-zag, the more time smoothing saves),
+    std::ofstream prog(dir / "many.ngc");
+    prog << "G21 G90 G17\nF600\n";
+    for (int k = 1; k <= 60; ++k) {
+        prog << fmt::format("G0 X0 Y{}\nG1 X0 Y{}\n", 3 * k, 3 * k);
+        for (int i = 1; i <= 8; ++i) prog << fmt::format("X{} Y{:.3f}\n", i, 3 * k + (i % 2 ? 0.001 * k : 0.0));
+    }
+    prog << "M2\n";
+    prog.close();
+    const std::string cmd = fmt::format("'{}' smooth '{}' -o '{}' -R 0.05 --report '{}' > '{}' 2>&1", TPSMOOTH_CLI,
+                                        (dir / "many.ngc").string(), (dir / "out.ngc").string(),
+                                        (dir / "r.html").string(), (dir / "out.txt").string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir / "out.txt");
+    // then the page lists 60 passes, 50 of them with plots;
+    const std::string page = read(dir / "r.html");
+    EXPECT_EQ(tpsmooth::report::test::xml_problem(page, true), "");
+    std::size_t rows = 0, clickable = 0, sections = 0;
+    for (std::size_t at = 0; (at = page.find("<tr><td>pass ", at)) != std::string::npos; ++at) ++rows;
+    for (std::size_t at = 0; (at = page.find("<tr data-pass=", at)) != std::string::npos; ++at) ++clickable;
+    for (std::size_t at = 0; (at = page.find("<section class=\"pass\"", at)) != std::string::npos; ++at) ++sections;
+    EXPECT_EQ(rows, 10u);
+    EXPECT_EQ(clickable, 50u);
+    EXPECT_EQ(sections, 50u);
+    EXPECT_NE(page.find("Passes (60)"), std::string::npos);
+    EXPECT_NE(page.find("the other 10 are listed only"), std::string::npos);
+    // the largest zig-zags are plotted, the smallest only listed.
+    EXPECT_NE(page.find("id=\"pass-60\""), std::string::npos);
+    EXPECT_EQ(page.find("id=\"pass-1\""), std::string::npos);
+    fs::remove_all(dir);
+}
+
 }  // namespace

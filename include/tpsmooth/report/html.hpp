@@ -3,6 +3,7 @@
 // file (inline SVG, CSS and script, no network access) and the same plots as
 // standalone SVG files. Nothing in the library depends on this module.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,19 @@ struct PassData {
     double cpu_seconds = 0.0;         // the smoother's CPU time
     int iterations = 0;
     std::string note;                 // the smoother's note
+    std::size_t number = 0;           // 1-based pass number in the program (0: its place in `passes`)
+};
+
+// A pass listed in the pass table without plots (a program with more passes
+// than a report plots): its figures as the command measured them.
+struct PassRow {
+    std::size_t number = 0;           // 1-based pass number in the program
+    std::string name;
+    double length = 0.0;              // mm
+    double time_before = 0.0;         // s
+    std::optional<double> time_after; // s (smooth)
+    double curvature_before = 0.0;    // 1/mm, average
+    double curvature_after = 0.0;
 };
 
 // A row of bench's Tables 1 and 2, with the paper's published numbers.
@@ -51,8 +65,28 @@ struct ReportData {
     feed::FeedLimits limits;
     feed::PlanOptions plan;
     int precision = 5;                // samples per span for the curvature average
-    std::vector<PassData> passes;     // smooth and analyze
+    std::vector<PassData> passes;     // smooth and analyze: plotted (in program order)
+    std::vector<PassRow> unplotted;   // the other passes: in the pass table only
     std::vector<BenchRow> bench;      // bench
+};
+
+// Collects a program's passes for a report: at most `max_plotted` keep their
+// paths and are plotted (the most time saved for smooth, the longest time for
+// analyze; the earlier pass among equals), every other one becomes a row of
+// the pass table. A report of a million-line program stays the size of
+// `max_plotted` passes, and so does the memory that builds it.
+class PassCollector {
+public:
+    static constexpr std::size_t default_max_plotted = 50;
+    explicit PassCollector(ReportData& data, std::size_t max_plotted = default_max_plotted);
+    // `row` holds the pass's figures as measured by the caller (row.number
+    // is the pass number, also given to pass.number).
+    void add(PassData pass, PassRow row);
+
+private:
+    ReportData& data_;
+    std::size_t max_plotted_;
+    std::vector<PassRow> rows_;  // the row of each of data_.passes
 };
 
 // The whole page as a string. Throws Error when a pass cannot be planned.
