@@ -10,6 +10,7 @@
 
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
+#include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {
 namespace {
@@ -162,9 +163,16 @@ private:
                          fmt::format("{}control point {} has {} coordinates, expected {} like the first one", where, i,
                                      p.size(), dim));
             Vec3 v(0, 0, 0);
-            for (std::size_t c = 0; c < dim; ++c)
-                v[static_cast<Eigen::Index>(c)] =
-                    scale * number(p[c], "control_points", index, fmt::format("{}control point {}", where, i));
+            for (std::size_t c = 0; c < dim; ++c) {
+                const auto k = static_cast<Eigen::Index>(c);
+                v[k] = scale * number(p[c], "control_points", index, fmt::format("{}control point {}", where, i));
+                // The bound of every reader (tolerances.hpp), in mm after the units.
+                if (std::abs(v[k]) > tol::max_coordinate)
+                    fail_key("control_points", index,
+                             fmt::format("{}control point {} has a coordinate of {:.6g} mm, expected at most {:g} mm "
+                                         "in magnitude",
+                                         where, i, v[k], tol::max_coordinate));
+            }
             points.push_back(v);
         }
         try {

@@ -54,7 +54,13 @@ void check_outcome(const io::Pass& pass, const smooth::PassOutcome& o, double R)
         fuzz::violated_fmt("deviation from the programmed path {} above R = {}", o.deviation_programmed, R);
     const BSpline& programmed = pass.programmed ? *pass.programmed : pass.path;
     const double sampled = sampled_distance(o.result.path, programmed);
-    if (!(sampled <= o.deviation_programmed - pass.programmed_error + slack))
+    // The samples themselves round: evaluating a point of magnitude m costs
+    // a few ulps of m (tol::max_coordinate = 1e6 mm: ~1e-9 mm), which a
+    // tolerance of 1e-4 mm does not dwarf.
+    double magnitude = 0.0;
+    for (const Vec3& c : programmed.control_points()) magnitude = std::max(magnitude, c.cwiseAbs().maxCoeff());
+    const double sample_rounding = 1e-14 * magnitude;
+    if (!(sampled <= o.deviation_programmed - pass.programmed_error + slack + sample_rounding))
         fuzz::violated_fmt("sampled deviation {} above the certified {}", sampled,
                      o.deviation_programmed - pass.programmed_error);
 }

@@ -105,3 +105,19 @@ TEST(Json, ErrorsAreLocatedAndSayWhatWasExpected) {
     EXPECT_NE(expect_parse_error(R"({"format":"svg","version":1})").find("expected \"tpsmooth-spline\""),
               std::string::npos);
 }
+
+// Found by the smooth fuzz target: control points of 3e9 mm were read, and the
+// evaluation of such a path rounds at 1e-7 mm, more than a tolerance of 3e-4
+// mm can absorb in a sampled check. The bound of the other readers holds, in
+// mm after the units (40 000 in = 1 016 000 mm).
+TEST(Json, CoordinatesBeyondMaxCoordinateAreAnError) {
+    const auto spline = [](const std::string& units, const std::string& x) {
+        return "{\"format\":\"tpsmooth-spline\",\"version\":1,\"units\":\"" + units +
+               "\",\"degree\":1,\"knots\":[0,0,1,1],\"control_points\":[[0,0],[" + x + ",1]]}";
+    };
+    EXPECT_EQ(read_json(spline("mm", "1000000"), "in.json").passes.size(), 1u);
+    EXPECT_EQ(expect_parse_error(spline("mm", "3.2e9")),
+              "in.json:1:83: error: control point 1 has a coordinate of 3.2e+09 mm, expected at most 1e+06 mm in "
+              "magnitude");
+    EXPECT_NE(expect_parse_error(spline("inch", "40000")).find("coordinate of 1.016e+06 mm"), std::string::npos);
+}
