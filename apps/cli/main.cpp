@@ -59,10 +59,6 @@ void require_finite_numbers(CLI::App& app) {
             if (opt->get_type_name().find("FLOAT") != std::string::npos) opt->check(tpsmooth::cli::finite_number);
 }
 
-}  // namespace
-
-namespace {
-
 // Smoothing a program allocates and frees the same large buffers for every
 // pass (banded systems, vlim samples: megabytes each). By default glibc gives
 // the freed top of the heap back to the kernel and takes fresh zeroed pages

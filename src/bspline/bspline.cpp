@@ -65,6 +65,12 @@ bool BSpline::is_planar() const {
                        [z0](const Vec3& p) { return std::abs(p.z() - z0) <= tol::planar_z; });
 }
 
+double BSpline::max_coordinate_magnitude() const {
+    double far = 0.0;
+    for (const Vec3& p : points_) far = std::max(far, p.cwiseAbs().maxCoeff());
+    return far;
+}
+
 Vec3 BSpline::eval(double t) const {
     t = std::clamp(t, t_min(), t_max());
     const std::size_t k = find_span(knots_, degree_, t);

@@ -588,8 +588,7 @@ private:
     void add(int line, int end_line, BSpline s) {
         // The same bound as the G-code and CSV readers, in mm after $INSUNITS
         // and the extrusion transform (what the writers must handle).
-        double far = 0.0;
-        for (const Vec3& c : s.control_points()) far = std::max(far, c.cwiseAbs().maxCoeff());
+        const double far = s.max_coordinate_magnitude();
         if (far > tol::max_coordinate)
             fail(file_, line,
                  fmt::format("entity reaches a coordinate of {:.6g} mm, expected at most {:g} mm in magnitude", far,

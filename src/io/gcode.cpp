@@ -421,8 +421,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     // End points are bounded where they are read; an arc or a spline can
     // still swing beyond them (a large radius), and the writer's points with it.
     if (piece.spline) {
-        double far = 0.0;
-        for (const Vec3& c : piece.spline->control_points()) far = std::max(far, c.cwiseAbs().maxCoeff());
+        const double far = piece.spline->max_coordinate_magnitude();
         if (far > tol::max_coordinate) {
             fail(1, fmt::format("{} reaches a coordinate of {:.6g} mm, expected at most {:g} mm in magnitude",
                                 piece.arc ? "arc" : "spline", far, tol::max_coordinate));

@@ -382,3 +382,11 @@ TEST(BSpline, ThreeDimensionalAndPlanarQueries) {
     EXPECT_EQ(flat.with_dimension(3).dimension(), 3);
     EXPECT_THROW((void)rising.with_dimension(2), tpsmooth::InvalidSpline);
 }
+
+TEST(BSpline, MaxCoordinateMagnitudeIsTheLargestAbsoluteControlCoordinate) {
+    // Control points (1, -2, 0), (-7.5, 3, 0.5), (4, 0, -6): the largest |coordinate| is 7.5.
+    const BSpline s(2, {0, 0, 0, 1, 1, 1}, {Vec3(1, -2, 0), Vec3(-7.5, 3, 0.5), Vec3(4, 0, -6)}, 3);
+    EXPECT_EQ(s.max_coordinate_magnitude(), 7.5);
+    // and every sample of the curve stays within it.
+    for (int i = 0; i <= 100; ++i) EXPECT_LE(s.eval(i / 100.0).cwiseAbs().maxCoeff(), 7.5);
+}

@@ -57,9 +57,7 @@ void check_outcome(const io::Pass& pass, const smooth::PassOutcome& o, double R)
     // The samples themselves round: evaluating a point of magnitude m costs
     // a few ulps of m (tol::max_coordinate = 1e6 mm: ~1e-9 mm), which a
     // tolerance of 1e-4 mm does not dwarf.
-    double magnitude = 0.0;
-    for (const Vec3& c : programmed.control_points()) magnitude = std::max(magnitude, c.cwiseAbs().maxCoeff());
-    const double sample_rounding = 1e-14 * magnitude;
+    const double sample_rounding = 1e-14 * programmed.max_coordinate_magnitude();
     if (!(sampled <= o.deviation_programmed - pass.programmed_error + slack + sample_rounding))
         fuzz::violated_fmt("sampled deviation {} above the certified {}", sampled,
                      o.deviation_programmed - pass.programmed_error);

@@ -38,6 +38,9 @@ public:
     Vec3 back() const { return points_.back(); }
     // True when every control point has the same z (within tol::planar_z).
     bool is_planar() const;
+    // The largest |x|, |y| or |z| of a control point: by the convex hull
+    // property no point of the curve lies farther out on any axis.
+    double max_coordinate_magnitude() const;
 
     // Point at t (de Boor); t is clamped to [t_min, t_max].
     Vec3 eval(double t) const;
