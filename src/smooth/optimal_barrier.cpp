@@ -339,39 +339,30 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     return out;
 }
 
-}  // namespace
-
-AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
-                          const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
-                          std::vector<double>& x, double& t) {
-    BarrierWorkspace work;
-    return barrier_solve(h, g, fixed, a, dim, st, x, t, work);
+// The degree as a compile-time constant for the per-row work (barrier_impl).
+template <std::size_t Dim>
+AdmmOutcome barrier_for_degree(std::size_t p, const BandMatrix& h, const std::vector<double>& g,
+                               const std::vector<char>& fixed, const ConstraintRows& a, const AdmmSettings& st,
+                               std::vector<double>& x, double& t, BarrierWorkspace& work) {
+    switch (p) {
+        case 1: return barrier_impl<1, Dim>(h, g, fixed, a, st, x, t, work);
+        case 2: return barrier_impl<2, Dim>(h, g, fixed, a, st, x, t, work);
+        case 3: return barrier_impl<3, Dim>(h, g, fixed, a, st, x, t, work);
+        case 4: return barrier_impl<4, Dim>(h, g, fixed, a, st, x, t, work);
+        case 5: return barrier_impl<5, Dim>(h, g, fixed, a, st, x, t, work);
+        case 6: return barrier_impl<6, Dim>(h, g, fixed, a, st, x, t, work);
+        default: return barrier_impl<7, Dim>(h, g, fixed, a, st, x, t, work);
+    }
 }
+
+}  // namespace
 
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& st,
                           std::vector<double>& x, double& t, BarrierWorkspace& work) {
     const std::size_t p = a.degree();
-    if (dim == 3) {
-        switch (p) {
-            case 1: return barrier_impl<1, 3>(h, g, fixed, a, st, x, t, work);
-            case 2: return barrier_impl<2, 3>(h, g, fixed, a, st, x, t, work);
-            case 3: return barrier_impl<3, 3>(h, g, fixed, a, st, x, t, work);
-            case 4: return barrier_impl<4, 3>(h, g, fixed, a, st, x, t, work);
-            case 5: return barrier_impl<5, 3>(h, g, fixed, a, st, x, t, work);
-            case 6: return barrier_impl<6, 3>(h, g, fixed, a, st, x, t, work);
-            default: return barrier_impl<7, 3>(h, g, fixed, a, st, x, t, work);
-        }
-    }
-    switch (p) {
-        case 1: return barrier_impl<1, 2>(h, g, fixed, a, st, x, t, work);
-        case 2: return barrier_impl<2, 2>(h, g, fixed, a, st, x, t, work);
-        case 3: return barrier_impl<3, 2>(h, g, fixed, a, st, x, t, work);
-        case 4: return barrier_impl<4, 2>(h, g, fixed, a, st, x, t, work);
-        case 5: return barrier_impl<5, 2>(h, g, fixed, a, st, x, t, work);
-        case 6: return barrier_impl<6, 2>(h, g, fixed, a, st, x, t, work);
-        default: return barrier_impl<7, 2>(h, g, fixed, a, st, x, t, work);
-    }
+    if (dim == 3) return barrier_for_degree<3>(p, h, g, fixed, a, st, x, t, work);
+    return barrier_for_degree<2>(p, h, g, fixed, a, st, x, t, work);
 }
 
 }  // namespace tpsmooth::smooth::detail
