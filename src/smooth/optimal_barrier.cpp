@@ -81,46 +81,57 @@ struct Kernel {
         for (std::size_t s = 0; s < a.spans(); ++s) span_rows(a, s, x.data(), &y[a.span_begin(s) * D]);
     }
 
-    // -sum_r log(R^2 - |y_r + alpha (A d)_r|^2) (d: none when null), or
-    // false when a row leaves the open ball.
-    static bool barrier(const ConstraintRows& a, const std::vector<double>& y, const double* d, double alpha,
-                        double r2, double& phi) {
+    // -sum_r log(R^2 - |y_r + alpha ad_r|^2) (ad: none when null), or false
+    // when a row leaves the open ball. One log per run of rows instead of
+    // one per row: the slacks are multiplied while the product stays well
+    // inside the double range (the logs were a seventh of a Newton step).
+    static bool barrier(const std::vector<double>& y, const double* ad, double alpha, double r2, double& phi) {
         phi = 0.0;
-        double ad[max_span_rows * D];
-        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
-            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            if (d) span_rows(a, sp, d, ad);
-            for (std::size_t l = 0; l < rn; ++l) {
-                double nn = 0.0;
-                for (std::size_t c = 0; c < D; ++c) {
-                    const double v = y[(r0 + l) * D + c] + (d ? alpha * ad[l * D + c] : 0.0);
-                    nn += v * v;
-                }
-                const double s = r2 - nn;
-                if (!(s > 0.0)) return false;
-                phi -= std::log(s);
+        double prod = 1.0;
+        const std::size_t m = y.size() / D;
+        for (std::size_t r = 0; r < m; ++r) {
+            double nn = 0.0;
+            for (std::size_t c = 0; c < D; ++c) {
+                const double v = y[r * D + c] + (ad ? alpha * ad[r * D + c] : 0.0);
+                nn += v * v;
             }
+            const double s = r2 - nn;
+            if (!(s > 0.0)) return false;
+            prod *= s;
+            if (prod < 1e-150 || prod > 1e150) phi -= std::log(prod), prod = 1.0;
         }
+        phi -= std::log(prod);
         return true;
     }
 
-    // The largest alpha <= 1 (times 0.99) keeping every row of y + alpha A d
-    // inside the ball: a quadratic in alpha per row.
-    static double max_step(const ConstraintRows& a, const std::vector<double>& y, const double* d, double r2) {
+    // ad = A d, and the largest alpha <= 1 (times 0.99) keeping every row of
+    // y + alpha ad inside the ball: a quadratic in alpha per row, whose root
+    // is needed only when the row would leave the ball before the current
+    // alpha. ad is kept for the line search and the update: one sweep of
+    // the subdivision per Newton step instead of three (memory for speed).
+    static double max_step(const ConstraintRows& a, const std::vector<double>& y, const double* d, double r2,
+                           std::vector<double>& ad) {
+        if (ad.capacity() < y.size()) {
+            std::vector<double>().swap(ad);
+            ad.reserve(y.capacity());
+        }
+        ad.resize(y.size());
         double alpha = 1.0;
-        double ad[max_span_rows * D];
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            span_rows(a, sp, d, ad);
+            double* as = &ad[r0 * D];
+            span_rows(a, sp, d, as);
             for (std::size_t l = 0; l < rn; ++l) {
                 double yy = 0.0, yd = 0.0, dd = 0.0;
                 for (std::size_t c = 0; c < D; ++c) {
-                    const double yc = y[(r0 + l) * D + c], ac = ad[l * D + c];
+                    const double yc = y[(r0 + l) * D + c], ac = as[l * D + c];
                     yy += yc * yc;
                     yd += yc * ac;
                     dd += ac * ac;
                 }
                 if (dd <= 0.0) continue;
+                const double reach = alpha / 0.99;
+                if (yy + reach * (2.0 * yd + reach * dd) < r2) continue;
                 const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
                 alpha = std::min(alpha, 0.99 * root);
             }
@@ -128,19 +139,18 @@ struct Kernel {
         return alpha;
     }
 
-    // y += alpha A d.
-    static void advance(const ConstraintRows& a, std::vector<double>& y, const double* d, double alpha) {
-        double ad[max_span_rows * D];
-        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
-            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            span_rows(a, sp, d, ad);
-            for (std::size_t i = 0; i < rn * D; ++i) y[r0 * D + i] += alpha * ad[i];
-        }
+    // grad = A^T (2 y_r / s_r) and k += sum_r (w_r w_r^T) (x) M_r in one
+    // sweep over the rows, M_r = 2 I / s + 4 y y^T / s^2 (the Hessian of
+    // -log(R^2 - |y|^2)). M_r is symmetric D x D, so per span the sums
+    // S_cd = sum_r M_r(c, d) w_r w_r^T (c <= d, each a symmetric P1 x P1)
+    // carry the whole (p+1) D block: D(D+1)/2 multiply-adds per entry of
+    // w w^T instead of the (p+1) D square of the Kronecker product.
+    static constexpr std::size_t NM = D * (D + 1) / 2, NW = P1 * (P1 + 1) / 2;
+    static constexpr std::size_t pair(std::size_t c, std::size_t d) {  // c <= d
+        return c * D - c * (c + 1) / 2 + d;
     }
+    static constexpr std::size_t tri(std::size_t a, std::size_t b) { return a * (a + 1) / 2 + b; }  // b <= a
 
-    // grad = A^T (2 y_r / s_r) and k += sum_r w_r w_r^T (x) M_r, in one sweep
-    // over the rows: M_r = 2 I / s + 4 y y^T / s^2 (the Hessian of
-    // -log(R^2 - |y|^2)); per span the local (p+1) D block, then one scatter.
     static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, double r2,
                           std::vector<double>& grad, BandMatrix& k) {
         grad.assign(a.vars() * D, 0.0);
@@ -149,8 +159,7 @@ struct Kernel {
             const double* e = a.extraction(sp);
             const double* t = a.piece_table(sp);
             const auto pieces = static_cast<std::size_t>(a.pieces(sp));
-            double iso[P1 * P1] = {};
-            double rank[LD * LD] = {};
+            double sums[NM * NW] = {};
             double b[P1 * D] = {};
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
             for (std::size_t l = 0; l < rn; ++l) {
@@ -158,32 +167,31 @@ struct Kernel {
                 const double* yr = &y[(r0 + l) * D];
                 double nn = 0.0;
                 for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
-                const double s = r2 - nn;
-                double gw[D];
-                for (std::size_t c = 0; c < D; ++c) gw[c] = 2.0 * yr[c] / s;
+                const double inv = 1.0 / (r2 - nn);
+                const double iso = 2.0 * inv, rank = 4.0 * inv * inv;
                 for (std::size_t q = 0; q < P1; ++q)
-                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * gw[c];
+                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * (iso * yr[c]);
                 double wt[P1];
                 for (std::size_t c = 0; c < P1; ++c) {
                     double v = 0.0;
                     for (std::size_t q = 0; q < P1; ++q) v += tw[q] * e[q * P1 + c];
                     wt[c] = v;
                 }
-                const double inv = 1.0 / s;
-                const double two = 2.0 * inv;  // v = (2/s) w (x) y, so v v^T carries 4/s^2
-                double v[LD];
-                for (std::size_t aa = 0; aa < P1; ++aa) {
-                    for (std::size_t c = 0; c < D; ++c) v[aa * D + c] = two * wt[aa] * yr[c];
-                    for (std::size_t bb = 0; bb <= aa; ++bb) iso[aa * P1 + bb] += two * wt[aa] * wt[bb];
-                }
-                for (std::size_t i = 0; i < LD; ++i)
-                    for (std::size_t j = 0; j <= i; ++j) rank[i * LD + j] += v[i] * v[j];
+                double ww[NW];
+                for (std::size_t aa = 0; aa < P1; ++aa)
+                    for (std::size_t bb = 0; bb <= aa; ++bb) ww[tri(aa, bb)] = wt[aa] * wt[bb];
+                for (std::size_t c = 0; c < D; ++c)
+                    for (std::size_t d = c; d < D; ++d) {
+                        const double m = rank * yr[c] * yr[d] + (c == d ? iso : 0.0);
+                        double* sm = &sums[pair(c, d) * NW];
+                        for (std::size_t w = 0; w < NW; ++w) sm[w] += m * ww[w];
+                    }
             }
+            // Entry (aa D + c, bb D + d) of the block is S_cd(aa, bb).
             for (std::size_t i = 0; i < LD; ++i)
                 for (std::size_t j = 0; j <= i; ++j) {
-                    double v = rank[i * LD + j];
-                    if (i % D == j % D) v += iso[(i / D) * P1 + j / D];
-                    k.at(k0 * D + i, i - j) += v;
+                    const std::size_t aa = i / D, c = i % D, bb = j / D, d = j % D;
+                    k.at(k0 * D + i, i - j) += sums[pair(std::min(c, d), std::max(c, d)) * NW + tri(aa, bb)];
                 }
             for (std::size_t i = 0; i < P1; ++i)
                 for (std::size_t j = 0; j < P1; ++j)
@@ -191,20 +199,23 @@ struct Kernel {
         }
     }
 
-    // ldlt_factor(k, true) with the bandwidth fixed.
+    // ldlt_factor(k, true) with the bandwidth fixed. w[m] keeps
+    // L(j, j - m) D(j - m) of the row being factored, so each inner term is
+    // one multiply-add.
     static void factor(BandMatrix& l) {
         for (std::size_t j = 0; j < l.n; ++j) {
             double* lj = &l.a[j * (BW + 1)];
+            double w[BW + 1] = {};
+            double d = lj[0];
             for (std::size_t kk = std::min(BW, j); kk >= 1; --kk) {
-                const std::size_t c = j - kk;
-                const double* lc = &l.a[c * (BW + 1)];
+                const double* lc = &l.a[(j - kk) * (BW + 1)];
                 double v = lj[kk];
-                for (std::size_t m = kk + 1; m <= BW && m <= j; ++m) v -= lj[m] * lc[m - kk] * l.a[(j - m) * (BW + 1)];
+                for (std::size_t m = kk + 1; m <= BW && m <= j; ++m) v -= w[m] * lc[m - kk];
+                w[kk] = v;
                 lj[kk] = v / lc[0];
+                d -= lj[kk] * v;
             }
             const double diag = lj[0];
-            double d = diag;
-            for (std::size_t kk = 1; kk <= BW && kk <= j; ++kk) d -= lj[kk] * lj[kk] * l.a[(j - kk) * (BW + 1)];
             if (diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
             if (!(d > 0.0))
                 throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
@@ -246,7 +257,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     }
     // Every buffer lives across the Newton steps (one band matrix, factored
     // in place); nothing is allocated per step.
-    std::vector<double>&y = work.y, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
+    std::vector<double>&y = work.y, &ad = work.ad, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
     dx.resize(nd);
     K::apply(a, x, y);
     h.multiply(x, hx, hd_dim);
@@ -261,7 +272,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     const double growth = barrier_growth;
     int centrings = 0;
     double phi = 0.0;
-    if (!K::barrier(a, y, nullptr, 0.0, r2, phi)) return out;  // not strictly feasible: the caller starts from x = 0
+    if (!K::barrier(y, nullptr, 0.0, r2, phi)) return out;  // not strictly feasible: the caller starts from x = 0
     int steps = 0;
     while (true) {
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
@@ -305,19 +316,19 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
             // Largest step keeping every row inside the ball, then halving
-            // (Armijo): one barrier sweep per step, usually. A dx is
-            // recomputed per sweep, never stored (memory: one row vector).
-            double alpha = K::max_step(a, y, dx.data(), r2);
+            // (Armijo): one barrier sweep per step, usually, on the A dx
+            // that max_step keeps.
+            double alpha = K::max_step(a, y, dx.data(), r2, ad);
             double phi_new = 0.0;
             int bt = 0;
             for (; bt < max_backtracks; ++bt, alpha *= 0.5) {
-                if (!K::barrier(a, y, dx.data(), alpha, r2, phi_new)) continue;
+                if (!K::barrier(y, ad.data(), alpha, r2, phi_new)) continue;
                 const double f_new = f + alpha * fd + 0.5 * alpha * alpha * dhd;
                 if (t * f_new + phi_new <= t * f + phi - armijo * alpha * lambda2) break;
             }
             if (bt == max_backtracks) break;  // no progress possible at this t
             for (std::size_t i = 0; i < nd; ++i) x[i] += alpha * dx[i], hx[i] += alpha * hd[i];
-            K::advance(a, y, dx.data(), alpha);
+            for (std::size_t i = 0; i < y.size(); ++i) y[i] += alpha * ad[i];
             f += alpha * fd + 0.5 * alpha * alpha * dhd;
             phi = phi_new;
         }
@@ -331,7 +342,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
         }
         if (steps >= st.max_iterations) break;
         t *= growth;
-        K::barrier(a, y, nullptr, 0.0, r2, phi);
+        K::barrier(y, nullptr, 0.0, r2, phi);
         if (st.max_centrings > 0 && ++centrings >= st.max_centrings) break;
     }
     // Every iterate is strictly feasible: no primal residual.

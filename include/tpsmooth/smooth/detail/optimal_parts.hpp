@@ -191,7 +191,7 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
 // the band matrix), kept by a caller that solves many times on paths of the
 // same size: no allocation (nor first-touch page faults) per call.
 struct BarrierWorkspace {
-    std::vector<double> y, hx, grad, dx, hd;
+    std::vector<double> y, ad, hx, grad, dx, hd;  // ad: A dx of the current Newton step
     BandMatrix k;
 };
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
