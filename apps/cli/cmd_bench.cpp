@@ -72,12 +72,16 @@ int run_bench(const BenchArgs& args) {
                 options.tolerance = R;
                 const std::clock_t c0 = std::clock();
                 const smooth::SmoothResult r = smooth::smooth_path(c.path, *method, options);
+                // The smoother's time only: the metrics below plan the result
+                // (about 0.4 ms on case 1, as much as the paper's smoothing)
+                // and are the bench's own cost, not the method's.
+                const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
                 Row row;
                 row.title = c.title;
                 row.method = method_text;
                 row.tolerance = R;
                 row.m = analysis::measure(r.path, args.metrics);
-                row.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+                row.cpu_seconds = cpu;
                 row.deviation_certified = r.deviation_certified;
                 row.deviation_sampled = r.deviation_sampled;
                 row.iterations = r.iterations;
