@@ -70,7 +70,9 @@ struct OptimalOptions {
     int curvature_patience = 10;           // ... or after this many rounds without a new lowest mean
     double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
-    int curvature_max_iterations = 60;     // Newton steps per round, at most
+    int curvature_max_iterations = 60;     // Newton steps per centred round, at most
+    int curvature_round_steps = 4;         // Newton steps per inexact round (see optimal.cpp); 0: every
+                                           // round centred to `accuracy` (the rule before, 4-10x the steps)
     // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
     // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the
     // best round.
