@@ -423,16 +423,17 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             return detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
         };
         const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
-        // The rounds are judged by plans sampled 4x coarser than the
-        // planner's default (2 mm steps, 3 % chord error; the curvature
-        // peaks are still located by golden section, and they set the
-        // time): one plan of case 1 costs 0.08 ms instead of 0.28 ms, and
-        // the planned times of the five bench inputs agree to 1e-4 s (case
-        // 3: 4.10616 vs 4.10661 s). The cap and every round use the same
-        // sampling, so the rule compares like with like.
+        // The rounds are judged by plans sampled at 1 mm steps instead of
+        // the planner's default 0.5 mm (the curvature peaks are still found
+        // by golden section, and they set the time): a plan of case 1 costs
+        // 0.15 ms instead of 0.28 ms (case 2: 0.40 vs 0.69; cases 3-5: the
+        // same, their sampling is set by the chord rule). On the 15 bench
+        // results the two plans agree to 1e-15 s; at 2 mm steps case 1 was
+        // off by 0.016 s (a fillet between samples), which let rounds past
+        // the cap, and a 3 % chord rule moved case 3 by 4e-4 s.
         feed::PlanOptions judge;
-        judge.sampling.resolution = 2.0;
-        judge.sampling.rel_change = 0.03;
+        judge.sampling.resolution = 1.0;
+        judge.sampling.rel_change = 0.01;
         std::vector<Vec3> moved(n);
         auto planned = [&](const std::vector<double>& delta) {
             for (std::size_t i = 0; i < n; ++i) {

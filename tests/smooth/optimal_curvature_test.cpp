@@ -96,6 +96,47 @@ TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
     EXPECT_LE(analysis::measure(smooth_optimal(in, strict).path).time, t_energy * (1.0 + 1e-6));
 }
 
+TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
+    // Issue 5 on all 15 rows (5 cases x R = 0.025, 0.125, 0.25), with the
+    // inexact rounds: measured margins >= 0.3 % in average curvature and
+    // >= 0.1 % in planned time (case 1 at R = 0.025: 1.7930 s vs 1.7993 s).
+    for (std::size_t index = 0; index < 5; ++index)
+        for (const double r : {0.025, 0.125, 0.25}) expect_beats_paper(index, r);
+}
+
+TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
+    // Each curvature round runs curvature_round_steps Newton steps at most:
+    // the steps beyond the energy stage's (the same stage run alone,
+    // curvature_rounds = 0) are at most 4 per round. Rounds centred to the
+    // accuracy (round steps 0, the rule before) take many more per round.
+    const BSpline in = cases::paper_cases()[4].path;
+    const auto energy = smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0});
+    const auto inexact = smooth_optimal(in, {.tolerance = 0.25});
+    const int rounds = inexact.rounds - energy.rounds;
+    ASSERT_GT(rounds, 10);
+    EXPECT_LE(inexact.iterations - energy.iterations, 4 * rounds);
+    OptimalOptions centred{.tolerance = 0.25};
+    centred.curvature_round_steps = 0;
+    const auto exact = smooth_optimal(in, centred);
+    EXPECT_GT(exact.iterations - energy.iterations, 8 * (exact.rounds - energy.rounds));
+}
+
+TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
+    // The noisy line at R = 0.25, where the stage runs all 40 rounds: 4
+    // Newton steps per round end within 1 % of the average curvature that
+    // centred rounds reach (measured 0.001164 vs 0.001163 /mm) with under a
+    // third of the steps (measured 203 vs 821).
+    const BSpline in = cases::paper_cases()[4].path;
+    OptimalOptions centred{.tolerance = 0.25};
+    centred.curvature_round_steps = 0;
+    const auto exact = smooth_optimal(in, centred);
+    const auto inexact = smooth_optimal(in, {.tolerance = 0.25});
+    ASSERT_TRUE(exact.curvature_stage);
+    ASSERT_TRUE(inexact.curvature_stage);
+    EXPECT_LE(analysis::measure(inexact.path).curvature_avg, 1.01 * analysis::measure(exact.path).curvature_avg);
+    EXPECT_LT(3 * inexact.iterations, exact.iterations);
+}
+
 TEST(OptimalCurvature, SameBitsTwice) {
     const BSpline in = cases::paper_cases()[0].path;
     const auto a = smooth_optimal(in, {.tolerance = 0.25});
@@ -116,6 +157,9 @@ TEST(OptimalCurvature, ShareOptionsOutOfRangeThrow) {
     OptimalOptions stop{.tolerance = 0.1};
     stop.curvature_stop = -1.0;
     EXPECT_THROW((void)smooth_optimal(in, stop), InvalidSpline);
+    OptimalOptions steps{.tolerance = 0.1};
+    steps.curvature_round_steps = -1;
+    EXPECT_THROW((void)smooth_optimal(in, steps), InvalidSpline);
 }
 
 }  // namespace
