@@ -414,6 +414,34 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // and case 4 at R = 0.125 then machine slower than the paper's result);
     // floor 0.01/0.02 (case 4 at 0.125/0.25 fell to 2.7/6.5 %); more Newton
     // steps per round (no change); a looser warm start (gap 0.2: no change).
+    //
+    // Inexact rounds (curvature_round_steps = 4, the default). Centring each
+    // round's QP to `accuracy` took ~30 Newton steps (3 centrings from the
+    // warm gap) and up to 2391 steps per bench row (case 3 at R = 0.25),
+    // 4-160x the paper method's CPU. Successive models differ a little (the
+    // proximal term keeps x close), so each round now takes at most 4 steps
+    // from the last round's point, and t goes on from where that round left
+    // it instead of restarting at the warm gap: the IRLS and the barrier
+    // path advance together. Measured on the 15 bench rows (median of 3-5
+    // runs, load ~1.5-2 on the 2 cores, the bench timing the smoother only):
+    // 13.1k -> 2.2k Newton steps, optimal CPU 2.54 s -> 0.52 s in total,
+    // 20x -> 6.4x the paper's (geometric mean); case 4 at R = 0.125 is at
+    // 1.05x the paper's CPU (45 vs 43 ms), the others 1.3-28x (case 1: 7-12
+    // ms against 0.45 ms; 80-130 Newton steps and ~15 plans do not fit in the
+    // paper's one pass of rules). Every row still beats the paper's average
+    // curvature (margin >= 0.3 %) and planned time (>= 0.1 %); the averages
+    // reached are up to 13 % higher than the centred rounds' (case 4 at R =
+    // 0.25: 0.2744 vs 0.2426 /mm), the noisy line's the same (0.001164 vs
+    // 0.001163). 3 steps per round lost case 1 at R = 0.125 (0.029950 vs
+    // the paper's 0.029898) and case 3 at R = 0.025 (3.9945 vs 3.9939 s);
+    // 2 steps lost case 1 at R = 0.125 too. Also tried, not kept: a fixed high t (gap 1e-3 or
+    // 1e-2 of the model's value) from round 1: the first rounds barely move
+    // and case 1 lost its lead; the energy stage at a 1 % gap (2 centrings
+    // fewer): case 3 at R = 0.025 then beats the paper's time by 0.015 %
+    // only; judging by the steady-state estimate, scaled to the last plan,
+    // instead of planning every round: on case 4 the estimate said within
+    // the cap for rounds the planner put past it, and the check at the end
+    // undid the whole stage.
     if (o.curvature_rounds > 0 && p >= 2 && o.solver == OptimalSolver::barrier) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));

@@ -20,7 +20,10 @@
 //               warm-started from stage 1, each judged by the feed planner
 //               (a round that gives back too much of the time saving is
 //               undone); they stop at a small gain or after
-//               curvature_patience rounds without a new best;
+//               curvature_patience rounds without a new best; each round
+//               is inexact (curvature_round_steps = 4 Newton steps, the
+//               barrier parameter carried from round to round: 6x fewer
+//               steps than centring every round, see optimal.cpp);
 //   solver      log-barrier Newton on the block-banded Hessian (default;
 //               banded LDL^T, O(n) time and memory per step, 30-65 steps
 //               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
