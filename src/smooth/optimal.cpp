@@ -422,26 +422,32 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // proximal term keeps x close), so each round now takes at most 4 steps
     // from the last round's point, and t goes on from where that round left
     // it instead of restarting at the warm gap: the IRLS and the barrier
-    // path advance together. Measured on the 15 bench rows (median of 3-5
-    // runs, load ~1.5-2 on the 2 cores, the bench timing the smoother only):
-    // 13.1k -> 2.2k Newton steps, optimal CPU 2.54 s -> 0.52 s in total,
-    // 20x -> 6.4x the paper's (geometric mean); case 4 at R = 0.125 is at
-    // 1.05x the paper's CPU (45 vs 43 ms), the others 1.3-28x (case 1: 7-12
-    // ms against 0.45 ms; 80-130 Newton steps and ~15 plans do not fit in the
+    // path advance together. Measured on the 15 bench rows (median of 5
+    // runs, load ~2 on the 2 cores, the bench timing the smoother only):
+    // 13.1k -> 2.2k Newton steps, optimal CPU 2.54 s -> 0.70 s in total,
+    // 20x -> 7.4x the paper's (geometric mean); the rows are at 1.1-55x the
+    // paper's CPU (case 4: 1.1-1.7x; case 1: 12-30 ms against 0.5 ms, where
+    // 80-190 Newton steps and 15-42 plans of ~0.3 ms each do not fit in the
     // paper's one pass of rules). Every row still beats the paper's average
-    // curvature (margin >= 0.3 %) and planned time (>= 0.1 %); the averages
+    // curvature (margin >= 0.7 %) and planned time (>= 0.1 %); the averages
     // reached are up to 13 % higher than the centred rounds' (case 4 at R =
     // 0.25: 0.2744 vs 0.2426 /mm), the noisy line's the same (0.001164 vs
     // 0.001163). 3 steps per round lost case 1 at R = 0.125 (0.029950 vs
     // the paper's 0.029898) and case 3 at R = 0.025 (3.9945 vs 3.9939 s);
-    // 2 steps lost case 1 at R = 0.125 too. Also tried, not kept: a fixed high t (gap 1e-3 or
-    // 1e-2 of the model's value) from round 1: the first rounds barely move
-    // and case 1 lost its lead; the energy stage at a 1 % gap (2 centrings
+    // 2 steps lost case 1 at R = 0.125 too. Also tried, not kept: a fixed
+    // high t (gap 1e-3 or 1e-2 of the model's value) from round 1: the first
+    // rounds barely move and case 1 lost its lead; patience 3 (case 4's
+    // rows end 11 rounds after their best, and went below the paper's CPU)
+    // lost case 1 at R = 0.025 (0.030599 vs 0.030559); on a round past the
+    // cap, a halfway point instead of a new round: no fewer rounds; the energy stage at a 1 % gap (2 centrings
     // fewer): case 3 at R = 0.025 then beats the paper's time by 0.015 %
     // only; judging by the steady-state estimate, scaled to the last plan,
     // instead of planning every round: on case 4 the estimate said within
     // the cap for rounds the planner put past it, and the check at the end
-    // undid the whole stage.
+    // undid the whole stage; plans sampled coarser than the planner's 0.5 mm
+    // (half the cost of a plan on cases 1-2): at 1 mm and at 2 mm the plan of
+    // case 1's result at R = 0.125 was 0.020 s short of the real one (a
+    // fillet between samples), which let rounds past the cap.
     if (o.curvature_rounds > 0 && p >= 2 && o.solver == OptimalSolver::barrier) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
@@ -451,17 +457,6 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             return detail::metric_mean(cs, detail::sample_curvature(cs, q, dim));
         };
         const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
-        // The rounds are judged by plans sampled at 1 mm steps instead of
-        // the planner's default 0.5 mm (the curvature peaks are still found
-        // by golden section, and they set the time): a plan of case 1 costs
-        // 0.15 ms instead of 0.28 ms (case 2: 0.40 vs 0.69; cases 3-5: the
-        // same, their sampling is set by the chord rule). On the 15 bench
-        // results the two plans agree to 1e-15 s; at 2 mm steps case 1 was
-        // off by 0.016 s (a fillet between samples), which let rounds past
-        // the cap, and a 3 % chord rule moved case 3 by 4e-4 s.
-        feed::PlanOptions judge;
-        judge.sampling.resolution = 1.0;
-        judge.sampling.rel_change = 0.01;
         std::vector<Vec3> moved(n);
         auto planned = [&](const std::vector<double>& delta) {
             for (std::size_t i = 0; i < n; ++i) {
@@ -469,10 +464,10 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += delta[i * dim + c];
                 moved[i] = v;
             }
-            return feed::plan(basis.with_control_points(moved), limits, judge).plan.time();
+            return feed::plan(basis.with_control_points(moved), limits).plan.time();
         };
         const double t_energy = planned(best_delta);
-        const double t_input = feed::plan(basis, limits, judge).plan.time();
+        const double t_input = feed::plan(basis, limits).plan.time();
         const double cap = t_energy + (1.0 - o.curvature_time_keep) * std::max(t_input - t_energy, 0.0);
         const double input_mean = mean_of(std::vector<double>(pv.size(), 0.0));
         double best_mean = mean_of(best_delta);

@@ -98,7 +98,7 @@ TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
 
 TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
     // Issue 5 on all 15 rows (5 cases x R = 0.025, 0.125, 0.25), with the
-    // inexact rounds: measured margins >= 0.3 % in average curvature and
+    // inexact rounds: measured margins >= 0.7 % in average curvature and
     // >= 0.1 % in planned time (case 1 at R = 0.025: 1.7930 s vs 1.7993 s).
     for (std::size_t index = 0; index < 5; ++index)
         for (const double r : {0.025, 0.125, 0.25}) expect_beats_paper(index, r);
