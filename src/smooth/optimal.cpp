@@ -555,8 +555,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         return res;
     }
     const double e_after = detail::bending_energy(q);
-    if (res.curvature_stage ? curvature_stats(q, o.precision).average > res.curvature_avg_before
-                            : e_after > res.energy_before) {
+    const double avg_after = curvature_stats(q, o.precision).average;  // once: the check and the report
+    if (res.curvature_stage ? avg_after > res.curvature_avg_before : e_after > res.energy_before) {
         res.reverted = true;
         res.note = "the objective rose above the input's: input returned unchanged";
         return res;
@@ -567,7 +567,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     res.deviation_sampled = bound.sampled;
     res.scale = lambda;
     res.best_round = best_round;
-    res.curvature_avg_after = curvature_stats(res.path, o.precision).average;
+    res.curvature_avg_after = avg_after;
     res.note = fmt::format("{} after {} rounds (best {}), {} {}{}",
                            all_converged ? "converged" : "iteration limit reached", res.rounds, best_round,
                            res.iterations, o.solver == OptimalSolver::admm ? "ADMM iterations" : "Newton steps", lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");

@@ -5,13 +5,13 @@
 // with the Gauss-Newton linearization of the curvature vector
 // r = (I - T T^T) Q'' / |Q'|^2 (|r| = kappa) keeps every step a banded convex QP.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
 namespace {
-constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
 
 struct Derivs {
     std::array<double, 3> d1{}, d2{};
@@ -81,14 +81,26 @@ double metric_mean(const CurvatureSamples& cs, const std::vector<double>& kappa)
     return count > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 
-CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t n,
-                               std::size_t dim, double floor) {
-    const std::size_t p = cs.p;
-    const std::size_t ld = (p + 1) * dim;
-    CurvatureModel m{BandMatrix(n * dim, ld - 1), std::vector<double>(n * dim, 0.0), 0.0};
-    std::array<double, max_p1 * 3 * 3> gj{};  // G_j: dim rows x ld columns
+namespace {
+
+// The model with the degree P and the dimension D fixed at compile time (the
+// loops unroll; the stage builds one model per round, ~10 % of its time
+// with runtime bounds). The same floating operations in the same order as
+// at_sample's and the loops' generic form, so the same bits.
+template <std::size_t P, std::size_t D>
+void model_impl(const CurvatureSamples& cs, const std::vector<double>& q, double floor, CurvatureModel& m) {
+    constexpr std::size_t P1 = P + 1, LD = P1 * D;
+    std::array<double, D * LD> gj{};  // G_j: D rows x LD columns
     for (std::size_t j = 0; j < cs.first.size(); ++j) {
-        const Derivs d = at_sample(cs, j, q, dim);
+        const double* w1 = &cs.d1[j * P1];
+        const double* w2 = &cs.d2[j * P1];
+        Derivs d;
+        for (std::size_t a = 0; a < P1; ++a)
+            for (std::size_t c = 0; c < D; ++c) {
+                const double v = q[(cs.first[j] + a) * D + c];
+                d.d1[c] += w1[a] * v;
+                d.d2[c] += w2[a] * v;
+            }
         double s2 = 0.0, dot = 0.0;
         for (std::size_t c = 0; c < 3; ++c) s2 += d.d1[c] * d.d1[c], dot += d.d1[c] * d.d2[c];
         if (!(s2 > 1e-24)) continue;
@@ -96,9 +108,9 @@ CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<dou
         // r = d2 / s^2 - d1 (d1.d2) / s^4 (|r| = kappa), and its derivatives.
         std::array<double, 3> r{};
         std::array<double, 9> a{}, b{};  // dr/dd1, dr/dd2
-        for (std::size_t x = 0; x < dim; ++x) {
+        for (std::size_t x = 0; x < D; ++x) {
             r[x] = d.d2[x] / s2 - d.d1[x] * dot / s4;
-            for (std::size_t y = 0; y < dim; ++y) {
+            for (std::size_t y = 0; y < D; ++y) {
                 const double id = x == y ? 1.0 : 0.0;
                 b[x * 3 + y] = id / s2 - d.d1[x] * d.d1[y] / s4;
                 a[x * 3 + y] = -2.0 * d.d2[x] * d.d1[y] / s4 - (dot * id + d.d1[x] * d.d2[y]) / s4 +
@@ -106,27 +118,52 @@ CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<dou
             }
         }
         double k2 = 0.0;
-        for (std::size_t x = 0; x < dim; ++x) k2 += r[x] * r[x];
+        for (std::size_t x = 0; x < D; ++x) k2 += r[x] * r[x];
         const double c_j = 1.0 / std::max(std::sqrt(k2), floor);
         m.value += c_j * k2;
-        const double* w1 = &cs.d1[j * (p + 1)];
-        const double* w2 = &cs.d2[j * (p + 1)];
-        for (std::size_t x = 0; x < dim; ++x)
-            for (std::size_t l = 0; l <= p; ++l)
-                for (std::size_t y = 0; y < dim; ++y)
-                    gj[x * ld + l * dim + y] = w1[l] * a[x * 3 + y] + w2[l] * b[x * 3 + y];
-        const std::size_t base = cs.first[j] * dim;
-        for (std::size_t u = 0; u < ld; ++u) {
+        for (std::size_t x = 0; x < D; ++x)
+            for (std::size_t l = 0; l < P1; ++l)
+                for (std::size_t y = 0; y < D; ++y)
+                    gj[x * LD + l * D + y] = w1[l] * a[x * 3 + y] + w2[l] * b[x * 3 + y];
+        const std::size_t base = cs.first[j] * D;
+        double* hb = &m.h.at(base, 0);  // row base + u, diagonal k: hb[u * LD + k] (bandwidth LD - 1)
+        for (std::size_t u = 0; u < LD; ++u) {
             double gr = 0.0;
-            for (std::size_t x = 0; x < dim; ++x) gr += gj[x * ld + u] * r[x];
+            for (std::size_t x = 0; x < D; ++x) gr += gj[x * LD + u] * r[x];
             m.b[base + u] += c_j * gr;
             for (std::size_t v = 0; v <= u; ++v) {
                 double gg = 0.0;
-                for (std::size_t x = 0; x < dim; ++x) gg += gj[x * ld + u] * gj[x * ld + v];
-                m.h.at(base + u, u - v) += c_j * gg;
+                for (std::size_t x = 0; x < D; ++x) gg += gj[x * LD + u] * gj[x * LD + v];
+                hb[u * LD + (u - v)] += c_j * gg;
             }
         }
     }
+}
+
+template <std::size_t D>
+void model_for_degree(std::size_t p, const CurvatureSamples& cs, const std::vector<double>& q, double floor,
+                      CurvatureModel& m) {
+    switch (p) {
+        case 1: return model_impl<1, D>(cs, q, floor, m);
+        case 2: return model_impl<2, D>(cs, q, floor, m);
+        case 3: return model_impl<3, D>(cs, q, floor, m);
+        case 4: return model_impl<4, D>(cs, q, floor, m);
+        case 5: return model_impl<5, D>(cs, q, floor, m);
+        case 6: return model_impl<6, D>(cs, q, floor, m);
+        default: return model_impl<7, D>(cs, q, floor, m);
+    }
+}
+
+}  // namespace
+
+CurvatureModel curvature_model(const CurvatureSamples& cs, const std::vector<double>& q, std::size_t n,
+                               std::size_t dim, double floor) {
+    const std::size_t ld = (cs.p + 1) * dim;
+    CurvatureModel m{BandMatrix(n * dim, ld - 1), std::vector<double>(n * dim, 0.0), 0.0};
+    if (dim == 3)
+        model_for_degree<3>(cs.p, cs, q, floor, m);
+    else
+        model_for_degree<2>(cs.p, cs, q, floor, m);
     return m;
 }
 
