@@ -425,10 +425,11 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // path advance together. Measured on the 15 bench rows (median of 5
     // runs, load ~2 on the 2 cores, the bench timing the smoother only):
     // 13.1k -> 2.2k Newton steps, optimal CPU 2.54 s -> 0.70 s in total,
-    // 20x -> 7.4x the paper's (geometric mean); the rows are at 1.1-55x the
-    // paper's CPU (case 4: 1.1-1.7x; case 1: 12-30 ms against 0.5 ms, where
-    // 80-190 Newton steps and 15-42 plans of ~0.3 ms each do not fit in the
-    // paper's one pass of rules). Every row still beats the paper's average
+    // 20x -> 7.4x the paper's (geometric mean); with the faster barrier step
+    // and the compiled curvature model as well, 0.46 s and 6.2x, the rows at
+    // 0.9-41x the paper's CPU (case 4: 0.9-1.4x; case 1: 8-18 ms against 0.4
+    // ms: 80-165 Newton steps and 14-41 plans of ~0.3 ms each do not fit
+    // in the paper's one pass of rules). Every row still beats the paper's average
     // curvature (margin >= 0.7 %) and planned time (>= 0.1 %); the averages
     // reached are up to 13 % higher than the centred rounds' (case 4 at R =
     // 0.25: 0.2744 vs 0.2426 /mm), the noisy line's the same (0.001164 vs
