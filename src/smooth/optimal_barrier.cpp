@@ -215,8 +215,16 @@ struct Kernel {
                 lj[kk] = v / lc[0];
                 d -= lj[kk] * v;
             }
+            // A pivot lost to cancellation: a row of D almost on the sphere
+            // puts 4 y y^T / s^2 (1e25 at s = 1e-14 R^2, measured on the
+            // noisy 10^4 path) beside entries of order t H, and elimination
+            // subtracts two such numbers. A tiny pivot there made the next
+            // multipliers overflow and the step NaN, which ended the centring
+            // as if centred. A huge pivot instead drops that direction from
+            // the step (Wright, SIAM J. Optim. 9(4) 1999, for LP interior
+            // points): the step stays finite and the next one sees the row.
             const double diag = lj[0];
-            if (diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
+            if (diag > 0.0 && !(d > 1e-14 * diag)) d = 1e64 * diag;
             if (!(d > 0.0))
                 throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
             lj[0] = d;
@@ -310,6 +318,10 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
             double lambda2 = 0.0;
             for (std::size_t i = 0; i < nd; ++i) lambda2 += grad[i] * dx[i], dx[i] = -dx[i];
             ++steps;
+            if (!std::isfinite(lambda2)) {  // a step of no use: end the solve unconverged, not "centred"
+                out.iterations = steps;
+                return out;
+            }
             if (0.5 * lambda2 <= newton_done) break;
             // Line search on F = t f + phi along dx, feasibility first.
             h.multiply(dx, hd, hd_dim);
