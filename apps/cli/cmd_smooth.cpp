@@ -422,6 +422,11 @@ void register_smooth(CLI::App& app, Action& action) {
                     "Optimal: rounds of the curvature stage after the energy solve; default 40 for one path, "
                     "0 (energy stage alone) for G-code programs")
         ->check(CLI::Range(0, 100));
+    cmd->add_option("--curvature-round-steps", args->options.curvature_round_steps,
+                    "Optimal: Newton steps per curvature round; 0 centres every round (the default), N > 0 "
+                    "takes N steps per round (4: 4-10x faster, up to 13 % less curvature saved)")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
     cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");

@@ -415,7 +415,13 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // floor 0.01/0.02 (case 4 at 0.125/0.25 fell to 2.7/6.5 %); more Newton
     // steps per round (no change); a looser warm start (gap 0.2: no change).
     //
-    // Inexact rounds (curvature_round_steps = 4, the default). Centring each
+    // Inexact rounds (curvature_round_steps = 4, an option; the default
+    // centres every round, because the inexact rounds give back curvature
+    // on 13 of the 15 bench rows and time on the rows where it matters most:
+    // case 3 at R = 0.125 3.3399 -> 3.4789 s, case 4 at R = 0.125 24.3 ->
+    // 12.6 %, case 1 at R = 0.125 5.62 -> 5.10 %, below OCCT's smoothing
+    // (5.21 %); neither mode brings the CPU below the paper's rules, case 1
+    // at 0.4 ms, where one plan of the result costs ~0.3 ms). Centring each
     // round's QP to `accuracy` took ~30 Newton steps (3 centrings from the
     // warm gap) and up to 2391 steps per bench row (case 3 at R = 0.25),
     // 4-160x the paper method's CPU. Successive models differ a little (the

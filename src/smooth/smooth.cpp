@@ -40,6 +40,7 @@ SmoothResult smooth_path(const BSpline& input, Method method, const SmoothOption
     p.refine = o.refine;
     p.fix_tangents = o.fix_tangents;
     if (o.curvature_rounds) p.curvature_rounds = *o.curvature_rounds;
+    p.curvature_round_steps = o.curvature_round_steps;
     return smooth_optimal(input, p);
 }
 

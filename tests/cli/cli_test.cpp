@@ -123,3 +123,26 @@ TEST(Cli, UnknownExtensionAndMissingFileAreBadInput) {
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("/nonexistent/file.json: error: cannot open"), std::string::npos) << r.err;
 }
+
+TEST(Cli, SmoothCurvatureRoundStepsSelectsInexactRounds) {
+    // The noisy line at R = 0.25 with the 40-round curvature stage: centred
+    // rounds (the default) took 821 Newton steps, 4 steps per round 203;
+    // both are certified within R and save the 99 % of curvature.
+    const auto dir = scratch_dir("cli_round_steps");
+    const std::string in = q(fs::path(TPSMOOTH_SOURCE_DIR) / "examples/cases/case5-line.json");
+    auto smooth = [&](const std::string& extra) {
+        const auto r = run_cli("smooth " + in + " -o " + q(dir / "out.json") +
+                               " --method optimal -R 0.25 --curvature-rounds 40 --json" + extra);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return nlohmann::json::parse(r.out);
+    };
+    const auto centred = smooth("");
+    const auto inexact = smooth(" --curvature-round-steps 4");
+    EXPECT_LT(3 * inexact["iterations"].get<int>(), centred["iterations"].get<int>());
+    for (const auto& j : {centred, inexact}) {
+        EXPECT_LE(j["deviation_certified"].get<double>(), 0.25);
+        EXPECT_LT(j["after"]["curvature_avg"].get<double>(), 0.01 * j["before"]["curvature_avg"].get<double>());
+    }
+    EXPECT_EQ(run_cli("smooth " + in + " -o " + q(dir / "bad.json") + " --method optimal -R 0.25 --curvature-round-steps -1").status, 2);
+    EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}

@@ -24,21 +24,23 @@ struct Row {
 };
 
 // One bench row: both methods with the bench's options on test case `index`.
-Row bench_row(std::size_t index, double r) {
+Row bench_row(std::size_t index, double r, int round_steps = 0) {
     const BSpline in = cases::paper_cases()[index].path;
     smooth::SmoothOptions so;
     so.tolerance = r;
     Row row;
     row.paper = analysis::measure(smooth::smooth_path(in, smooth::Method::paper, so).path);
-    const auto res = smooth_optimal(in, {.tolerance = r});
+    OptimalOptions o{.tolerance = r};
+    o.curvature_round_steps = round_steps;
+    const auto res = smooth_optimal(in, o);
     row.optimal = analysis::measure(res.path);
     row.certified = deviation_bound(res.path, in).certified;
     row.curvature_stage = res.curvature_stage;
     return row;
 }
 
-void expect_beats_paper(std::size_t index, double r) {
-    const Row row = bench_row(index, r);
+void expect_beats_paper(std::size_t index, double r, int round_steps = 0) {
+    const Row row = bench_row(index, r, round_steps);
     EXPECT_TRUE(row.curvature_stage);
     EXPECT_LT(row.optimal.curvature_avg, row.paper.curvature_avg) << "case " << index + 1 << " R " << r;
     EXPECT_LT(row.optimal.time, row.paper.time) << "case " << index + 1 << " R " << r;
@@ -97,11 +99,21 @@ TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
 }
 
 TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
-    // Issue 5 on all 15 rows (5 cases x R = 0.025, 0.125, 0.25), with the
-    // inexact rounds: measured margins >= 0.7 % in average curvature and
-    // >= 0.1 % in planned time (case 1 at R = 0.025: 1.7930 s vs 1.7993 s).
-    for (std::size_t index = 0; index < 5; ++index)
-        for (const double r : {0.025, 0.125, 0.25}) expect_beats_paper(index, r);
+    // Issue 5 on all 15 rows (5 cases x R = 0.025, 0.125, 0.25), centred
+    // rounds (the default) and inexact rounds of 4 steps: measured margins
+    // >= 0.7 % in average curvature and >= 0.1 % in planned time (inexact,
+    // case 1 at R = 0.025: 1.7930 s vs 1.7993 s).
+    for (const int round_steps : {0, 4})
+        for (std::size_t index = 0; index < 5; ++index)
+            for (const double r : {0.025, 0.125, 0.25}) expect_beats_paper(index, r, round_steps);
+}
+
+TEST(OptimalCurvature, CentredRoundsSaveMoreCurvatureThanInexactOnes) {
+    // Why centred rounds are the default: on case 4 at R = 0.125 the
+    // inexact rounds' average is 15 % higher (measured 0.3226 vs 0.2795 /mm).
+    const Row centred = bench_row(3, 0.125, 0);
+    const Row inexact = bench_row(3, 0.125, 4);
+    EXPECT_LT(centred.optimal.curvature_avg * 1.1, inexact.optimal.curvature_avg);
 }
 
 TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
@@ -111,7 +123,9 @@ TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
     // accuracy (round steps 0, the rule before) take many more per round.
     const BSpline in = cases::paper_cases()[4].path;
     const auto energy = smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0});
-    const auto inexact = smooth_optimal(in, {.tolerance = 0.25});
+    OptimalOptions four{.tolerance = 0.25};
+    four.curvature_round_steps = 4;
+    const auto inexact = smooth_optimal(in, four);
     const int rounds = inexact.rounds - energy.rounds;
     ASSERT_GT(rounds, 10);
     EXPECT_LE(inexact.iterations - energy.iterations, 4 * rounds);
@@ -130,7 +144,9 @@ TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
     OptimalOptions centred{.tolerance = 0.25};
     centred.curvature_round_steps = 0;
     const auto exact = smooth_optimal(in, centred);
-    const auto inexact = smooth_optimal(in, {.tolerance = 0.25});
+    OptimalOptions four{.tolerance = 0.25};
+    four.curvature_round_steps = 4;
+    const auto inexact = smooth_optimal(in, four);
     ASSERT_TRUE(exact.curvature_stage);
     ASSERT_TRUE(inexact.curvature_stage);
     EXPECT_LE(analysis::measure(inexact.path).curvature_avg, 1.01 * analysis::measure(exact.path).curvature_avg);

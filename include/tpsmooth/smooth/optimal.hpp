@@ -21,9 +21,10 @@
 //               (a round that gives back too much of the time saving is
 //               undone); they stop at a small gain or after
 //               curvature_patience rounds without a new best; each round
-//               is inexact (curvature_round_steps = 4 Newton steps, the
-//               barrier parameter carried from round to round: 6x fewer
-//               steps than centring every round, see optimal.cpp);
+//               centred to `accuracy` (default), or inexact
+//               (curvature_round_steps = 4 Newton steps, the barrier
+//               parameter carried from round to round: 6x fewer steps, up
+//               to 13 % less curvature saved, see optimal.cpp);
 //   solver      log-barrier Newton on the block-banded Hessian (default;
 //               banded LDL^T, O(n) time and memory per step, 30-65 steps
 //               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
@@ -74,8 +75,8 @@ struct OptimalOptions {
     double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per centred round, at most
-    int curvature_round_steps = 4;         // Newton steps per inexact round (see optimal.cpp); 0: every
-                                           // round centred to `accuracy` (the rule before, 4-10x the steps)
+    int curvature_round_steps = 0;         // 0: every round centred to `accuracy` (the default); N > 0:
+                                           // inexact rounds of N Newton steps (4-10x fewer steps, see optimal.cpp)
     // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
     // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the
     // best round.

@@ -31,6 +31,7 @@ struct SmoothOptions {
     // machines faster (cases 3 and 4 at R = 0.25) and costs 4-6x less CPU
     // (README, smooth).
     std::optional<int> curvature_rounds;
+    int curvature_round_steps = 0;  // optimal: Newton steps per curvature round, 0 = centred (OptimalOptions)
 };
 
 // Throws Error for a tolerance that is not positive and finite, Unsupported
