@@ -7,6 +7,14 @@ namespace tpsmooth::tol {
 // Target relative error of adaptive Gauss-Legendre arc length.
 inline constexpr double arc_length_rel = 1e-10;
 
+// Arc-length mean of curvature (curvature/arc_length_mean.hpp): a piece of
+// the adaptive quadrature is accepted when halving it changes integral
+// kappa ds by at most this relative amount, plus turning_abs (radians) times
+// its share of the span, so that straight spans, whose turning is rounding
+// noise, stop at once.
+inline constexpr double turning_rel = 1e-10;
+inline constexpr double turning_abs = 1e-13;
+
 // Arc length to parameter inversion stops when |s(t) - s| is below this (mm).
 inline constexpr double arc_length_inverse = 1e-11;
 
