@@ -3,9 +3,13 @@
 // Tol3D = R, in its approximation mode and in its smoothing mode (weights of
 // length, curvature and torsion); tpsmooth's optimal method smooths the same
 // path within R. Printed per case and tolerance, as a Markdown table: the
-// paper's average curvature (curvature_stats, the same metric for every
-// curve), the distance from the original path — sampled (a lower bound of the
-// truth) for OCCT, which gives no proof, certified for tpsmooth — and CPU.
+// paper's average curvature (curvature_stats: a mean over parameter-uniform
+// samples per knot span, so it depends on where each curve's knots lie), the
+// arc-length mean of curvature (integral kappa ds / L, the same for every
+// parametrization of a shape, which is what makes curves with different knot
+// vectors comparable), the maximum curvature, the distance from the original
+// path — sampled (a lower bound of the truth) for OCCT, which gives no proof,
+// certified for tpsmooth — and CPU.
 //
 // Built only when OpenCASCADE is found (`make occt-compare` installs it):
 //   build/bin/tpsmooth_occt_compare examples/cases/*.json
@@ -25,6 +29,7 @@
 
 #include <fmt/core.h>
 
+#include "tpsmooth/curvature/arc_length_mean.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/io/json.hpp"
@@ -139,25 +144,37 @@ std::vector<Fit> fits(const BSpline& in, double R) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::puts("| case | R mm | method | control points | avg curvature % improvement | distance mm | in band | CPU s |");
-    std::puts("|---|---|---|---|---|---|---|---|");
+    std::puts("| case | R mm | method | control points | paper avg curvature % improvement | "
+              "arc-length mean curvature 1/mm | arc-length mean % improvement | turning rad | length mm | "
+              "max curvature 1/mm | "
+              "distance mm | in band | CPU s |");
+    std::puts("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (int a = 1; a < argc; ++a) {
         const std::string file = argv[a];
         const io::Program program = io::read_json(io::read_file(file), file);
         const BSpline& in = program.passes.at(0).path;
-        const double before = curvature_stats(in).average;
+        const CurvatureStats before = curvature_stats(in);
+        const ArcLengthCurvature before_arc = arc_length_curvature(in);
+        fmt::print("| {} | — | original path | {} | 0 | {:.5f} | 0 | {:.4f} | {:.3f} | {:.4g} | 0 | — | — |\n", file,
+                   in.control_points().size(), before_arc.mean, before_arc.turning, before_arc.length,
+                   before.maximum);
         const std::vector<Vec3> original = dense(in);
         for (const double R : {0.025, 0.125, 0.25}) {
             for (const Fit& f : fits(in, R)) {
                 if (!f.path) {
-                    fmt::print("| {} | {} | {} | — | fit failed | — | — | {:.3f} |\n", file, R, f.name, f.seconds);
+                    fmt::print("| {} | {} | {} | — | fit failed | — | — | — | — | — | — | — | {:.3f} |\n", file, R, f.name,
+                               f.seconds);
                     continue;
                 }
-                const double gain = 100.0 * (1.0 - curvature_stats(*f.path).average / before);
+                const CurvatureStats st = curvature_stats(*f.path);
+                const double gain = 100.0 * (1.0 - st.average / before.average);
+                const ArcLengthCurvature arc = arc_length_curvature(*f.path);
+                const double arc_gain = 100.0 * (1.0 - arc.mean / before_arc.mean);
                 const double d = f.certified ? *f.certified : sampled_distance(dense(*f.path), original);
-                fmt::print("| {} | {} | {} | {} | {:.2f} | {:.5f} {} | {} | {:.3f} |\n", file, R, f.name,
-                           f.path->control_points().size(), gain, d, f.certified ? "certified" : "sampled",
-                           d <= R ? "yes" : "**no**", f.seconds);
+                fmt::print(
+                    "| {} | {} | {} | {} | {:.2f} | {:.5f} | {:.2f} | {:.4f} | {:.3f} | {:.4g} | {:.5f} {} | {} | {:.3f} |\n",
+                    file, R, f.name, f.path->control_points().size(), gain, arc.mean, arc_gain, arc.turning, arc.length,
+                    st.maximum, d, f.certified ? "certified" : "sampled", d <= R ? "yes" : "**no**", f.seconds);
             }
         }
     }
