@@ -26,7 +26,7 @@
 //               parameter carried from round to round: 6x fewer steps, up
 //               to 13 % less curvature saved, see optimal.cpp);
 //   solver      log-barrier Newton on the block-banded Hessian (default;
-//               banded LDL^T, O(n) time and memory per step, 30-65 steps
+//               banded LDL^T, O(n) time and memory per step, 47-65 steps
 //               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
 //               stage 1 only);
 //   certificate max_norm_bound(D) <= R, else Delta is scaled toward 0
