@@ -7,19 +7,13 @@
 
 #include <fmt/core.h>
 
+#include "tpsmooth/detail/gauss_legendre.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth {
 namespace {
 
-// 10-point Gauss-Legendre rule on [-1, 1] (Abramowitz & Stegun table 25.4):
-// exact for polynomials of degree 19, so a span of a low-degree spline with
-// a smooth speed converges after one or two halvings.
-constexpr std::array<double, 5> gl_nodes{0.1488743389816312, 0.4333953941292472, 0.6794095682990244,
-                                         0.8650633666889845, 0.9739065285171717};
-constexpr std::array<double, 5> gl_weights{0.2955242247147529, 0.2692667193099963, 0.2190863625159820,
-                                           0.1494513491505806, 0.0666713443086881};
 // Halvings allowed: a cusp (speed like |t - c|) gains two digits per level,
 // so 50 levels reach double precision; smooth spans stop at one or two.
 constexpr int max_depth = 50;
@@ -63,12 +57,7 @@ struct Hodograph {
     }
 
     double gauss(double a, double b) const {
-        const double half = 0.5 * (b - a);
-        const double mid = 0.5 * (a + b);
-        double sum = 0.0;
-        for (std::size_t i = 0; i < gl_nodes.size(); ++i)
-            sum += gl_weights[i] * (speed(mid - half * gl_nodes[i]) + speed(mid + half * gl_nodes[i]));
-        return half * sum;
+        return detail::gauss_legendre<double>([this](double t) { return speed(t); }, a, b);
     }
 
     // Compare the rule on [a, b] with the sum over its halves; recurse where

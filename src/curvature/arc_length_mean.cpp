@@ -7,18 +7,13 @@
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 
+#include "tpsmooth/detail/gauss_legendre.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth {
 namespace {
 
-// 10-point Gauss-Legendre rule on [-1, 1] (Abramowitz & Stegun table 25.4),
-// the rule arc_length uses: exact for polynomials of degree 19.
-constexpr std::array<double, 5> gl_nodes{0.1488743389816312, 0.4333953941292472, 0.6794095682990244,
-                                         0.8650633666889845, 0.9739065285171717};
-constexpr std::array<double, 5> gl_weights{0.2955242247147529, 0.2692667193099963, 0.2190863625159820,
-                                           0.1494513491505806, 0.0666713443086881};
 // A near-cusp whose speed dips to 1e-15 of its neighbourhood's needs ~50
 // halvings around the dip; smooth pieces stop after one or two.
 constexpr int max_depth = 60;
@@ -30,6 +25,7 @@ struct Integrals {
     double turning = 0.0;
     double length = 0.0;
     Integrals operator+(const Integrals& o) const { return {turning + o.turning, length + o.length}; }
+    Integrals operator*(double w) const { return {turning * w, length * w}; }
 };
 
 // First and second hodograph of one Bezier segment (derivatives with respect
@@ -107,15 +103,7 @@ private:
     }
 
     Integrals gauss(double a, double b) const {
-        const double half = 0.5 * (b - a);
-        const double mid = 0.5 * (a + b);
-        Integrals sum;
-        for (std::size_t i = 0; i < gl_nodes.size(); ++i) {
-            const Integrals f = at(mid - half * gl_nodes[i]) + at(mid + half * gl_nodes[i]);
-            sum.turning += half * gl_weights[i] * f.turning;
-            sum.length += half * gl_weights[i] * f.length;
-        }
-        return sum;
+        return detail::gauss_legendre<Integrals>([this](double u) { return at(u); }, a, b);
     }
 
     Integrals adaptive(double a, double b, const Integrals& whole, int depth) const {
