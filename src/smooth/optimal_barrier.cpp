@@ -30,6 +30,21 @@ constexpr int max_backtracks = 60;
 // The per-row work of a Newton step with the degree P and the dimension D
 // fixed at compile time (unrolled loops, no integer division by a runtime p),
 // in the same order of floating operations as ConstraintRows' own loops.
+// One row's share of the gradient and the Hessian (Kernel::grad_hess).
+struct RowWeights {
+    double g, iso, rank;
+};
+
+// The primal log-barrier's: -log(R^2 - |y|^2) has gradient 2 y / s and
+// Hessian 2 I / s + 4 y y^T / s^2 in y.
+struct BarrierWeights {
+    double r2;
+    RowWeights operator()(std::size_t, double nn) const {
+        const double inv = 1.0 / (r2 - nn);
+        return {2.0 * inv, 2.0 * inv, 4.0 * inv * inv};
+    }
+};
+
 template <std::size_t P, std::size_t D>
 struct Kernel {
     static constexpr std::size_t P1 = P + 1, LD = P1 * D, BW = LD - 1;
@@ -151,7 +166,11 @@ struct Kernel {
     }
     static constexpr std::size_t tri(std::size_t a, std::size_t b) { return a * (a + 1) / 2 + b; }  // b <= a
 
-    static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, double r2,
+    // The per-row scalars are the caller's (RowWeights): the gradient adds
+    // A_r^T (g y_r), the Hessian A_r^T (iso I + rank y_r y_r^T) A_r. The
+    // primal barrier's are 2 / s, 2 / s, 4 / s^2 (barrier_weights).
+    template <class Weights>
+    static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, Weights&& weights,
                           std::vector<double>& grad, BandMatrix& k) {
         grad.assign(a.vars() * D, 0.0);
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
@@ -167,10 +186,10 @@ struct Kernel {
                 const double* yr = &y[(r0 + l) * D];
                 double nn = 0.0;
                 for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
-                const double inv = 1.0 / (r2 - nn);
-                const double iso = 2.0 * inv, rank = 4.0 * inv * inv;
+                const RowWeights rw = weights(r0 + l, nn);
+                const double iso = rw.iso, rank = rw.rank;
                 for (std::size_t q = 0; q < P1; ++q)
-                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * (iso * yr[c]);
+                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * (rw.g * yr[c]);
                 double wt[P1];
                 for (std::size_t c = 0; c < P1; ++c) {
                     double v = 0.0;
@@ -295,7 +314,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
                     for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
                         for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
             }
-            K::grad_hess(a, y, r2, grad, k);
+            K::grad_hess(a, y, BarrierWeights{r2}, grad, k);
             for (std::size_t i = 0; i < n; ++i)
                 for (std::size_t c = 0; c < dim; ++c) {
                     const std::size_t q = i * dim + c;
