@@ -32,16 +32,19 @@ BSpline noisy_path(std::size_t n, unsigned seed = 42) {
 void run_optimal(benchmark::State& state, int curvature_rounds) {
     const BSpline in = noisy_path(static_cast<std::size_t>(state.range(0)));
     int iterations = 0;
-    double certified = 0.0;
+    double certified = 0.0, energy = 0.0;
     for (auto _ : state) {
         const auto res = tpsmooth::smooth::smooth_optimal(
             in, {.tolerance = 0.05, .curvature_rounds = curvature_rounds});
         iterations = res.iterations;
         certified = res.deviation_certified;
+        energy = res.energy_after;
         benchmark::DoNotOptimize(res.path.control_points().data());
     }
     state.counters["solver_iterations"] = iterations;  // Newton steps (default solver)
     state.counters["certified_mm"] = certified;
+    // The result's bending energy: a faster solve must not stop higher.
+    state.counters["energy"] = energy;
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
     state.SetComplexityN(state.range(0));
 }

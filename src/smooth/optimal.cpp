@@ -29,8 +29,10 @@
 //   feasible for the rows, ADMM leaves a small residual, and either may
 //   exceed it by a hair. Then Delta is scaled by < 1: D is linear in Delta,
 //   so the scaled D is exactly the scaled bound, and by convexity the energy
-//   stays below the input's (the noisy benchmark path: backed off by 5e-5
-//   .. 5e-4).
+//   stays below the input's. With max_norm_bound's old 1e-3 slack the noisy
+//   benchmark paths were backed off by 5e-5 .. 5e-4 (0.02-0.04 % of their
+//   energy; bench case 3 at R = 0.125 76.40 -> 76.98 % less curvature at
+//   1e-9); now by ~1e-9 at most.
 // - Cost (bench/optimal_bench.cpp): the barrier's Newton steps are all of
 //   it; each is a few sweeps over the rows (gradient and Hessian in one,
 //   the step bound, the barrier per line-search trial) and one banded
@@ -323,10 +325,11 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     for (int round = 0; round <= o.peak_rounds; ++round) {
         const BandMatrix h = energy_matrix(basis, rows, weights);
         barrier_t = 0.0;  // a new objective: start the barrier path again
+        work.lambda.clear();
         std::vector<double> g;
         h.multiply(pv, g, dim);
-        settings.energy_offset = 0.0;
-        for (std::size_t i = 0; i < pv.size(); ++i) settings.energy_offset += pv[i] * g[i];
+        // P^T H P without the cancellation of P^T (H P) far from the origin.
+        settings.energy_offset = detail::bending_energy(basis, weights);
         if (o.solver == OptimalSolver::admm) {
             for (int adapt = 0; adapt < 6; ++adapt) {
                 const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
@@ -491,6 +494,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             if (!(qp.model_value > 0.0)) break;  // straight already: nothing to lower
             settings.energy_offset = qp.offset;
             state.x = start;
+            work.lambda.clear();
             // Warm start: the barrier path joins at a gap of a few % of the
             // model's value instead of starting from the analytic centre.
             const double t_start = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);

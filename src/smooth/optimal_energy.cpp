@@ -252,15 +252,26 @@ std::vector<double> span_energy(const BSpline& s, std::size_t k) {
     return h;
 }
 
-double bending_energy(const BSpline& s) {
+double bending_energy(const BSpline& s) { return bending_energy(s, {}); }
+
+double bending_energy(const BSpline& s, const std::vector<double>& span_weights) {
     const auto p = static_cast<std::size_t>(s.degree());
     const auto& pts = s.control_points();
     double e = 0.0;
     std::array<double, max_p1 * max_p1> h{};
-    for (const std::size_t k : nonempty_spans(s)) {
+    // The form annihilates constants (each row of h sums to 0), so the
+    // span's points are taken relative to its first one: the same value in
+    // exact arithmetic, without the cancellation of |P|^2-sized terms far
+    // from the origin (a 10^5 mm path lost 1.8 % of its energy to it).
+    std::array<Vec3, max_p1> local;
+    const auto spans = nonempty_spans(s);
+    for (std::size_t q = 0; q < spans.size(); ++q) {
+        const std::size_t k = spans[q];
+        const double w = span_weights.empty() ? 1.0 : span_weights[q];
         span_energy(s, k, h.data());
+        for (std::size_t i = 0; i <= p; ++i) local[i] = pts[k - p + i] - pts[k - p];
         for (std::size_t i = 0; i <= p; ++i)
-            for (std::size_t j = 0; j <= p; ++j) e += h[i * (p + 1) + j] * pts[k - p + i].dot(pts[k - p + j]);
+            for (std::size_t j = 0; j <= p; ++j) e += w * h[i * (p + 1) + j] * local[i].dot(local[j]);
     }
     return e;
 }

@@ -55,6 +55,20 @@ TEST(OptimalParts, EnergyIsExactQuadrature) {
     }
 }
 
+TEST(OptimalParts, EnergyIsTranslationInvariantFarFromTheOrigin) {
+    // Given a random cubic and the same cubic moved 10^6 mm away (a long
+    // path's far end); when the energy is taken; then they agree to 1e-9
+    // relative (moving the points rounds them to 1.2e-10 mm: ~7e-11 here).
+    // Summing h_ij P_i . P_j on the raw points cancels terms of ~10^12
+    // against a result of ~10^2 and missed by 1.8e-4 relative.
+    const BSpline s = random_spline(3, 12, 21);
+    std::vector<Vec3> moved = s.control_points();
+    for (auto& p : moved) p += Vec3(1e6, -1e6, 0.0);
+    const double near = bending_energy(s);
+    EXPECT_NEAR(bending_energy(s.with_control_points(moved)), near, 1e-9 * near);
+    EXPECT_NEAR(near, dense_energy(s), 1e-7 * near);
+}
+
 TEST(OptimalParts, ExtractionMatchesToBezier) {
     const BSpline s = random_spline(3, 10, 3);
     const auto segs = s.to_bezier();

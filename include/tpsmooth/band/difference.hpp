@@ -27,10 +27,15 @@ struct DeviationBound {
 // segments, each subdivided (de Casteljau halving) while its hull bound
 // exceeds the segment's sampled maximum by more than `slack` (relative), at
 // most `max_depth` times. Always a proof; subdivision only makes it tighter.
-DeviationBound max_norm_bound(const BSpline& d, double slack = 1e-3, int max_depth = 12);
+// The default slack is 1e-9, not 1e-3: the optimizer's results touch R on
+// many segments (its rows already hold D's hull within R), and a bound 1e-3
+// R above them forced a back-off of up to 1e-3 of Delta and failed a check
+// of an in-band path. The extra halvings happen only on the pieces near the
+// maximum (branch and bound), ~15 more per touching segment.
+DeviationBound max_norm_bound(const BSpline& d, double slack = 1e-9, int max_depth = 24);
 
 // Same for two splines on any bases: common_basis, difference, bound.
-DeviationBound deviation_bound(const BSpline& q, const BSpline& p, double slack = 1e-3,
-                               int max_depth = 12);
+DeviationBound deviation_bound(const BSpline& q, const BSpline& p, double slack = 1e-9,
+                               int max_depth = 24);
 
 }  // namespace tpsmooth

@@ -83,6 +83,8 @@ void span_energy(const BSpline& s, std::size_t k, double* out);
 // The energy integral |Q^(r)|^2 dt of a spline, by the same quadrature
 // (r = min(2, p)): the objective the optimizer reports.
 double bending_energy(const BSpline& s);
+// ... with span q of nonempty_spans(s) weighted by span_weights[q] (empty: 1).
+double bending_energy(const BSpline& s, const std::vector<double>& span_weights);
 
 }  // namespace tpsmooth::smooth::detail
 
@@ -151,6 +153,7 @@ struct AdmmSettings {
     int check_every = 10;      // residuals and rho balancing every this many iterations
     int max_centrings = 0;     // barrier: return after this many centrings (0: until converged), t grown
     bool h_interleaved = false;  // barrier: h is (n dim)^2 on interleaved coordinates, bandwidth < dim (p+1)
+    bool primal_dual = false;    // barrier: primal-dual with Mehrotra's corrector instead of the primal barrier
 };
 
 struct AdmmState {  // warm start: carried from one call to the next
@@ -193,6 +196,13 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
 struct BarrierWorkspace {
     std::vector<double> y, ad, hx, grad, dx, hd;  // ad: A dx of the current Newton step
     BandMatrix k;
+    // Primal-dual only: the multipliers of the rows (cleared for a new
+    // problem), the pieces and row offsets they belong to, and scratch.
+    std::vector<double> lambda;
+    std::vector<int> lambda_pieces;
+    std::vector<std::size_t> lambda_offsets;
+    std::vector<double> dlam, corr, slack, rhs, tmp;
+    BandMatrix w;
 };
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
