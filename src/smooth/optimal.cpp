@@ -273,6 +273,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     settings.eps_primal = 0.1 * o.accuracy;
     settings.eps_dual = 0.1 * o.accuracy;
     settings.eps_energy = 0.1 * o.accuracy;
+    settings.primal_dual = o.solver == OptimalSolver::primal_dual;
 
     std::vector<double> best_delta(n * dim, 0.0);
     double best_time = std::numeric_limits<double>::infinity();
@@ -458,7 +459,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // (half the cost of a plan on cases 1-2): at 1 mm and at 2 mm the plan of
     // case 1's result at R = 0.125 was 0.020 s short of the real one (a
     // fillet between samples), which let rounds past the cap.
-    if (o.curvature_rounds > 0 && p >= 2 && o.solver == OptimalSolver::barrier) {
+    if (o.curvature_rounds > 0 && p >= 2 && o.solver != OptimalSolver::admm) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
         std::vector<double> q(pv.size());
@@ -494,6 +495,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             if (!(qp.model_value > 0.0)) break;  // straight already: nothing to lower
             settings.energy_offset = qp.offset;
             state.x = start;
+            // Every round is a new problem: its multipliers start on the
+            // central path of its t (carrying the last round's lost case 3
+            // at R = 0.025 to the paper with inexact rounds: 3.99399 s).
             work.lambda.clear();
             // Warm start: the barrier path joins at a gap of a few % of the
             // model's value instead of starting from the analytic centre.

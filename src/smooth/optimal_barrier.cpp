@@ -381,19 +381,236 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     return out;
 }
 
+// The multipliers of rows whose span kept its pieces carry over a
+// refinement. A refined span's contact force (the sum of its multipliers)
+// stays, spread over its new rows by 1/s, so that the rows nearest the
+// sphere carry it; lambda s = mu is the least (and a fresh start's value).
+// Starting every refined row at mu / s instead dropped the force of the
+// active spans, and the next Newton steps pushed through the band: steps
+// of 1e-5 for hundreds of iterations on the noisy 10^3 path.
+void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::size_t dim, double r2, double mu,
+                 BarrierWorkspace& w) {
+    std::vector<double> lambda(a.rows());
+    const bool reuse = !w.lambda.empty() && w.lambda_pieces.size() == a.spans();
+    for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+        const std::size_t r0 = a.span_begin(sp), r1 = a.span_end(sp);
+        if (reuse && w.lambda_pieces[sp] == a.pieces(sp)) {
+            std::copy_n(w.lambda.begin() + static_cast<long>(w.lambda_offsets[sp]), r1 - r0,
+                        lambda.begin() + static_cast<long>(r0));
+            continue;
+        }
+        double force = 0.0, inv_sum = 0.0;
+        if (reuse) {
+            const std::size_t o1 = sp + 1 < a.spans() ? w.lambda_offsets[sp + 1] : w.lambda.size();
+            for (std::size_t r = w.lambda_offsets[sp]; r < o1; ++r) force += w.lambda[r];
+        }
+        for (std::size_t r = r0; r < r1; ++r) {
+            double nn = 0.0;
+            for (std::size_t c = 0; c < dim; ++c) nn += y[r * dim + c] * y[r * dim + c];
+            lambda[r] = 1.0 / (r2 - nn);
+            inv_sum += lambda[r];
+        }
+        for (std::size_t r = r0; r < r1; ++r) lambda[r] = std::max(mu * lambda[r], force * lambda[r] / inv_sum);
+    }
+    w.lambda = std::move(lambda);
+    w.lambda_pieces = a.all_pieces();
+    w.lambda_offsets.resize(a.spans());
+    for (std::size_t sp = 0; sp < a.spans(); ++sp) w.lambda_offsets[sp] = a.span_begin(sp);
+}
+
+// The same problem by a primal-dual barrier method (Nocedal & Wright,
+// Numerical Optimization, 2nd ed., sec. 19.2-19.3; IPOPT's monotone mode):
+// the rows' multipliers lambda_r are variables of their own instead of
+// mu / s_r. The primal barrier ties them to the slack, so a row driven to
+// within 1e-14 R^2 of its sphere by a long step carries a multiplier 1e14
+// times too large and freezes its direction for dozens of steps: the noisy
+// 10^5 path stopped at energy 5.22 where this reaches 4.22. Newton on the
+// barrier KKT conditions for a fixed mu, s_r = R^2 - |A_r x|^2 eliminated:
+//   (H + sum A_r^T (2 lambda I + 4 (lambda / s) y y^T) A_r) dx
+//       = -(H x + g + sum A_r^T (2 mu / s) y),
+//   dlambda_r = (mu - lambda s + 2 lambda y . A_r dx) / s_r.
+// The right-hand side is the primal barrier's gradient (t = 1 / mu), so
+// rhs^T dx / mu is its Newton decrement and the same centring rule and
+// growth apply; the step keeps every row strictly inside its ball (the
+// exact quadratic, Kernel::max_step, 0.99 of the way) and lambda > 0 (0.99
+// of the way), the two step lengths apart (one common length was blocked by
+// whichever was shorter: 95 steps on the noisy 10^4 path instead of 45).
+// Mehrotra's predictor-corrector (a mu cut per step) was tried first: a
+// full first step took mu down 100x while the dual residual, nonlinear in
+// lambda y, stayed, and the steps that followed were 1e-5 long.
+// Stops on a certified duality gap: q(lambda) = min_x L(x, lambda) bounds
+// f from below (weak duality), at the price of one more factorization of
+// W = H + 2 sum lambda A_r^T A_r once 2 m mu says the gap may be small.
+template <std::size_t P, std::size_t D>
+AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                             const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t,
+                             BarrierWorkspace& work) {
+    using K = Kernel<P, D>;
+    constexpr std::size_t dim = D, bw = K::BW;
+    const std::size_t hd_dim = st.h_interleaved ? 1 : dim;
+    const std::size_t n = st.h_interleaved ? h.n / dim : h.n, m = a.rows();
+    const std::size_t nd = n * dim;
+    const double r2 = st.radius * st.radius;
+    AdmmOutcome out;
+    if (x.size() != nd) x.assign(nd, 0.0);
+    const double e0 = st.energy_offset;
+    if (!(e0 > 0.0) || m == 0) {
+        out.converged = true;
+        return out;
+    }
+    std::vector<double>&y = work.y, &ad = work.ad, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
+    std::vector<double>&rhs = work.rhs, &dlam = work.dlam, &sl = work.slack, &tmp = work.tmp;
+    dx.resize(nd);
+    rhs.resize(nd);
+    dlam.resize(m);
+    sl.resize(m);
+    K::apply(a, x, y);
+    double phi = 0.0;
+    if (!K::barrier(y, nullptr, 0.0, r2, phi)) return out;  // not strictly feasible: the caller starts from x = 0
+    h.multiply(x, hx, hd_dim);
+    double f = 0.0;
+    for (std::size_t i = 0; i < nd; ++i) f += x[i] * (0.5 * hx[i] + g[i]);
+    if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0);  // as the primal barrier
+    double mu = 1.0 / t;
+    carry_duals(a, y, dim, r2, mu, work);
+    std::vector<double>& lambda = work.lambda;
+    BandMatrix& k = work.k;
+    if (k.n != nd || k.bw != bw) k = BandMatrix(nd, bw);
+    // t H (t = 1 here) on interleaved coordinates, as barrier_impl.
+    auto fill_h = [&](BandMatrix& mat) {
+        std::fill(mat.a.begin(), mat.a.end(), 0.0);
+        if (st.h_interleaved) {
+            for (std::size_t i = 0; i < nd; ++i)
+                for (std::size_t b = 0; b <= h.bw && b <= i; ++b) mat.at(i, b) += h.at(i, b);
+        } else {
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
+                    for (std::size_t c = 0; c < dim; ++c) mat.at(i * dim + c, b * dim) += h.at(i, b);
+        }
+    };
+    auto pin_fixed = [&](BandMatrix& mat) {
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!fixed[i]) continue;
+            for (std::size_t c = 0; c < dim; ++c) {
+                const std::size_t q = i * dim + c;
+                for (std::size_t b = 1; b <= bw; ++b) {
+                    if (b <= q) mat.at(q, b) = 0.0;
+                    if (q + b < nd) mat.at(q + b, b) = 0.0;
+                }
+                mat.at(q, 0) = 1.0;
+            }
+        }
+    };
+    auto mask = [&](std::vector<double>& v) {
+        for (std::size_t i = 0; i < n; ++i)
+            if (fixed[i])
+                for (std::size_t c = 0; c < dim; ++c) v[i * dim + c] = 0.0;
+    };
+    // q(lambda) = -1/2 g^T W^-1 g - R^2 sum lambda, the fixed coordinates
+    // pinned (they are not variables).
+    auto dual_bound = [&]() {
+        BandMatrix& wm = work.w;
+        if (wm.n != nd || wm.bw != bw) wm = BandMatrix(nd, bw);
+        fill_h(wm);
+        K::grad_hess(a, y, [&](std::size_t r, double) { return RowWeights{0.0, 2.0 * lambda[r], 0.0}; }, tmp, wm);
+        pin_fixed(wm);
+        K::factor(wm);
+        tmp.assign(g.begin(), g.end());
+        mask(tmp);
+        std::copy(tmp.begin(), tmp.end(), rhs.begin());
+        K::solve(wm, tmp);
+        double gwg = 0.0, lsum = 0.0;
+        for (std::size_t i = 0; i < nd; ++i) gwg += rhs[i] * tmp[i];
+        for (std::size_t r = 0; r < m; ++r) lsum += lambda[r];
+        return -0.5 * gwg - r2 * lsum;
+    };
+    const double newton_done = centring_tol(m);
+    int steps = 0, centrings = 0;
+    while (true) {
+        for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
+            fill_h(k);
+            const double* lam = lambda.data();
+            double* slack = sl.data();
+            K::grad_hess(a, y,
+                         [&](std::size_t r, double nn) {
+                             const double s = r2 - nn;
+                             slack[r] = s;
+                             return RowWeights{2.0 * mu / s, 2.0 * lam[r], 4.0 * lam[r] / s};
+                         },
+                         grad, k);
+            pin_fixed(k);
+            K::factor(k);
+            for (std::size_t i = 0; i < nd; ++i) rhs[i] = -(hx[i] + g[i] + grad[i]);
+            mask(rhs);
+            std::copy(rhs.begin(), rhs.end(), dx.begin());
+            K::solve(k, dx);
+            double dec = 0.0;
+            for (std::size_t i = 0; i < nd; ++i) dec += rhs[i] * dx[i];
+            dec /= mu;
+            ++steps;
+            if (!std::isfinite(dec)) {  // a step of no use: end the solve unconverged, not "centred"
+                out.iterations = steps;
+                return out;
+            }
+            const double alpha_p = K::max_step(a, y, dx.data(), r2, ad);
+            double alpha_d = 1.0;
+            for (std::size_t r = 0; r < m; ++r) {
+                double yd = 0.0;
+                for (std::size_t c = 0; c < dim; ++c) yd += y[r * dim + c] * ad[r * dim + c];
+                dlam[r] = (mu - lambda[r] * sl[r] + 2.0 * lambda[r] * yd) / sl[r];
+                if (dlam[r] < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r] / dlam[r]);
+            }
+            h.multiply(dx, hd, hd_dim);
+            double fd = 0.0, dhd = 0.0;
+            for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
+            for (std::size_t i = 0; i < nd; ++i) x[i] += alpha_p * dx[i], hx[i] += alpha_p * hd[i];
+            for (std::size_t i = 0; i < y.size(); ++i) y[i] += alpha_p * ad[i];
+            for (std::size_t r = 0; r < m; ++r) lambda[r] += alpha_d * dlam[r];
+            f += alpha_p * fd + 0.5 * alpha_p * alpha_p * dhd;
+            if (0.5 * dec <= newton_done) break;
+        }
+        out.iterations = steps;
+        const double energy = e0 + 2.0 * f;
+        out.energy = energy;
+        const double scale = std::max(energy, 1e-8 * e0);
+        out.dual = 2.0 * static_cast<double>(m) * mu / scale;
+        if (out.dual <= st.eps_energy) {
+            out.dual = 2.0 * (f - dual_bound()) / scale;
+            if (out.dual <= st.eps_energy) {
+                out.converged = true;
+                break;
+            }
+        }
+        if (steps >= st.max_iterations) break;
+        mu /= barrier_growth;
+        if (st.max_centrings > 0 && ++centrings >= st.max_centrings) break;
+    }
+    t = 1.0 / mu;
+    out.primal = 0.0;  // every iterate is strictly feasible
+    return out;
+}
+
+template <std::size_t P, std::size_t D>
+AdmmOutcome interior_point(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
+                           const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t,
+                           BarrierWorkspace& work) {
+    return st.primal_dual ? primal_dual_impl<P, D>(h, g, fixed, a, st, x, t, work)
+                          : barrier_impl<P, D>(h, g, fixed, a, st, x, t, work);
+}
+
 // The degree as a compile-time constant for the per-row work (barrier_impl).
 template <std::size_t Dim>
 AdmmOutcome barrier_for_degree(std::size_t p, const BandMatrix& h, const std::vector<double>& g,
                                const std::vector<char>& fixed, const ConstraintRows& a, const AdmmSettings& st,
                                std::vector<double>& x, double& t, BarrierWorkspace& work) {
     switch (p) {
-        case 1: return barrier_impl<1, Dim>(h, g, fixed, a, st, x, t, work);
-        case 2: return barrier_impl<2, Dim>(h, g, fixed, a, st, x, t, work);
-        case 3: return barrier_impl<3, Dim>(h, g, fixed, a, st, x, t, work);
-        case 4: return barrier_impl<4, Dim>(h, g, fixed, a, st, x, t, work);
-        case 5: return barrier_impl<5, Dim>(h, g, fixed, a, st, x, t, work);
-        case 6: return barrier_impl<6, Dim>(h, g, fixed, a, st, x, t, work);
-        default: return barrier_impl<7, Dim>(h, g, fixed, a, st, x, t, work);
+        case 1: return interior_point<1, Dim>(h, g, fixed, a, st, x, t, work);
+        case 2: return interior_point<2, Dim>(h, g, fixed, a, st, x, t, work);
+        case 3: return interior_point<3, Dim>(h, g, fixed, a, st, x, t, work);
+        case 4: return interior_point<4, Dim>(h, g, fixed, a, st, x, t, work);
+        case 5: return interior_point<5, Dim>(h, g, fixed, a, st, x, t, work);
+        case 6: return interior_point<6, Dim>(h, g, fixed, a, st, x, t, work);
+        default: return interior_point<7, Dim>(h, g, fixed, a, st, x, t, work);
     }
 }
 

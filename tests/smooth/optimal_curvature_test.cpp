@@ -138,8 +138,9 @@ TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
 TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
     // The noisy line at R = 0.25, where the stage runs all 40 rounds: 4
     // Newton steps per round end within 1 % of the average curvature that
-    // centred rounds reach (measured 0.001164 vs 0.001163 /mm) with under a
-    // third of the steps (measured 203 vs 821).
+    // centred rounds reach (measured 0.001164 vs 0.001163 /mm) with under
+    // half the steps (primal-dual: 184 vs 400; the primal barrier's centred
+    // rounds took 821, a third was the bound then).
     const BSpline in = cases::paper_cases()[4].path;
     OptimalOptions centred{.tolerance = 0.25};
     centred.curvature_round_steps = 0;
@@ -150,7 +151,7 @@ TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
     ASSERT_TRUE(exact.curvature_stage);
     ASSERT_TRUE(inexact.curvature_stage);
     EXPECT_LE(analysis::measure(inexact.path).curvature_avg, 1.01 * analysis::measure(exact.path).curvature_avg);
-    EXPECT_LT(3 * inexact.iterations, exact.iterations);
+    EXPECT_LT(2 * inexact.iterations, exact.iterations);
 }
 
 TEST(OptimalCurvature, SameBitsTwice) {

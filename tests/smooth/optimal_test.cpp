@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
+#include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/cases/paper_cases.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
@@ -141,15 +143,53 @@ TEST(SmoothOptimal, ReportsEnergyAndCurvature) {
 }
 
 TEST(SmoothOptimal, BarrierAndAdmmReachTheSameOptimum) {
-    // Two solvers of one convex problem: their energies agree to the
+    // Three solvers of one convex problem: their energies agree to the
     // stopping accuracy (0.1 * accuracy = 1e-3 relative, a few times over).
     for (const double r : {0.025, 0.25}) {
-        // The energy stage alone (the curvature stage runs with the barrier only).
-        const auto b = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0});
+        // The energy stage alone (the curvature stage runs with the barriers only).
+        const auto pd = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0});
+        const auto b = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0,
+                                                     .solver = smooth::OptimalSolver::barrier});
         const auto a = smooth_optimal(noisy_line(), {.tolerance = r, .solver = smooth::OptimalSolver::admm});
-        EXPECT_NEAR(a.energy_after, b.energy_after, 0.01 * b.energy_after) << "R " << r;
+        EXPECT_NEAR(b.energy_after, pd.energy_after, 0.01 * pd.energy_after) << "R " << r;
+        EXPECT_NEAR(a.energy_after, pd.energy_after, 0.01 * pd.energy_after) << "R " << r;
         EXPECT_LE(a.deviation_certified, r);
+        EXPECT_LE(b.deviation_certified, r);
+        EXPECT_LE(pd.deviation_certified, r);
     }
+}
+
+// The benchmark's noisy path (bench/optimal_bench.cpp): a 1 mm-step meander
+// with +-0.05 mm of noise per control point.
+BSpline noisy_meander(std::size_t n) {
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> noise(-0.05, 0.05);
+    std::vector<Vec3> pts(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = static_cast<double>(i);
+        pts[i] = Vec3(x, 5.0 * std::sin(x / 50.0) + noise(rng), 0.0);
+    }
+    std::vector<double> interior;
+    for (std::size_t i = 1; i + 3 < n; ++i) interior.push_back(static_cast<double>(i));
+    return BSpline(3, clamped_knots(3, 0.0, static_cast<double>(n - 3), interior), pts);
+}
+
+TEST(SmoothOptimal, PrimalDualReachesTheOptimumWhereThePrimalBarrierStalls) {
+    // A noisy path whose band binds almost everywhere (R = 0.05, the noise's
+    // size): the primal barrier drives rows to within 1e-14 R^2 of their
+    // sphere, freezes them and stops 2 % above the optimum (measured 4.0788
+    // vs 3.9938 at 63 vs 31 Newton steps); the primal-dual method ends within
+    // its certified gap (1e-3) of a solve 100x more accurate.
+    const BSpline in = noisy_meander(1000);
+    const auto pd = smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0});
+    const auto barrier =
+        smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0, .solver = smooth::OptimalSolver::barrier});
+    const auto tight = smooth_optimal(in, {.tolerance = 0.05, .accuracy = 1e-4, .curvature_rounds = 0});
+    EXPECT_LT(pd.energy_after, 0.99 * barrier.energy_after);
+    EXPECT_LT(pd.iterations, barrier.iterations);
+    EXPECT_LE(tight.energy_after, pd.energy_after * (1.0 + 1e-9));
+    EXPECT_LT(pd.energy_after, 1.002 * tight.energy_after);
+    for (const auto* r : {&pd, &barrier, &tight}) EXPECT_LE(r->deviation_certified, 0.05);
 }
 
 TEST(SmoothOptimal, BadOptionsThrowWithMessages) {

@@ -25,10 +25,12 @@
 //               (curvature_round_steps = 4 Newton steps, the barrier
 //               parameter carried from round to round: 6x fewer steps, up
 //               to 13 % less curvature saved, see optimal.cpp);
-//   solver      log-barrier Newton on the block-banded Hessian (default;
-//               banded LDL^T, O(n) time and memory per step, 47-65 steps
-//               for stage 1) or ADMM (one banded LDL^T, ~10^3 cheap steps;
-//               stage 1 only);
+//   solver      primal-dual barrier Newton on the block-banded Hessian
+//               (default; banded LDL^T, O(n) time and memory per step,
+//               31-58 steps for stage 1 on 10^3..10^5 noisy points, stopped
+//               by a certified duality gap), the primal log-barrier (the
+//               same steps with lambda = mu / s: stalls on long noisy paths)
+//               or ADMM (one banded LDL^T, ~10^3 cheap steps; stage 1 only);
 //   certificate max_norm_bound(D) <= R, else Delta is scaled toward 0
 //               (D is linear in Delta) until it holds.
 
@@ -40,8 +42,9 @@
 namespace tpsmooth::smooth {
 
 enum class OptimalSolver {
-    barrier,  // log-barrier Newton on the block-banded Hessian (default: 30-65 O(n) steps)
-    admm,     // ADMM with one banded factorization (cheap steps, ~10^3 of them)
+    primal_dual,  // primal-dual barrier on the block-banded Hessian (default: 30-60 O(n) steps)
+    barrier,      // primal log-barrier, the same steps with lambda = mu / s (stalls on long noisy paths)
+    admm,         // ADMM with one banded factorization (cheap steps, ~10^3 of them)
 };
 
 struct OptimalOptions {
@@ -83,7 +86,7 @@ struct OptimalOptions {
     double feed = 400.0;
     double accel = 4000.0;
     double jerk = 20000.0;
-    OptimalSolver solver = OptimalSolver::barrier;
+    OptimalSolver solver = OptimalSolver::primal_dual;
 };
 
 // SmoothResult (path, iterations = Newton steps, or ADMM iterations, over

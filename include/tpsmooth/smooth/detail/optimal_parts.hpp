@@ -201,7 +201,7 @@ struct BarrierWorkspace {
     std::vector<double> lambda;
     std::vector<int> lambda_pieces;
     std::vector<std::size_t> lambda_offsets;
-    std::vector<double> dlam, corr, slack, rhs, tmp;
+    std::vector<double> dlam, slack, rhs, tmp;
     BandMatrix w;
 };
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
