@@ -470,7 +470,12 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     h.multiply(x, hx, hd_dim);
     double f = 0.0;
     for (std::size_t i = 0; i < nd; ++i) f += x[i] * (0.5 * hx[i] + g[i]);
-    if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0);  // as the primal barrier
+    // A cold start's first mu is 1000x the primal barrier's: x = 0 is the
+    // rows' analytic centre, so the first centre is then a few steps away
+    // and each later one 5 or so (the noisy 10^3/10^4/10^5 paths: 31/45/58
+    // -> 23/31/31 Newton steps, the same energies to 4e-5; 100x: 25/27/41,
+    // 10^4x: 26/36/33). The primal barrier gained nothing from this.
+    if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0) / 1000.0;
     double mu = 1.0 / t;
     carry_duals(a, y, dim, r2, mu, work);
     std::vector<double>& lambda = work.lambda;

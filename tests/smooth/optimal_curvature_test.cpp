@@ -110,10 +110,12 @@ TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
 
 TEST(OptimalCurvature, CentredRoundsSaveMoreCurvatureThanInexactOnes) {
     // Why centred rounds are the default: on case 4 at R = 0.125 the
-    // inexact rounds' average is 15 % higher (measured 0.3226 vs 0.2795 /mm).
+    // inexact rounds' average is 8.8 % higher (measured with the primal-dual
+    // solver 0.3025 vs 0.2781 /mm; with the primal barrier it was 15 %,
+    // 0.3226 vs 0.2795).
     const Row centred = bench_row(3, 0.125, 0);
     const Row inexact = bench_row(3, 0.125, 4);
-    EXPECT_LT(centred.optimal.curvature_avg * 1.1, inexact.optimal.curvature_avg);
+    EXPECT_LT(centred.optimal.curvature_avg * 1.05, inexact.optimal.curvature_avg);
 }
 
 TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
