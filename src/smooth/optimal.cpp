@@ -495,10 +495,13 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             if (!(qp.model_value > 0.0)) break;  // straight already: nothing to lower
             settings.energy_offset = qp.offset;
             state.x = start;
-            // Every round is a new problem: its multipliers start on the
-            // central path of its t (carrying the last round's lost case 3
-            // at R = 0.025 to the paper with inexact rounds: 3.99399 s).
-            work.lambda.clear();
+            // Centred rounds start from the last solve's multipliers (the
+            // rows are the same, the model moved a little): 15 % fewer
+            // Newton steps over the bench (case 3 at R = 0.25: 1010 -> 649),
+            // the same or lower averages. Inexact rounds start on the
+            // central path of their t: carrying them lost case 3 at R =
+            // 0.025 to the paper (3.99399 s vs 3.99393 s).
+            if (o.curvature_round_steps > 0) work.lambda.clear();
             // Warm start: the barrier path joins at a gap of a few % of the
             // model's value instead of starting from the analytic centre.
             const double t_start = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);

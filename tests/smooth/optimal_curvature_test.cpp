@@ -122,7 +122,8 @@ TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
     // Each curvature round runs curvature_round_steps Newton steps at most:
     // the steps beyond the energy stage's (the same stage run alone,
     // curvature_rounds = 0) are at most 4 per round. Rounds centred to the
-    // accuracy (round steps 0, the rule before) take many more per round.
+    // accuracy (round steps 0, the default) take about twice that (measured
+    // 319 steps in 40 rounds from the last round's multipliers).
     const BSpline in = cases::paper_cases()[4].path;
     const auto energy = smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0});
     OptimalOptions four{.tolerance = 0.25};
@@ -134,15 +135,15 @@ TEST(OptimalCurvature, InexactRoundsTakeAtMostRoundStepsEach) {
     OptimalOptions centred{.tolerance = 0.25};
     centred.curvature_round_steps = 0;
     const auto exact = smooth_optimal(in, centred);
-    EXPECT_GT(exact.iterations - energy.iterations, 8 * (exact.rounds - energy.rounds));
+    EXPECT_GT(exact.iterations - energy.iterations, 6 * (exact.rounds - energy.rounds));
 }
 
 TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
     // The noisy line at R = 0.25, where the stage runs all 40 rounds: 4
     // Newton steps per round end within 1 % of the average curvature that
-    // centred rounds reach (measured 0.001164 vs 0.001163 /mm) with under
-    // half the steps (primal-dual: 184 vs 400; the primal barrier's centred
-    // rounds took 821, a third was the bound then).
+    // centred rounds reach (measured 0.001164 vs 0.001163 /mm) with fewer
+    // steps (primal-dual, centred rounds from the last round's multipliers:
+    // 184 vs 344; the primal barrier's centred rounds took 821).
     const BSpline in = cases::paper_cases()[4].path;
     OptimalOptions centred{.tolerance = 0.25};
     centred.curvature_round_steps = 0;
@@ -153,7 +154,7 @@ TEST(OptimalCurvature, InexactRoundsReachTheCentredRoundsMean) {
     ASSERT_TRUE(exact.curvature_stage);
     ASSERT_TRUE(inexact.curvature_stage);
     EXPECT_LE(analysis::measure(inexact.path).curvature_avg, 1.01 * analysis::measure(exact.path).curvature_avg);
-    EXPECT_LT(2 * inexact.iterations, exact.iterations);
+    EXPECT_LT(3 * inexact.iterations, 2 * exact.iterations);
 }
 
 TEST(OptimalCurvature, SameBitsTwice) {
