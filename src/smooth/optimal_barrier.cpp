@@ -390,8 +390,9 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
 // of 1e-5 for hundreds of iterations on the noisy 10^3 path.
 void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::size_t dim, double r2, double mu,
                  BarrierWorkspace& w) {
-    std::vector<double> lambda(a.rows());
     const bool reuse = !w.lambda.empty() && w.lambda_pieces.size() == a.spans();
+    if (reuse && w.lambda_pieces == a.all_pieces()) return;  // the same rows
+    std::vector<double> lambda(a.rows());
     for (std::size_t sp = 0; sp < a.spans(); ++sp) {
         const std::size_t r0 = a.span_begin(sp), r1 = a.span_end(sp);
         if (reuse && w.lambda_pieces[sp] == a.pieces(sp)) {
@@ -459,11 +460,9 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         return out;
     }
     std::vector<double>&y = work.y, &ad = work.ad, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
-    std::vector<double>&rhs = work.rhs, &dlam = work.dlam, &sl = work.slack, &tmp = work.tmp;
+    std::vector<double>&rhs = work.rhs, &tmp = work.tmp;
     dx.resize(nd);
     rhs.resize(nd);
-    dlam.resize(m);
-    sl.resize(m);
     K::apply(a, x, y);
     double phi = 0.0;
     if (!K::barrier(y, nullptr, 0.0, r2, phi)) return out;  // not strictly feasible: the caller starts from x = 0
@@ -512,10 +511,10 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
                 for (std::size_t c = 0; c < dim; ++c) v[i * dim + c] = 0.0;
     };
     // q(lambda) = -1/2 g^T W^-1 g - R^2 sum lambda, the fixed coordinates
-    // pinned (they are not variables).
+    // pinned (they are not variables). W is factored in k's storage: the
+    // next Newton step refills it anyway (10^6 points: 128 MB less).
     auto dual_bound = [&]() {
-        BandMatrix& wm = work.w;
-        if (wm.n != nd || wm.bw != bw) wm = BandMatrix(nd, bw);
+        BandMatrix& wm = k;
         fill_h(wm);
         K::grad_hess(a, y, [&](std::size_t r, double) { return RowWeights{0.0, 2.0 * lambda[r], 0.0}; }, tmp, wm);
         pin_fixed(wm);
@@ -535,11 +534,9 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
             fill_h(k);
             const double* lam = lambda.data();
-            double* slack = sl.data();
             K::grad_hess(a, y,
                          [&](std::size_t r, double nn) {
                              const double s = r2 - nn;
-                             slack[r] = s;
                              return RowWeights{2.0 * mu / s, 2.0 * lam[r], 4.0 * lam[r] / s};
                          },
                          grad, k);
@@ -558,19 +555,28 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
                 return out;
             }
             const double alpha_p = K::max_step(a, y, dx.data(), r2, ad);
+            // dlambda twice (for its step length, then for the update)
+            // instead of two more vectors of m (10^6 points: 190 MB).
+            auto dlambda = [&](std::size_t r) {
+                double yy = 0.0, yd = 0.0;
+                for (std::size_t c = 0; c < dim; ++c) {
+                    yy += y[r * dim + c] * y[r * dim + c];
+                    yd += y[r * dim + c] * ad[r * dim + c];
+                }
+                const double s = r2 - yy;
+                return (mu - lambda[r] * s + 2.0 * lambda[r] * yd) / s;
+            };
             double alpha_d = 1.0;
             for (std::size_t r = 0; r < m; ++r) {
-                double yd = 0.0;
-                for (std::size_t c = 0; c < dim; ++c) yd += y[r * dim + c] * ad[r * dim + c];
-                dlam[r] = (mu - lambda[r] * sl[r] + 2.0 * lambda[r] * yd) / sl[r];
-                if (dlam[r] < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r] / dlam[r]);
+                const double dl = dlambda(r);
+                if (dl < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r] / dl);
             }
+            for (std::size_t r = 0; r < m; ++r) lambda[r] += alpha_d * dlambda(r);
             h.multiply(dx, hd, hd_dim);
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
             for (std::size_t i = 0; i < nd; ++i) x[i] += alpha_p * dx[i], hx[i] += alpha_p * hd[i];
             for (std::size_t i = 0; i < y.size(); ++i) y[i] += alpha_p * ad[i];
-            for (std::size_t r = 0; r < m; ++r) lambda[r] += alpha_d * dlam[r];
             f += alpha_p * fd + 0.5 * alpha_p * alpha_p * dhd;
             if (0.5 * dec <= newton_done) break;
         }

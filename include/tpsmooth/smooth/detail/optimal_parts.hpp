@@ -201,8 +201,7 @@ struct BarrierWorkspace {
     std::vector<double> lambda;
     std::vector<int> lambda_pieces;
     std::vector<std::size_t> lambda_offsets;
-    std::vector<double> dlam, slack, rhs, tmp;
-    BandMatrix w;
+    std::vector<double> rhs, tmp;
 };
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
