@@ -33,11 +33,15 @@
 //   benchmark paths were backed off by 5e-5 .. 5e-4 (0.02-0.04 % of their
 //   energy; bench case 3 at R = 0.125 76.40 -> 76.98 % less curvature at
 //   1e-9); now by ~1e-9 at most.
-// - Cost (bench/optimal_bench.cpp): the barrier's Newton steps are all of
-//   it; each is a few sweeps over the rows (gradient and Hessian in one,
-//   the step bound, the barrier per line-search trial) and one banded
+// - Cost (bench/optimal_bench.cpp): the interior point's Newton steps are
+//   nearly all of it; each is a few sweeps over the rows (gradient and
+//   Hessian in one, the step bound, the multipliers' update) and one banded
 //   factorization, with the degree and dimension fixed at compile time and
-//   every buffer kept across steps and solves (optimal_barrier.cpp).
+//   every buffer kept across steps and solves (optimal_barrier.cpp). The
+//   primal-dual barrier is the default solver: the primal barrier (kept as
+//   OptimalSolver::barrier) stalls on long noisy paths, where rows driven
+//   to within 1e-14 R^2 of their sphere freeze (noisy 10^5 path: energy
+//   5.22 after 46 steps against 4.22 after 31).
 #include "tpsmooth/smooth/optimal.hpp"
 
 #include <algorithm>

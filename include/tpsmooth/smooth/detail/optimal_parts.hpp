@@ -178,14 +178,17 @@ struct AdmmOutcome {
 AdmmOutcome admm_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                        const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings, AdmmState& state);
 
-// The same problem by a primal log-barrier interior point method:
-// minimize t f(x) - sum_r log(R^2 - |A_r x|^2) for t growing by 10, each by
-// damped Newton steps on the block-banded Hessian (bandwidth dim (p+1) - 1,
-// coordinates interleaved). Every iterate is strictly feasible, so the rows
-// hold at the end without back-off; some 30-60 Newton steps independent of n,
-// each O(n). x must enter strictly feasible (x = 0 is). Stops when the gap
-// bound 2 m / t on the energy falls below eps_energy * max(E, 1e-8 E(0)),
-// or after max_iterations Newton steps.
+// The same problem by an interior point method: minimize
+// t f(x) - sum_r log(R^2 - |A_r x|^2) for t growing by 20, each by Newton
+// steps on the block-banded Hessian (bandwidth dim (p+1) - 1, coordinates
+// interleaved). settings.primal_dual (the optimizer's default): the rows'
+// multipliers are variables of their own (primal-dual barrier, workspace
+// lambda) and the stop is a certified duality gap <= eps_energy * E;
+// otherwise the primal barrier (Armijo line search) stopping when the gap
+// bound 2 m / t falls below eps_energy * max(E, 1e-8 E(0)). Every iterate
+// is strictly feasible, so the rows hold at the end without back-off; some
+// 20-60 Newton steps nearly independent of n, each O(n). x must enter
+// strictly feasible (x = 0 is). At most max_iterations Newton steps.
 AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                           const ConstraintRows& a, std::size_t dim, const AdmmSettings& settings,
                           std::vector<double>& x, double& t);
