@@ -137,6 +137,18 @@ std::array<Vec3, 3> bezier_d2(const double* b, std::size_t p, std::size_t dim, d
     return {d[0], d1, d2};
 }
 
+// The point alone (bezier_d2's first value, the same operations).
+Vec3 bezier_point(const double* b, std::size_t p, std::size_t dim, double u) {
+    std::array<Vec3, max_p1> d;
+    for (std::size_t i = 0; i <= p; ++i) {
+        d[i] = Vec3::Zero();
+        for (std::size_t c = 0; c < dim; ++c) d[i][static_cast<long>(c)] = b[i * dim + c];
+    }
+    for (std::size_t r = 1; r <= p; ++r)
+        for (std::size_t i = 0; i + r <= p; ++i) d[i] = (1.0 - u) * d[i] + u * d[i + 1];
+    return d[0];
+}
+
 double kappa(const Vec3& d1, const Vec3& d2) {
     const double sp = d1.norm();
     return sp < tol::tiny_speed ? 0.0 : d1.cross(d2).norm() / (sp * sp * sp);
@@ -215,7 +227,7 @@ std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<doub
         rows.bezier_points(s, delta, dim, b.data());
         const int q = 8 * pieces[s];
         double curve = 0.0;
-        for (int j = 0; j <= q; ++j) curve = std::max(curve, bezier_d2(b.data(), p, dim, static_cast<double>(j) / q)[0].norm());
+        for (int j = 0; j <= q; ++j) curve = std::max(curve, bezier_point(b.data(), p, dim, static_cast<double>(j) / q).norm());
         if (hull - curve > refine_gap * radius) pieces[s] *= 2;
     }
     return pieces;
