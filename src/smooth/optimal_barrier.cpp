@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include <fmt/core.h>
 
@@ -45,18 +46,28 @@ struct BarrierWeights {
     }
 };
 
+// Two doubles in one SSE2 register (a GCC/Clang vector extension): each
+// lane is rounded as the scalar operation would be, so the packed loops
+// below keep every bit of the scalar ones at half the instructions.
+using v2 = double __attribute__((vector_size(16)));
+inline v2 load2(const double* p) {
+    v2 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
 template <std::size_t P, std::size_t D>
 struct Kernel {
     static constexpr std::size_t P1 = P + 1, LD = P1 * D, BW = LD - 1;
-
-    // Row l of a span cut into `pieces`: its row of the subdivision table.
-    static const double* table_row(const double* t, std::size_t l, std::size_t pieces) {
-        const std::size_t j = l / P == pieces ? l / P - 1 : l / P;
-        const std::size_t i = l - j * P;
-        return &t[(j * P1 + i) * P1];
-    }
-
     static constexpr std::size_t max_span_rows = 64 * P + 1;
+    static constexpr std::size_t PV = (P1 + 1) / 2;  // vectors of P1 weights (the last lane 0 when P1 is odd)
+
+    // The span's extraction as vectors along its columns, zero-padded.
+    static void extraction_vectors(const double* e, v2 (&ev)[P1][PV]) {
+        for (std::size_t q = 0; q < P1; ++q)
+            for (std::size_t k = 0; k < PV; ++k)
+                ev[q][k] = v2{e[q * P1 + 2 * k], 2 * k + 1 < P1 ? e[q * P1 + 2 * k + 1] : 0.0};
+    }
 
     // The rows of span s of A x into out (ConstraintRows::apply's loops):
     // the line search recomputes A dx span by span instead of storing it.
@@ -70,15 +81,25 @@ struct Kernel {
                 for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
                 b[i * D + c] = v;
             }
-        const double* t = a.piece_table(s);
-        const auto pieces = static_cast<std::size_t>(a.pieces(s));
+        const double* t = a.row_table(s);
         const std::size_t rn = a.span_end(s) - a.span_begin(s);
-        for (std::size_t l = 0; l < rn; ++l) {
-            const double* w = table_row(t, l, pieces);
-            for (std::size_t c = 0; c < D; ++c) {
-                double v = 0.0;
-                for (std::size_t q = 0; q < P1; ++q) v += w[q] * b[q * D + c];
-                out[l * D + c] = v;
+        if constexpr (D == 2) {
+            v2 bv[P1];
+            for (std::size_t q = 0; q < P1; ++q) bv[q] = load2(&b[q * D]);
+            for (std::size_t l = 0; l < rn; ++l) {
+                const double* w = &t[l * P1 * 2];
+                v2 v = load2(&w[0]) * bv[0];
+                for (std::size_t q = 1; q < P1; ++q) v += load2(&w[2 * q]) * bv[q];
+                std::memcpy(&out[l * D], &v, sizeof v);
+            }
+        } else {
+            for (std::size_t l = 0; l < rn; ++l) {
+                const double* w = &t[l * P1 * 2];
+                for (std::size_t c = 0; c < D; ++c) {
+                    double v = w[0] * b[c];
+                    for (std::size_t q = 1; q < P1; ++q) v += w[2 * q] * b[q * D + c];
+                    out[l * D + c] = v;
+                }
             }
         }
     }
@@ -154,17 +175,56 @@ struct Kernel {
         return alpha;
     }
 
-    // grad = A^T (2 y_r / s_r) and k += sum_r (w_r w_r^T) (x) M_r in one
-    // sweep over the rows, M_r = 2 I / s + 4 y y^T / s^2 (the Hessian of
+    // grad = A^T (g_r y_r) and k += sum_r (w_r w_r^T) (x) M_r, M_r =
+    // iso_r I + rank_r y_r y_r^T (for the primal barrier the Hessian of
     // -log(R^2 - |y|^2)). M_r is symmetric D x D, so per span the sums
     // S_cd = sum_r M_r(c, d) w_r w_r^T (c <= d, each a symmetric P1 x P1)
     // carry the whole (p+1) D block: D(D+1)/2 multiply-adds per entry of
     // w w^T instead of the (p+1) D square of the Kronecker product.
-    static constexpr std::size_t NM = D * (D + 1) / 2, NW = P1 * (P1 + 1) / 2;
+    static constexpr std::size_t NM = D * (D + 1) / 2;
     static constexpr std::size_t pair(std::size_t c, std::size_t d) {  // c <= d
         return c * D - c * (c + 1) / 2 + d;
     }
-    static constexpr std::size_t tri(std::size_t a, std::size_t b) { return a * (a + 1) / 2 + b; }  // b <= a
+    // The NW products w_a w_b (b <= a) of w w^T, two per vector: lanes
+    // 2 v and 2 v + 1 of vector v are w[lhs] w[rhs]. Along the diagonals
+    // (w_i w_{i+k}, i, i+1 in one vector) a vector is one packed product of
+    // w's own vectors (k even) or of w and w shifted by one lane (k odd);
+    // the last products of the odd-length diagonals share vectors.
+    static constexpr std::size_t NW = P1 * (P1 + 1) / 2, NV = (NW + 1) / 2;
+    struct ProductLanes {
+        std::array<std::size_t, 2 * NV> lhs{}, rhs{};
+    };
+    static constexpr ProductLanes products = [] {
+        ProductLanes pl{};
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < P1; ++k)
+            for (std::size_t i = 0; i + 1 < P1 - k; i += 2) {
+                pl.lhs[n] = i, pl.rhs[n++] = i + k;
+                pl.lhs[n] = i + 1, pl.rhs[n++] = i + 1 + k;
+            }
+        for (std::size_t k = 0; k < P1; ++k)
+            if ((P1 - k) % 2 == 1) pl.lhs[n] = P - k, pl.rhs[n++] = P;
+        // An odd NW leaves one lane: w_0 w_0 again, never read.
+        return pl;
+    }();
+    static constexpr std::size_t lane(std::size_t aa, std::size_t bb) {  // of w_aa w_bb, bb <= aa
+        for (std::size_t n = 0; n < NW; ++n)
+            if (products.lhs[n] == bb && products.rhs[n] == aa) return n;
+        return 2 * NV;  // not reached: every product has its lane
+    }
+    // The block's lower triangle, row by row: entry (aa D + c, bb D + d),
+    // j <= i, is lane(aa, bb) of S_cd (NV vectors, as doubles).
+    static constexpr std::size_t NB = LD * (LD + 1) / 2;
+    static constexpr std::array<std::size_t, NB> block_source = [] {
+        std::array<std::size_t, NB> v{};
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < LD; ++i)
+            for (std::size_t j = 0; j <= i; ++j) {
+                const std::size_t aa = i / D, c = i % D, bb = j / D, d = j % D;
+                v[n++] = pair(std::min(c, d), std::max(c, d)) * 2 * NV + lane(aa, bb);
+            }
+        return v;
+    }();
 
     // The per-row scalars are the caller's (RowWeights): the gradient adds
     // A_r^T (g y_r), the Hessian A_r^T (iso I + rank y_r y_r^T) A_r. The
@@ -173,67 +233,104 @@ struct Kernel {
     static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, Weights&& weights,
                           std::vector<double>& grad, BandMatrix& k) {
         grad.assign(a.vars() * D, 0.0);
+        // Per span two passes: the rows' w w^T and M_r, then the sums S_cd
+        // pair by pair, whose NV vectors then stay in registers (all of
+        // them at once did not fit and went through memory every row). Each
+        // sum still adds its rows in order, as one pass did: the same bits.
+        v2 mm[NM][max_span_rows];  // M_r(c, d) in both lanes
+        v2 ww[max_span_rows][NV];
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t k0 = a.knot_index(sp) - P;
             const double* e = a.extraction(sp);
-            const double* t = a.piece_table(sp);
-            const auto pieces = static_cast<std::size_t>(a.pieces(sp));
-            double sums[NM * NW] = {};
-            double b[P1 * D] = {};
+            const double* t = a.row_table(sp);
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            v2 ev[P1][PV];
+            extraction_vectors(e, ev);
+            double b[P1 * D] = {};
+            v2 bv[P1] = {};  // D = 2: b as one vector per Bezier point
             for (std::size_t l = 0; l < rn; ++l) {
-                const double* tw = table_row(t, l, pieces);
+                const double* tw = &t[l * P1 * 2];  // each weight twice
                 const double* yr = &y[(r0 + l) * D];
                 double nn = 0.0;
                 for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
                 const RowWeights rw = weights(r0 + l, nn);
-                const double iso = rw.iso, rank = rw.rank;
-                for (std::size_t q = 0; q < P1; ++q)
-                    for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[q] * (rw.g * yr[c]);
-                double wt[P1];
-                for (std::size_t c = 0; c < P1; ++c) {
-                    double v = 0.0;
-                    for (std::size_t q = 0; q < P1; ++q) v += tw[q] * e[q * P1 + c];
-                    wt[c] = v;
+                if constexpr (D == 2) {
+                    const v2 gy = rw.g * load2(yr);
+                    for (std::size_t q = 0; q < P1; ++q) bv[q] += load2(&tw[2 * q]) * gy;
+                } else {
+                    for (std::size_t q = 0; q < P1; ++q)
+                        for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[2 * q] * (rw.g * yr[c]);
                 }
-                double ww[NW];
-                for (std::size_t aa = 0; aa < P1; ++aa)
-                    for (std::size_t bb = 0; bb <= aa; ++bb) ww[tri(aa, bb)] = wt[aa] * wt[bb];
                 for (std::size_t c = 0; c < D; ++c)
                     for (std::size_t d = c; d < D; ++d) {
-                        const double m = rank * yr[c] * yr[d] + (c == d ? iso : 0.0);
-                        double* sm = &sums[pair(c, d) * NW];
-                        for (std::size_t w = 0; w < NW; ++w) sm[w] += m * ww[w];
+                        const double m = rw.rank * yr[c] * yr[d] + (c == d ? rw.iso : 0.0);
+                        mm[pair(c, d)][l] = v2{m, m};
                     }
-            }
-            // Entry (aa D + c, bb D + d) of the block is S_cd(aa, bb).
-            for (std::size_t i = 0; i < LD; ++i)
-                for (std::size_t j = 0; j <= i; ++j) {
-                    const std::size_t aa = i / D, c = i % D, bb = j / D, d = j % D;
-                    k.at(k0 * D + i, i - j) += sums[pair(std::min(c, d), std::max(c, d)) * NW + tri(aa, bb)];
+                // w = E^T t_r (row q of E the weights of the control
+                // points in Bezier point q), in the order of a dot product.
+                v2 wv[PV];
+                for (std::size_t j = 0; j < PV; ++j) wv[j] = load2(&tw[0]) * ev[0][j];
+                for (std::size_t q = 1; q < P1; ++q)
+                    for (std::size_t j = 0; j < PV; ++j) wv[j] += load2(&tw[2 * q]) * ev[q][j];
+                v2* wr = ww[l];
+#pragma GCC unroll 40
+                for (std::size_t v = 0; v < NV; ++v) {
+                    constexpr auto& lh = products.lhs;
+                    constexpr auto& rh = products.rhs;
+                    const v2 x{wv[lh[2 * v] / 2][lh[2 * v] % 2], wv[lh[2 * v + 1] / 2][lh[2 * v + 1] % 2]};
+                    const v2 z{wv[rh[2 * v] / 2][rh[2 * v] % 2], wv[rh[2 * v + 1] / 2][rh[2 * v + 1] % 2]};
+                    wr[v] = x * z;
                 }
+            }
+            if constexpr (D == 2)
+                for (std::size_t q = 0; q < P1; ++q) std::memcpy(&b[q * D], &bv[q], sizeof bv[q]);
+            double sums[NM * 2 * NV];
+            for (std::size_t pr = 0; pr < NM; ++pr) {
+                v2 sm[NV] = {};
+                for (std::size_t l = 0; l < rn; ++l) {
+                    const v2 m = mm[pr][l];
+                    for (std::size_t w = 0; w < NV; ++w) sm[w] += m * ww[l][w];
+                }
+                std::memcpy(&sums[pr * 2 * NV], sm, sizeof sm);
+            }
+            double* kr = &k.a[k0 * D * (BW + 1)];
+            std::size_t n = 0;
+#pragma GCC unroll 64
+            for (std::size_t i = 0; i < LD; ++i)
+#pragma GCC unroll 64
+                for (std::size_t j = 0; j <= i; ++j, ++n) kr[i * (BW + 1) + i - j] += sums[block_source[n]];
             for (std::size_t i = 0; i < P1; ++i)
                 for (std::size_t j = 0; j < P1; ++j)
                     for (std::size_t c = 0; c < D; ++c) grad[(k0 + j) * D + c] += e[i * P1 + j] * b[i * D + c];
         }
     }
 
-    // ldlt_factor(k, true) with the bandwidth fixed. w[m] keeps
-    // L(j, j - m) D(j - m) of the row being factored, so each inner term is
-    // one multiply-add.
+    // Row j of ldlt_factor(l, true) (j >= BW: every loop bound fixed). w[m]
+    // keeps L(j, j - m) D(j - m) of the row being factored, so each inner
+    // term is one multiply-add.
+    template <bool Interior>
+    static double eliminate(double* lj, std::size_t j) {
+        double w[BW + 1] = {};
+        double d = lj[0];
+        const std::size_t top = Interior ? BW : std::min(BW, j);
+#pragma GCC unroll 24
+        for (std::size_t kk = top; kk >= 1; --kk) {
+            const double* lc = lj - kk * (BW + 1);
+            double v = lj[kk];
+#pragma GCC unroll 24
+            for (std::size_t m = kk + 1; m <= top; ++m) v -= w[m] * lc[m - kk];
+            w[kk] = v;
+            lj[kk] = v / lc[0];
+            d -= lj[kk] * v;
+        }
+        return d;
+    }
+
+    // ldlt_factor(k, true) with the bandwidth fixed.
     static void factor(BandMatrix& l) {
         for (std::size_t j = 0; j < l.n; ++j) {
             double* lj = &l.a[j * (BW + 1)];
-            double w[BW + 1] = {};
-            double d = lj[0];
-            for (std::size_t kk = std::min(BW, j); kk >= 1; --kk) {
-                const double* lc = &l.a[(j - kk) * (BW + 1)];
-                double v = lj[kk];
-                for (std::size_t m = kk + 1; m <= BW && m <= j; ++m) v -= w[m] * lc[m - kk];
-                w[kk] = v;
-                lj[kk] = v / lc[0];
-                d -= lj[kk] * v;
-            }
+            double d = j >= BW ? eliminate<true>(lj, j) : eliminate<false>(lj, j);
             // A pivot lost to cancellation: a row of D almost on the sphere
             // puts 4 y y^T / s^2 (1e25 at s = 1e-14 R^2, measured on the
             // noisy 10^4 path) beside entries of order t H, and elimination
@@ -250,16 +347,30 @@ struct Kernel {
         }
     }
 
-    // ldlt_solve(l, b, 1) with the bandwidth fixed.
+    // ldlt_solve(l, b, 1) with the bandwidth fixed (and fixed loop bounds
+    // away from the ends).
     static void solve(const BandMatrix& l, std::vector<double>& b) {
         const std::size_t n = l.n;
+        const double* la = l.a.data();
+        double* x = b.data();
         for (std::size_t i = 0; i < n; ++i) {
-            const double* li = &l.a[i * (BW + 1)];
-            for (std::size_t kk = 1; kk <= BW && kk <= i; ++kk) b[i] -= li[kk] * b[i - kk];
+            const double* li = &la[i * (BW + 1)];
+            double v = x[i];
+            if (i >= BW)
+                for (std::size_t kk = 1; kk <= BW; ++kk) v -= li[kk] * x[i - kk];
+            else
+                for (std::size_t kk = 1; kk <= i; ++kk) v -= li[kk] * x[i - kk];
+            x[i] = v;
         }
-        for (std::size_t i = 0; i < n; ++i) b[i] /= l.a[i * (BW + 1)];
-        for (std::size_t i = n; i-- > 0;)
-            for (std::size_t kk = 1; kk <= BW && i + kk < n; ++kk) b[i] -= l.a[(i + kk) * (BW + 1) + kk] * b[i + kk];
+        for (std::size_t i = 0; i < n; ++i) x[i] /= la[i * (BW + 1)];
+        for (std::size_t i = n; i-- > 0;) {
+            double v = x[i];
+            if (i + BW < n)
+                for (std::size_t kk = 1; kk <= BW; ++kk) v -= la[(i + kk) * (BW + 1) + kk] * x[i + kk];
+            else
+                for (std::size_t kk = 1; i + kk < n; ++kk) v -= la[(i + kk) * (BW + 1) + kk] * x[i + kk];
+            x[i] = v;
+        }
     }
 };
 

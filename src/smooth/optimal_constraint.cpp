@@ -38,19 +38,41 @@ void ConstraintRows::set_pieces() {
         throw InvalidSpline(fmt::format("{} piece counts for {} spans, expected one per span", pieces_.size(),
                                         spans_.size()));
     tables_.assign(max_log_pieces + 1, {});
+    row_tables_.assign(max_log_pieces + 1, {});
     offset_.assign(spans_.size() + 1, 0);
     for (std::size_t s = 0; s < spans_.size(); ++s) {
         const int m = pieces_[s];
         if (m < 1 || !std::has_single_bit(static_cast<unsigned>(m)) || std::bit_width(static_cast<unsigned>(m)) > max_log_pieces + 1)
             throw InvalidSpline(fmt::format("{} pieces in span {}, expected a power of two <= 64", m, s));
-        auto& t = tables_[static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1)];
-        if (t.empty()) t = subdivision_table(static_cast<int>(p_), m);
+        const auto log_m = static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1);
+        auto& t = tables_[log_m];
+        if (t.empty()) {
+            t = subdivision_table(static_cast<int>(p_), m);
+            row_tables_[log_m] = rows_of_table(p_, m, t);
+        }
         offset_[s + 1] = offset_[s] + static_cast<std::size_t>(m) * p_ + (s + 1 == spans_.size() ? 1 : 0);
     }
 }
 
 const std::vector<double>& ConstraintRows::table(int m) const {
     return tables_[static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1)];
+}
+
+const std::vector<double>& ConstraintRows::row_table_of(int m) const {
+    return row_tables_[static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1)];
+}
+
+std::vector<double> ConstraintRows::rows_of_table(std::size_t p, int m, const std::vector<double>& t) {
+    const std::size_t p1 = p + 1, pieces = static_cast<std::size_t>(m);
+    const std::size_t n = pieces * p + 1;  // the rows of the last span, one more than the others'
+    std::vector<double> out(n * p1 * 2);
+    for (std::size_t l = 0; l < n; ++l) {
+        // Piece j's points i = 0..p-1, the last point of the last piece once.
+        const std::size_t j = l / p == pieces ? l / p - 1 : l / p;
+        const double* w = &t[(j * p1 + (l - j * p)) * p1];
+        for (std::size_t a = 0; a < p1; ++a) out[(l * p1 + a) * 2] = out[(l * p1 + a) * 2 + 1] = w[a];
+    }
+    return out;
 }
 
 void ConstraintRows::bezier_points(std::size_t s, const std::vector<double>& x, std::size_t dim, double* out) const {

@@ -173,6 +173,44 @@ TEST(OptimalParts, ConstraintRowsArePointsOfDAndTransposeIsAdjoint) {
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(atax[i], atay[i], 1e-10 * (1.0 + std::abs(atay[i])));
 }
 
+TEST(OptimalParts, RowTableGivesEachRowsWeightsTwice) {
+    // Given a quadratic D cut into 1, 2 and 8 pieces per span (the last span
+    // has one row more); when each row's weights are read from row_table;
+    // then both lanes are equal, the weights through the extraction are
+    // row_weights' (piece_table by division), and the first row of each
+    // piece, and the very last row, is D itself at the piece's start (end)
+    // (end interpolation of Bezier pieces, a second method).
+    const BSpline d = random_spline(2, 9, 4);
+    const std::size_t spans = nonempty_spans(d).size();
+    std::vector<int> pieces(spans, 2);
+    pieces[1] = 1;
+    pieces[spans - 1] = 8;
+    const ConstraintRows rows(d, pieces);
+    const auto& u = d.knots();
+    for (std::size_t s = 0; s < spans; ++s) {
+        const double* t = rows.row_table(s);
+        const double* e = rows.extraction(s);
+        const std::size_t k0 = rows.knot_index(s) - 2, n = rows.span_end(s) - rows.span_begin(s);
+        ASSERT_EQ(n, static_cast<std::size_t>(pieces[s]) * 2 + (s + 1 == spans ? 1 : 0));
+        for (std::size_t l = 0; l < n; ++l) {
+            double w[3], ref[3];
+            for (std::size_t c = 0; c < 3; ++c) {
+                EXPECT_EQ(t[(l * 3 + c) * 2], t[(l * 3 + c) * 2 + 1]) << s << " " << l;
+                w[c] = 0.0;
+                for (std::size_t a = 0; a < 3; ++a) w[c] += t[(l * 3 + a) * 2] * e[a * 3 + c];
+            }
+            rows.row_weights(s, l, ref);
+            for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(w[c], ref[c]) << s << " " << l << " " << c;
+            if (l % 2 != 0) continue;  // p = 2: even rows start a piece, or end the last span
+            const double f = static_cast<double>(l) / static_cast<double>(2 * pieces[s]);
+            const Vec3 p = d.eval(std::min(u[k0 + 2] + f * (u[k0 + 3] - u[k0 + 2]), u[k0 + 3]));
+            Vec3 q = Vec3::Zero();
+            for (std::size_t c = 0; c < 3; ++c) q += w[c] * d.control_points()[k0 + c];
+            EXPECT_LT((q - p).norm(), 1e-12) << s << " " << l;
+        }
+    }
+}
+
 TEST(OptimalParts, RefinedRowsShareTheExtractionAndEqualFreshRows) {
     // Given rows built from a spline and the same spans re-cut from them
     // (what the adaptive refinement does); then both give the same points

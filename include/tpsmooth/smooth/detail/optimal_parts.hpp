@@ -125,10 +125,17 @@ public:
     // table (subdivision_table(p, pieces(s))).
     const double* extraction(std::size_t s) const { return &(*extraction_)[s * (p_ + 1) * (p_ + 1)]; }
     const double* piece_table(std::size_t s) const { return table(pieces_[s]).data(); }
+    // The same table row by row of the span, each weight twice (a pair of
+    // SIMD lanes, so the barrier kernel multiplies without a shuffle): entry
+    // 2 (l (p+1) + a) and the next are the weight of Bezier point a in row
+    // span_begin(s) + l. No division by p per row to find the piece.
+    const double* row_table(std::size_t s) const { return row_table_of(pieces_[s]).data(); }
 
 private:
+    const std::vector<double>& row_table_of(int m) const;
     const std::vector<double>& table(int m) const;
     void set_pieces();  // offsets and tables of pieces_, checked
+    static std::vector<double> rows_of_table(std::size_t p, int m, const std::vector<double>& t);
 
     std::size_t p_;
     std::size_t vars_;
@@ -137,6 +144,7 @@ private:
     std::vector<std::size_t> offset_;
     std::shared_ptr<const std::vector<double>> extraction_;  // per span, (p+1)^2; shared by refinements
     std::vector<std::vector<double>> tables_;  // index log2(M)
+    std::vector<std::vector<double>> row_tables_;  // index log2(M), (M p + 1) (p + 1) 2
 };
 
 }  // namespace tpsmooth::smooth::detail
