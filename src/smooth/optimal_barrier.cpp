@@ -46,18 +46,18 @@ struct BarrierWeights {
     }
 };
 
-// Two doubles in one SSE2 register (a GCC/Clang vector extension): each
-// lane is rounded as the scalar operation would be, so the packed loops
-// below keep every bit of the scalar ones at half the instructions.
-using v2 = double __attribute__((vector_size(16)));
-inline v2 load2(const double* p) {
-    v2 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-
 template <std::size_t P, std::size_t D>
 struct Kernel {
+    // Two doubles in one SSE2 register (a GCC/Clang vector extension): each
+    // lane is rounded as the scalar operation would be, so the packed loops
+    // below keep every bit of the scalar ones at about half the instructions.
+    using v2 = double __attribute__((vector_size(16)));
+    static v2 load2(const double* p) {
+        v2 v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+
     static constexpr std::size_t P1 = P + 1, LD = P1 * D, BW = LD - 1;
     static constexpr std::size_t max_span_rows = 64 * P + 1;
     static constexpr std::size_t PV = (P1 + 1) / 2;  // vectors of P1 weights (the last lane 0 when P1 is odd)
@@ -72,27 +72,25 @@ struct Kernel {
     // The rows of span s of A x into out (ConstraintRows::apply's loops):
     // the line search recomputes A dx span by span instead of storing it.
     static void span_rows(const ConstraintRows& a, std::size_t s, const double* x, double* out) {
-        const std::size_t k0 = a.knot_index(s) - P;
-        const double* e = a.extraction(s);
-        double b[P1 * D];
-        for (std::size_t i = 0; i < P1; ++i)
-            for (std::size_t c = 0; c < D; ++c) {
-                double v = 0.0;
-                for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
-                b[i * D + c] = v;
-            }
         const double* t = a.row_table(s);
         const std::size_t rn = a.span_end(s) - a.span_begin(s);
         if constexpr (D == 2) {
             v2 bv[P1];
-            for (std::size_t q = 0; q < P1; ++q) bv[q] = load2(&b[q * D]);
+            bezier_vectors(a, s, x, bv);
             for (std::size_t l = 0; l < rn; ++l) {
-                const double* w = &t[l * P1 * 2];
-                v2 v = load2(&w[0]) * bv[0];
-                for (std::size_t q = 1; q < P1; ++q) v += load2(&w[2 * q]) * bv[q];
+                const v2 v = row_of(&t[l * P1 * 2], bv);
                 std::memcpy(&out[l * D], &v, sizeof v);
             }
         } else {
+            const std::size_t k0 = a.knot_index(s) - P;
+            const double* e = a.extraction(s);
+            double b[P1 * D];
+            for (std::size_t i = 0; i < P1; ++i)
+                for (std::size_t c = 0; c < D; ++c) {
+                    double v = 0.0;
+                    for (std::size_t j = 0; j < P1; ++j) v += e[i * P1 + j] * x[(k0 + j) * D + c];
+                    b[i * D + c] = v;
+                }
             for (std::size_t l = 0; l < rn; ++l) {
                 const double* w = &t[l * P1 * 2];
                 for (std::size_t c = 0; c < D; ++c) {
@@ -102,6 +100,23 @@ struct Kernel {
                 }
             }
         }
+    }
+
+    // D = 2: span s's Bezier points of the spline with control points x,
+    // one vector each, and a row of them (w: its row_table entry).
+    static void bezier_vectors(const ConstraintRows& a, std::size_t s, const double* x, v2 (&bv)[P1]) {
+        const std::size_t k0 = a.knot_index(s) - P;
+        const double* e = a.extraction(s);
+        for (std::size_t i = 0; i < P1; ++i) {
+            v2 v = e[i * P1] * load2(&x[k0 * D]);
+            for (std::size_t j = 1; j < P1; ++j) v += e[i * P1 + j] * load2(&x[(k0 + j) * D]);
+            bv[i] = v;
+        }
+    }
+    static v2 row_of(const double* w, const v2 (&bv)[P1]) {
+        v2 v = load2(&w[0]) * bv[0];
+        for (std::size_t q = 1; q < P1; ++q) v += load2(&w[2 * q]) * bv[q];
+        return v;
     }
 
     static void apply(const ConstraintRows& a, const std::vector<double>& x, std::vector<double>& y) {
@@ -127,9 +142,15 @@ struct Kernel {
         const std::size_t m = y.size() / D;
         for (std::size_t r = 0; r < m; ++r) {
             double nn = 0.0;
-            for (std::size_t c = 0; c < D; ++c) {
-                const double v = y[r * D + c] + (ad ? alpha * ad[r * D + c] : 0.0);
-                nn += v * v;
+            if constexpr (D == 2) {
+                const v2 v = load2(&y[r * D]) + (ad ? alpha * load2(&ad[r * D]) : v2{0.0, 0.0});
+                const v2 vv = v * v;
+                nn = vv[0] + vv[1];
+            } else {
+                for (std::size_t c = 0; c < D; ++c) {
+                    const double v = y[r * D + c] + (ad ? alpha * ad[r * D + c] : 0.0);
+                    nn += v * v;
+                }
             }
             const double s = r2 - nn;
             if (!(s > 0.0)) return false;
@@ -152,24 +173,40 @@ struct Kernel {
             ad.reserve(y.capacity());
         }
         ad.resize(y.size());
-        double alpha = 1.0;
+        double alpha = 1.0, reach = alpha / 0.99;
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
             double* as = &ad[r0 * D];
-            span_rows(a, sp, d, as);
+            v2 bv[P1];
+            if constexpr (D == 2)
+                bezier_vectors(a, sp, d, bv);
+            else
+                span_rows(a, sp, d, as);
+            const double* t = a.row_table(sp);
             for (std::size_t l = 0; l < rn; ++l) {
                 double yy = 0.0, yd = 0.0, dd = 0.0;
-                for (std::size_t c = 0; c < D; ++c) {
-                    const double yc = y[(r0 + l) * D + c], ac = as[l * D + c];
-                    yy += yc * yc;
-                    yd += yc * ac;
-                    dd += ac * ac;
+                if constexpr (D == 2) {
+                    const v2 yv = load2(&y[(r0 + l) * D]), av = row_of(&t[l * P1 * 2], bv);
+                    std::memcpy(&as[l * D], &av, sizeof av);
+                    const v2 a2 = av * av;
+                    dd = a2[0] + a2[1];
+                    if (dd <= 0.0) continue;
+                    const v2 y2 = yv * yv, ya = yv * av;
+                    yy = y2[0] + y2[1];
+                    yd = ya[0] + ya[1];
+                } else {
+                    for (std::size_t c = 0; c < D; ++c) {
+                        const double yc = y[(r0 + l) * D + c], ac = as[l * D + c];
+                        yy += yc * yc;
+                        yd += yc * ac;
+                        dd += ac * ac;
+                    }
+                    if (dd <= 0.0) continue;
                 }
-                if (dd <= 0.0) continue;
-                const double reach = alpha / 0.99;
                 if (yy + reach * (2.0 * yd + reach * dd) < r2) continue;
                 const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
                 alpha = std::min(alpha, 0.99 * root);
+                reach = alpha / 0.99;
             }
         }
         return alpha;
@@ -233,12 +270,14 @@ struct Kernel {
     static void grad_hess(const ConstraintRows& a, const std::vector<double>& y, Weights&& weights,
                           std::vector<double>& grad, BandMatrix& k) {
         grad.assign(a.vars() * D, 0.0);
-        // Per span two passes: the rows' w w^T and M_r, then the sums S_cd
-        // pair by pair, whose NV vectors then stay in registers (all of
-        // them at once did not fit and went through memory every row). Each
-        // sum still adds its rows in order, as one pass did: the same bits.
-        v2 mm[NM][max_span_rows];  // M_r(c, d) in both lanes
-        v2 ww[max_span_rows][NV];
+        // Per run of up to `chunk` rows of a span two passes: the rows' w w^T
+        // and M_r, then the sums S_cd pair by pair, whose NV vectors then
+        // stay in registers (all of them at once did not fit and went
+        // through memory every row). Each sum still adds its rows in order,
+        // as one pass did: the same bits.
+        constexpr std::size_t chunk = 64;  // 24 KB of stack at p = 7, D = 3
+        v2 mm[NM][chunk];                  // M_r(c, d) in both lanes
+        v2 ww[chunk][NV];
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t k0 = a.knot_index(sp) - P;
             const double* e = a.extraction(sp);
@@ -248,51 +287,61 @@ struct Kernel {
             extraction_vectors(e, ev);
             double b[P1 * D] = {};
             v2 bv[P1] = {};  // D = 2: b as one vector per Bezier point
-            for (std::size_t l = 0; l < rn; ++l) {
-                const double* tw = &t[l * P1 * 2];  // each weight twice
-                const double* yr = &y[(r0 + l) * D];
-                double nn = 0.0;
-                for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
-                const RowWeights rw = weights(r0 + l, nn);
-                if constexpr (D == 2) {
-                    const v2 gy = rw.g * load2(yr);
-                    for (std::size_t q = 0; q < P1; ++q) bv[q] += load2(&tw[2 * q]) * gy;
-                } else {
-                    for (std::size_t q = 0; q < P1; ++q)
-                        for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[2 * q] * (rw.g * yr[c]);
-                }
-                for (std::size_t c = 0; c < D; ++c)
-                    for (std::size_t d = c; d < D; ++d) {
-                        const double m = rw.rank * yr[c] * yr[d] + (c == d ? rw.iso : 0.0);
-                        mm[pair(c, d)][l] = v2{m, m};
+            alignas(16) double sums[NM * 2 * NV] = {};  // S_cd, vector w of pair pr at 2 (pr NV + w)
+            for (std::size_t l0 = 0; l0 < rn; l0 += chunk) {
+                const std::size_t ln = std::min(chunk, rn - l0);
+                for (std::size_t l = 0; l < ln; ++l) {
+                    const double* tw = &t[(l0 + l) * P1 * 2];  // each weight twice
+                    const double* yr = &y[(r0 + l0 + l) * D];
+                    double nn = 0.0;
+                    for (std::size_t c = 0; c < D; ++c) nn += yr[c] * yr[c];
+                    const RowWeights rw = weights(r0 + l0 + l, nn);
+                    if constexpr (D == 2) {
+                        const v2 gy = rw.g * load2(yr);
+                        for (std::size_t q = 0; q < P1; ++q) bv[q] += load2(&tw[2 * q]) * gy;
+                    } else {
+                        for (std::size_t q = 0; q < P1; ++q)
+                            for (std::size_t c = 0; c < D; ++c) b[q * D + c] += tw[2 * q] * (rw.g * yr[c]);
                     }
-                // w = E^T t_r (row q of E the weights of the control
-                // points in Bezier point q), in the order of a dot product.
-                v2 wv[PV];
-                for (std::size_t j = 0; j < PV; ++j) wv[j] = load2(&tw[0]) * ev[0][j];
-                for (std::size_t q = 1; q < P1; ++q)
-                    for (std::size_t j = 0; j < PV; ++j) wv[j] += load2(&tw[2 * q]) * ev[q][j];
-                v2* wr = ww[l];
+                    for (std::size_t c = 0; c < D; ++c)
+                        for (std::size_t d = c; d < D; ++d) {
+                            const double m = rw.rank * yr[c] * yr[d] + (c == d ? rw.iso : 0.0);
+                            mm[pair(c, d)][l] = v2{m, m};
+                        }
+                    // w = E^T t_r (row q of E the weights of the control
+                    // points in Bezier point q), in the order of a dot product.
+                    v2 wv[PV];
+                    for (std::size_t j = 0; j < PV; ++j) wv[j] = load2(&tw[0]) * ev[0][j];
+                    for (std::size_t q = 1; q < P1; ++q)
+                        for (std::size_t j = 0; j < PV; ++j) wv[j] += load2(&tw[2 * q]) * ev[q][j];
+                    v2* wr = ww[l];
 #pragma GCC unroll 40
-                for (std::size_t v = 0; v < NV; ++v) {
-                    constexpr auto& lh = products.lhs;
-                    constexpr auto& rh = products.rhs;
-                    const v2 x{wv[lh[2 * v] / 2][lh[2 * v] % 2], wv[lh[2 * v + 1] / 2][lh[2 * v + 1] % 2]};
-                    const v2 z{wv[rh[2 * v] / 2][rh[2 * v] % 2], wv[rh[2 * v + 1] / 2][rh[2 * v + 1] % 2]};
-                    wr[v] = x * z;
+                    for (std::size_t v = 0; v < NV; ++v) {
+                        constexpr auto& lh = products.lhs;
+                        constexpr auto& rh = products.rhs;
+                        const v2 x{wv[lh[2 * v] / 2][lh[2 * v] % 2], wv[lh[2 * v + 1] / 2][lh[2 * v + 1] % 2]};
+                        const v2 z{wv[rh[2 * v] / 2][rh[2 * v] % 2], wv[rh[2 * v + 1] / 2][rh[2 * v + 1] % 2]};
+                        wr[v] = x * z;
+                    }
+                }
+                // All pairs in one loop when their sums fit the 16 SSE
+                // registers (D = 2, p <= 3): one pass over the rows, not NM.
+                constexpr std::size_t group = NM * NV <= 15 ? NM : 1;
+                for (std::size_t p0 = 0; p0 < NM; p0 += group) {
+                    v2 acc[group][NV];
+                    for (std::size_t g = 0; g < group; ++g)
+                        for (std::size_t w = 0; w < NV; ++w) acc[g][w] = load2(&sums[2 * ((p0 + g) * NV + w)]);
+                    for (std::size_t l = 0; l < ln; ++l)
+                        for (std::size_t g = 0; g < group; ++g) {
+                            const v2 m = mm[p0 + g][l];
+                            for (std::size_t w = 0; w < NV; ++w) acc[g][w] += m * ww[l][w];
+                        }
+                    for (std::size_t g = 0; g < group; ++g)
+                        std::memcpy(&sums[2 * (p0 + g) * NV], acc[g], sizeof acc[g]);
                 }
             }
             if constexpr (D == 2)
                 for (std::size_t q = 0; q < P1; ++q) std::memcpy(&b[q * D], &bv[q], sizeof bv[q]);
-            double sums[NM * 2 * NV];
-            for (std::size_t pr = 0; pr < NM; ++pr) {
-                v2 sm[NV] = {};
-                for (std::size_t l = 0; l < rn; ++l) {
-                    const v2 m = mm[pr][l];
-                    for (std::size_t w = 0; w < NV; ++w) sm[w] += m * ww[l][w];
-                }
-                std::memcpy(&sums[pr * 2 * NV], sm, sizeof sm);
-            }
             double* kr = &k.a[k0 * D * (BW + 1)];
             std::size_t n = 0;
 #pragma GCC unroll 64
