@@ -340,17 +340,24 @@ struct Kernel {
                         std::memcpy(&sums[2 * (p0 + g) * NV], acc[g], sizeof acc[g]);
                 }
             }
-            if constexpr (D == 2)
-                for (std::size_t q = 0; q < P1; ++q) std::memcpy(&b[q * D], &bv[q], sizeof bv[q]);
             double* kr = &k.a[k0 * D * (BW + 1)];
             std::size_t n = 0;
 #pragma GCC unroll 64
             for (std::size_t i = 0; i < LD; ++i)
 #pragma GCC unroll 64
                 for (std::size_t j = 0; j <= i; ++j, ++n) kr[i * (BW + 1) + i - j] += sums[block_source[n]];
-            for (std::size_t i = 0; i < P1; ++i)
-                for (std::size_t j = 0; j < P1; ++j)
-                    for (std::size_t c = 0; c < D; ++c) grad[(k0 + j) * D + c] += e[i * P1 + j] * b[i * D + c];
+            // grad += E^T b, each entry adding its terms in the order of i.
+            if constexpr (D == 2) {
+                for (std::size_t j = 0; j < P1; ++j) {
+                    v2 g = load2(&grad[(k0 + j) * D]);
+                    for (std::size_t i = 0; i < P1; ++i) g += e[i * P1 + j] * bv[i];
+                    std::memcpy(&grad[(k0 + j) * D], &g, sizeof g);
+                }
+            } else {
+                for (std::size_t i = 0; i < P1; ++i)
+                    for (std::size_t j = 0; j < P1; ++j)
+                        for (std::size_t c = 0; c < D; ++c) grad[(k0 + j) * D + c] += e[i * P1 + j] * b[i * D + c];
+            }
         }
     }
 
