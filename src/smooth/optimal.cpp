@@ -69,6 +69,11 @@ using detail::ConstraintRows;
 
 constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
 constexpr int max_pieces = 64;
+// Pieces per span to start from (doubled where needed, adapt_pieces): 2,
+// not 4, halves the rows of the spans that never become active (the noisy
+// 10^5 path: 2.58 -> 1.54 s, 31 -> 30 Newton steps, energy 4.22233 ->
+// 4.22240; 1 piece: 42 steps).
+constexpr int initial_pieces = 2;
 // A span is active when its hull reaches this fraction of R; its pieces are
 // doubled while hull - sampled max of D exceeds refine_gap * R.
 constexpr double active_fraction = 0.95;
@@ -280,7 +285,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     }
 
     const std::vector<double> pv = flatten(basis, dim);
-    ConstraintRows rows(basis, std::vector<int>(detail::nonempty_spans(basis).size(), 4));
+    ConstraintRows rows(basis, std::vector<int>(detail::nonempty_spans(basis).size(), initial_pieces));
     std::vector<double> weights(rows.spans(), 1.0);
     AdmmState state;
     AdmmSettings settings;

@@ -177,15 +177,16 @@ BSpline noisy_meander(std::size_t n) {
 TEST(SmoothOptimal, PrimalDualReachesTheOptimumWhereThePrimalBarrierStalls) {
     // A noisy path whose band binds almost everywhere (R = 0.05, the noise's
     // size): the primal barrier drives rows to within 1e-14 R^2 of their
-    // sphere, freezes them and stops 2 % above the optimum (measured 4.0788
-    // vs 3.9938 at 63 vs 31 Newton steps); the primal-dual method ends within
-    // its certified gap (1e-3) of a solve 100x more accurate.
-    const BSpline in = noisy_meander(1000);
+    // sphere, freezes them and stops 14 % above the optimum (measured 4.641
+    // vs 4.0588 at 64 vs 30 Newton steps on 10^4 points; on 10^3 only 0.3 %);
+    // the primal-dual method ends within its certified gap (1e-3) of a solve
+    // 100x more accurate.
+    const BSpline in = noisy_meander(10000);
     const auto pd = smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0});
     const auto barrier =
         smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0, .solver = smooth::OptimalSolver::barrier});
     const auto tight = smooth_optimal(in, {.tolerance = 0.05, .accuracy = 1e-4, .curvature_rounds = 0});
-    EXPECT_LT(pd.energy_after, 0.99 * barrier.energy_after);
+    EXPECT_LT(pd.energy_after, 0.95 * barrier.energy_after);
     EXPECT_LT(pd.iterations, barrier.iterations);
     EXPECT_LE(tight.energy_after, pd.energy_after * (1.0 + 1e-9));
     EXPECT_LT(pd.energy_after, 1.002 * tight.energy_after);
