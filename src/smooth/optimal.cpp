@@ -523,8 +523,14 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             // central path of their t: carrying them lost case 3 at R =
             // 0.025 to the paper (3.99399 s vs 3.99393 s).
             if (o.curvature_round_steps > 0) work.lambda.clear();
-            // Warm start: the barrier path joins at a gap of a few % of the
+            // Warm start: the barrier path joins at a gap of 20 % of the
             // model's value instead of starting from the analytic centre.
+            // With the primal-dual solver and the last round's multipliers,
+            // 20 % rather than 5 %: noisy 10^4/10^5 paths 431/534 -> 216/193
+            // Newton steps (2.1 -> 1.0 s, 27 -> 13 s) to the same mean
+            // curvature and planned time (0.001238 vs 0.001237 /mm, 25.342 s
+            // at 10^4); the bench rows within +-0.3 % of their averages, all
+            // 15 still below the paper's; 1 % took twice the steps at 10^4.
             const double t_start = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);
             if (o.curvature_round_steps == 0 || round == 0) {
                 barrier_t = t_start;

@@ -75,7 +75,8 @@ struct OptimalOptions {
     double curvature_share_shrink = 0.7;   // ... after a round within it (0 < shrink <= 1)
     double curvature_stop = 3e-4;          // stop when a kept round lowers the mean by less (relative)
     int curvature_patience = 10;           // ... or after this many rounds without a new lowest mean
-    double curvature_warm_gap = 0.05;      // the barrier joins at a gap of this * the model's value
+    double curvature_warm_gap = 0.2;       // the barrier joins at a gap of this * the model's value
+                                           // (0.05 before the primal-dual solver: 2x the steps at 10^4-10^5)
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per centred round, at most
     int curvature_round_steps = 0;         // 0: every round centred to `accuracy` (the default); N > 0:
