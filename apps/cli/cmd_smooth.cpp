@@ -424,7 +424,7 @@ void register_smooth(CLI::App& app, Action& action) {
         ->check(CLI::Range(0, 100));
     cmd->add_option("--curvature-round-steps", args->options.curvature_round_steps,
                     "Optimal: Newton steps per curvature round; 0 centres every round (the default), N > 0 "
-                    "takes N steps per round (4: 4-10x faster, up to 13 % less curvature saved)")
+                    "takes N steps per round (4: about 1.8x less CPU on the bench, averages up to 9 % higher)")
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
