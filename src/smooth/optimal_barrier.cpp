@@ -15,7 +15,6 @@
 namespace tpsmooth::smooth::detail {
 namespace {
 
-constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
 // t <- 20 t per centring (B&V 11.3.3: 10..20 typical). Measured on the
 // noisy 10^3/10^4 benchmark paths: 10 -> 81/113 Newton steps, 20 with the
 // inexact centring below -> 63/52, 50 -> a centring that stalls.
