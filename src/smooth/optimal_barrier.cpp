@@ -429,6 +429,37 @@ struct Kernel {
     }
 };
 
+// k = t H on interleaved coordinates: h is one n x n block per coordinate,
+// or (interleaved) the whole (n dim) x (n dim) matrix.
+void fill_scaled(BandMatrix& k, const BandMatrix& h, double t, bool interleaved, std::size_t dim) {
+    std::fill(k.a.begin(), k.a.end(), 0.0);
+    if (interleaved) {
+        for (std::size_t i = 0; i < k.n; ++i)
+            for (std::size_t b = 0; b <= h.bw && b <= i; ++b) k.at(i, b) += t * h.at(i, b);
+    } else {
+        for (std::size_t i = 0; i < h.n; ++i)
+            for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
+                for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
+    }
+}
+
+// The fixed coordinates are not variables: their rows and columns of k
+// become those of the identity (with a zero right-hand side, a zero step).
+void pin_fixed(BandMatrix& k, const std::vector<char>& fixed, std::size_t dim) {
+    const std::size_t nd = k.n;
+    for (std::size_t i = 0; i < fixed.size(); ++i) {
+        if (!fixed[i]) continue;
+        for (std::size_t c = 0; c < dim; ++c) {
+            const std::size_t q = i * dim + c;
+            for (std::size_t b = 1; b <= k.bw; ++b) {
+                if (b <= q) k.at(q, b) = 0.0;
+                if (q + b < nd) k.at(q + b, b) = 0.0;
+            }
+            k.at(q, 0) = 1.0;
+        }
+    }
+}
+
 template <std::size_t P, std::size_t D>
 AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                          const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t,
@@ -471,32 +502,14 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
             // Gradient t (H x + g) + A^T (2 y / s) and the Hessian t H + the
             // barrier's (Kernel::grad_hess).
-            std::fill(k.a.begin(), k.a.end(), 0.0);
-            if (st.h_interleaved) {
-                for (std::size_t i = 0; i < nd; ++i)
-                    for (std::size_t b = 0; b <= h.bw && b <= i; ++b) k.at(i, b) += t * h.at(i, b);
-            } else {
-                for (std::size_t i = 0; i < n; ++i)
-                    for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
-                        for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
-            }
+            fill_scaled(k, h, t, st.h_interleaved, dim);
             K::grad_hess(a, y, BarrierWeights{r2}, grad, k);
             for (std::size_t i = 0; i < n; ++i)
                 for (std::size_t c = 0; c < dim; ++c) {
                     const std::size_t q = i * dim + c;
                     grad[q] = fixed[i] ? 0.0 : grad[q] + t * (hx[q] + g[q]);
                 }
-            for (std::size_t i = 0; i < n; ++i) {
-                if (!fixed[i]) continue;
-                for (std::size_t c = 0; c < dim; ++c) {
-                    const std::size_t q = i * dim + c;
-                    for (std::size_t b = 1; b <= bw; ++b) {
-                        if (b <= q) k.at(q, b) = 0.0;
-                        if (q + b < nd) k.at(q + b, b) = 0.0;
-                    }
-                    k.at(q, 0) = 1.0;
-                }
-            }
+            pin_fixed(k, fixed, dim);
             K::factor(k);
             std::copy(grad.begin(), grad.end(), dx.begin());
             K::solve(k, dx);
@@ -646,31 +659,6 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     std::vector<double>& lambda = work.lambda;
     BandMatrix& k = work.k;
     if (k.n != nd || k.bw != bw) k = BandMatrix(nd, bw);
-    // t H (t = 1 here) on interleaved coordinates, as barrier_impl.
-    auto fill_h = [&](BandMatrix& mat) {
-        std::fill(mat.a.begin(), mat.a.end(), 0.0);
-        if (st.h_interleaved) {
-            for (std::size_t i = 0; i < nd; ++i)
-                for (std::size_t b = 0; b <= h.bw && b <= i; ++b) mat.at(i, b) += h.at(i, b);
-        } else {
-            for (std::size_t i = 0; i < n; ++i)
-                for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
-                    for (std::size_t c = 0; c < dim; ++c) mat.at(i * dim + c, b * dim) += h.at(i, b);
-        }
-    };
-    auto pin_fixed = [&](BandMatrix& mat) {
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!fixed[i]) continue;
-            for (std::size_t c = 0; c < dim; ++c) {
-                const std::size_t q = i * dim + c;
-                for (std::size_t b = 1; b <= bw; ++b) {
-                    if (b <= q) mat.at(q, b) = 0.0;
-                    if (q + b < nd) mat.at(q + b, b) = 0.0;
-                }
-                mat.at(q, 0) = 1.0;
-            }
-        }
-    };
     auto mask = [&](std::vector<double>& v) {
         for (std::size_t i = 0; i < n; ++i)
             if (fixed[i])
@@ -681,9 +669,9 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     // next Newton step refills it anyway (10^6 points: 128 MB less).
     auto dual_bound = [&]() {
         BandMatrix& wm = k;
-        fill_h(wm);
+        fill_scaled(wm, h, 1.0, st.h_interleaved, dim);
         K::grad_hess(a, y, [&](std::size_t r, double) { return RowWeights{0.0, 2.0 * lambda[r], 0.0}; }, tmp, wm);
-        pin_fixed(wm);
+        pin_fixed(wm, fixed, dim);
         K::factor(wm);
         tmp.assign(g.begin(), g.end());
         mask(tmp);
@@ -698,7 +686,7 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     int steps = 0, centrings = 0;
     while (true) {
         for (int inner = 0; inner < 100 && steps < st.max_iterations; ++inner) {
-            fill_h(k);
+            fill_scaled(k, h, 1.0, st.h_interleaved, dim);
             const double* lam = lambda.data();
             K::grad_hess(a, y,
                          [&](std::size_t r, double nn) {
@@ -706,7 +694,7 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
                              return RowWeights{2.0 * mu / s, 2.0 * lam[r], 4.0 * lam[r] / s};
                          },
                          grad, k);
-            pin_fixed(k);
+            pin_fixed(k, fixed, dim);
             K::factor(k);
             for (std::size_t i = 0; i < nd; ++i) rhs[i] = -(hx[i] + g[i] + grad[i]);
             mask(rhs);

@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
-#include "tpsmooth/bspline/knots.hpp"
+#include "tpsmooth/cases/noisy_meander.hpp"
 #include "tpsmooth/cases/paper_cases.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
@@ -159,21 +158,6 @@ TEST(SmoothOptimal, BarrierAndAdmmReachTheSameOptimum) {
     }
 }
 
-// The benchmark's noisy path (bench/optimal_bench.cpp): a 1 mm-step meander
-// with +-0.05 mm of noise per control point.
-BSpline noisy_meander(std::size_t n) {
-    std::mt19937 rng(42);
-    std::uniform_real_distribution<double> noise(-0.05, 0.05);
-    std::vector<Vec3> pts(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const double x = static_cast<double>(i);
-        pts[i] = Vec3(x, 5.0 * std::sin(x / 50.0) + noise(rng), 0.0);
-    }
-    std::vector<double> interior;
-    for (std::size_t i = 1; i + 3 < n; ++i) interior.push_back(static_cast<double>(i));
-    return BSpline(3, clamped_knots(3, 0.0, static_cast<double>(n - 3), interior), pts);
-}
-
 TEST(SmoothOptimal, PrimalDualReachesTheOptimumWhereThePrimalBarrierStalls) {
     // A noisy path whose band binds almost everywhere (R = 0.05, the noise's
     // size): the primal barrier drives rows to within 1e-14 R^2 of their
@@ -181,7 +165,7 @@ TEST(SmoothOptimal, PrimalDualReachesTheOptimumWhereThePrimalBarrierStalls) {
     // vs 4.0588 at 64 vs 30 Newton steps on 10^4 points; on 10^3 only 0.3 %);
     // the primal-dual method ends within its certified gap (1e-3) of a solve
     // 100x more accurate.
-    const BSpline in = noisy_meander(10000);
+    const BSpline in = cases::noisy_meander(10000);
     const auto pd = smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0});
     const auto barrier =
         smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0, .solver = smooth::OptimalSolver::barrier});
