@@ -126,13 +126,19 @@ std::vector<double> flatten(const BSpline& s, std::size_t dim) {
     return v;
 }
 
-// Point, first and second derivative of a Bezier (local u) by de Casteljau.
-std::array<Vec3, 3> bezier_d2(const double* b, std::size_t p, std::size_t dim, double u) {
+// The p + 1 points of a Bezier stored dim-interleaved, as 3-vectors.
+std::array<Vec3, max_p1> bezier_vectors(const double* b, std::size_t p, std::size_t dim) {
     std::array<Vec3, max_p1> d;
     for (std::size_t i = 0; i <= p; ++i) {
         d[i] = Vec3::Zero();
         for (std::size_t c = 0; c < dim; ++c) d[i][static_cast<long>(c)] = b[i * dim + c];
     }
+    return d;
+}
+
+// Point, first and second derivative of a Bezier (local u) by de Casteljau.
+std::array<Vec3, 3> bezier_d2(const double* b, std::size_t p, std::size_t dim, double u) {
+    std::array<Vec3, max_p1> d = bezier_vectors(b, p, dim);
     Vec3 d1 = Vec3::Zero(), d2 = Vec3::Zero();
     for (std::size_t r = 1; r <= p; ++r) {
         if (r == p - 1 && p >= 2) d2 = static_cast<double>(p * (p - 1)) * (d[2] - 2.0 * d[1] + d[0]);
@@ -144,11 +150,7 @@ std::array<Vec3, 3> bezier_d2(const double* b, std::size_t p, std::size_t dim, d
 
 // The point alone (bezier_d2's first value, the same operations).
 Vec3 bezier_point(const double* b, std::size_t p, std::size_t dim, double u) {
-    std::array<Vec3, max_p1> d;
-    for (std::size_t i = 0; i <= p; ++i) {
-        d[i] = Vec3::Zero();
-        for (std::size_t c = 0; c < dim; ++c) d[i][static_cast<long>(c)] = b[i * dim + c];
-    }
+    std::array<Vec3, max_p1> d = bezier_vectors(b, p, dim);
     for (std::size_t r = 1; r <= p; ++r)
         for (std::size_t i = 0; i + r <= p; ++i) d[i] = (1.0 - u) * d[i] + u * d[i + 1];
     return d[0];
@@ -350,8 +352,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         work.lambda.clear();
         std::vector<double> g;
         h.multiply(pv, g, dim);
-        // P^T H P without the cancellation of P^T (H P) far from the origin.
-        settings.energy_offset = detail::bending_energy(basis, weights);
+        // P^T H P without the cancellation of P^T (H P) far from the origin;
+        // with every weight 1 (round 0) it is the input's energy, taken above.
+        settings.energy_offset = round == 0 ? res.energy_before : detail::bending_energy(basis, weights);
         if (o.solver == OptimalSolver::admm) {
             for (int adapt = 0; adapt < 6; ++adapt) {
                 const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);

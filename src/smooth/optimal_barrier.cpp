@@ -666,7 +666,8 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     };
     // q(lambda) = -1/2 g^T W^-1 g - R^2 sum lambda, the fixed coordinates
     // pinned (they are not variables). W is factored in k's storage: the
-    // next Newton step refills it anyway (10^6 points: 128 MB less).
+    // next Newton step refills it anyway (one band matrix less, 16 doubles
+    // per control point in 2-D).
     auto dual_bound = [&]() {
         BandMatrix& wm = k;
         fill_scaled(wm, h, 1.0, st.h_interleaved, dim);
@@ -710,7 +711,8 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
             }
             const double alpha_p = K::max_step(a, y, dx.data(), r2, ad);
             // dlambda twice (for its step length, then for the update)
-            // instead of two more vectors of m (10^6 points: 190 MB).
+            // instead of two more vectors of one double per row (the noisy
+            // 10^6 path has 6-12 M rows).
             auto dlambda = [&](std::size_t r) {
                 double yy = 0.0, yd = 0.0;
                 for (std::size_t c = 0; c < dim; ++c) {

@@ -27,7 +27,7 @@
 //               the bench, averages up to 9 % higher, see optimal.cpp);
 //   solver      primal-dual barrier Newton on the block-banded Hessian
 //               (default; banded LDL^T, O(n) time and memory per step,
-//               31-58 steps for stage 1 on 10^3..10^5 noisy points, stopped
+//               23-42 steps for stage 1 on 10^3..10^6 noisy points, stopped
 //               by a certified duality gap), the primal log-barrier (the
 //               same steps with lambda = mu / s: stalls on long noisy paths)
 //               or ADMM (one banded LDL^T, ~10^3 cheap steps; stage 1 only);
@@ -42,7 +42,7 @@
 namespace tpsmooth::smooth {
 
 enum class OptimalSolver {
-    primal_dual,  // primal-dual barrier on the block-banded Hessian (default: 30-60 O(n) steps)
+    primal_dual,  // primal-dual barrier on the block-banded Hessian (default: 20-45 O(n) steps)
     barrier,      // primal log-barrier, the same steps with lambda = mu / s (stalls on long noisy paths)
     admm,         // ADMM with one banded factorization (cheap steps, ~10^3 of them)
 };

@@ -161,7 +161,7 @@ struct AdmmSettings {
     int check_every = 10;      // residuals and rho balancing every this many iterations
     int max_centrings = 0;     // barrier: return after this many centrings (0: until converged), t grown
     bool h_interleaved = false;  // barrier: h is (n dim)^2 on interleaved coordinates, bandwidth < dim (p+1)
-    bool primal_dual = false;    // barrier: primal-dual with Mehrotra's corrector instead of the primal barrier
+    bool primal_dual = false;    // barrier: the primal-dual barrier (multipliers of their own) instead of the primal one
 };
 
 struct AdmmState {  // warm start: carried from one call to the next
