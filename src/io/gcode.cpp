@@ -10,7 +10,7 @@
 //   ((MSG, ...)), a block-delete line, and at a corner sharper than
 //   ReadOptions::break_angle_deg between the end tangent of one move and the
 //   start tangent of the next (the corner point ends one pass and starts the
-//   next), and at the writer's pass break line `(tpsmooth: pass break)`,
+//   next; a G5.2 block is cut the same way between its Bezier spans), and at the writer's pass break line `(tpsmooth: pass break)`,
 //   which is dropped (the writer makes it again where passes meet).
 // - Blank lines, plain comment lines and zero-length moves inside a pass are
 //   absorbed by it (not reproduced by the writer); after the pass's last move
@@ -121,6 +121,42 @@ Vec3 polygon_direction(const std::vector<Vec3>& p, bool at_start) {
         if (d.norm() > tol::same_point) return d;
     }
     return Vec3::Zero();
+}
+
+// Turning angle in degrees from direction a to direction b; 180 when either
+// is zero (no direction: treated as a reversal, the safe side of a break).
+double turning_angle_deg(const Vec3& a, const Vec3& b) {
+    if (!(a.norm() > 0 && b.norm() > 0)) return 180.0;
+    const double c = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
+    return std::acos(c) * 180.0 / std::numbers::pi;
+}
+
+// A G5.2 block cut at its interior corners sharper than break_angle_deg:
+// between two Bezier spans, with the directions the writer's G5 moves (one
+// per span) give when read back, so that a written pass reads back as one.
+// Spans that stay within tol::same_point of their start are skipped, as the
+// reader absorbs such a G5 inside a pass.
+std::vector<BSpline> cut_at_corners(const BSpline& s, double break_angle_deg) {
+    const std::vector<Bezier> spans = s.to_bezier();
+    const auto degenerate = [](const Bezier& b) {
+        return std::all_of(b.points.begin(), b.points.end(),
+                           [&](const Vec3& p) { return (p - b.points.front()).norm() < tol::same_point; });
+    };
+    std::vector<BSpline> pieces;
+    BSpline rest = s;
+    const Bezier* before = nullptr;  // the last span that moves
+    for (const Bezier& span : spans) {
+        if (degenerate(span)) continue;
+        if (before != nullptr && turning_angle_deg(polygon_direction(before->points, false),
+                                                   polygon_direction(span.points, true)) > break_angle_deg) {
+            auto [left, right] = rest.split_at(before->t1);
+            pieces.push_back(std::move(left));
+            rest = std::move(right);
+        }
+        before = &span;
+    }
+    pieces.push_back(std::move(rest));
+    return pieces;
 }
 
 Vec3 start_tangent(const Piece& piece) {
@@ -428,13 +464,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         }
     }
     if (run_.open && !run_.pieces.empty()) {
-        const Vec3 a = end_tangent(run_.pieces.back());
-        const Vec3 b = start_tangent(piece);
-        double angle = 180.0;
-        if (a.norm() > 0 && b.norm() > 0) {
-            const double c = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
-            angle = std::acos(c) * 180.0 / std::numbers::pi;
-        }
+        const double angle = turning_angle_deg(end_tangent(run_.pieces.back()), start_tangent(piece));
         if (angle > options_.break_angle_deg) close_run();
     }
     if (!run_.open) {
@@ -765,16 +795,22 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             knots.push_back(i < order ? 0.0 : i <= n ? static_cast<double>(i - order + 1)
                                                      : static_cast<double>(n - order + 2));
         }
-        Piece piece;
-        piece.is_line = false;
-        piece.start = nurbs_points_.front();
-        piece.end = nurbs_points_.back();
-        piece.spline = BSpline(nurbs_order_ - 1, std::move(knots), nurbs_points_, 3);
+        const BSpline block(nurbs_order_ - 1, std::move(knots), nurbs_points_, 3);
         in_nurbs_ = false;
         motion_ = mode_none;
         g5_mirror_.reset();
-        pos_ = piece.end;
-        add_piece(std::move(piece), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
+        pos_ = block.back();
+        bool first = true;
+        for (BSpline& cut : cut_at_corners(block, options_.break_angle_deg)) {
+            if (!first) close_run();  // the corner found above, whatever the whole polygons say
+            first = false;
+            Piece piece;
+            piece.is_line = false;
+            piece.start = cut.front();
+            piece.end = cut.back();
+            piece.spline = std::move(cut);
+            add_piece(std::move(piece), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
+        }
         run_.state.motion_after = mode_none;
         ended_ = program_end;
         return;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
 #include "tpsmooth/bspline/knots.hpp"
@@ -208,6 +209,52 @@ TEST(BSpline, InsertionAtAnExistingKnotKeepsTheCurve) {
         EXPECT_EQ(tpsmooth::multiplicity(r.knots(), u), s.degree());
         EXPECT_LT(max_gap(s, r), 1e-12);
     });
+}
+
+TEST(BSpline, SplitPiecesAreTheCurveOnTheirRanges) {
+    for_random_splines(kSeed + 5, 1, [](const BSpline& s, std::mt19937& rng) {
+        // Half the cuts at an existing breakpoint (where multiplicity may
+        // already be the degree), half anywhere.
+        const auto bp = s.breakpoints();
+        std::uniform_real_distribution<double> at(s.t_min(), s.t_max());
+        const double u = bp.size() > 2 && rng() % 2 ? bp[1] : at(rng);
+        if (!(u > s.t_min() && u < s.t_max())) return;
+        const auto [left, right] = s.split_at(u);
+        EXPECT_EQ(left.t_min(), s.t_min());
+        EXPECT_EQ(left.t_max(), u);
+        EXPECT_EQ(right.t_min(), u);
+        EXPECT_EQ(right.t_max(), s.t_max());
+        EXPECT_EQ(left.back(), right.front());
+        for (int i = 0; i <= 100; ++i) {
+            const double tl = s.t_min() + (u - s.t_min()) * i / 100.0;
+            const double tr = u + (s.t_max() - u) * i / 100.0;
+            EXPECT_LT((left.eval(tl) - s.eval(tl)).norm(), 1e-12);
+            EXPECT_LT((right.eval(tr) - s.eval(tr)).norm(), 1e-12);
+        }
+        // Knots on either side of u are the original ones.
+        for (double k : s.knots()) {
+            const BSpline& side = k < u ? left : right;
+            if (k == u) continue;
+            EXPECT_EQ(tpsmooth::multiplicity(side.knots(), k), tpsmooth::multiplicity(s.knots(), k));
+        }
+    });
+}
+
+TEST(BSpline, SplitAtACuspGivesTheHandComputedBezierPieces) {
+    // Cubic, knots 0 0 0 0 1 2 2 2 2, points (0,0) (3,1) (2,0) (3,1) (4,0).
+    // Boehm at u = 1 (twice, alpha = 1/2 each time): the left piece is
+    // (0,0) (3,1) (2.5,0.5) (2.5,0.5), the right (2.5,0.5) (2.5,0.5) (3,1) (4,0).
+    const BSpline s(3, {0, 0, 0, 0, 1, 2, 2, 2, 2},
+                    {Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(2, 0, 0), Vec3(3, 1, 0), Vec3(4, 0, 0)});
+    const auto [left, right] = s.split_at(1.0);
+    const std::vector<Vec3> l{Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(2.5, 0.5, 0), Vec3(2.5, 0.5, 0)};
+    const std::vector<Vec3> r{Vec3(2.5, 0.5, 0), Vec3(2.5, 0.5, 0), Vec3(3, 1, 0), Vec3(4, 0, 0)};
+    EXPECT_EQ(left.control_points(), l);
+    EXPECT_EQ(right.control_points(), r);
+    EXPECT_EQ(left.knots(), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1}));
+    EXPECT_EQ(right.knots(), (std::vector<double>{1, 1, 1, 1, 2, 2, 2, 2}));
+    EXPECT_THROW((void)s.split_at(0.0), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)s.split_at(2.0), tpsmooth::InvalidSpline);
 }
 
 TEST(BSpline, InsertionErrorsAreNamed) {

@@ -166,6 +166,43 @@ TEST(Gcode, G52NurbsGetsLinuxcncUniformClampedKnots) {
     EXPECT_EQ(p.passes[0].gcode.motion_after, -1);
 }
 
+TEST(Gcode, G52NurbsIsCutIntoPassesAtACornerBetweenItsSpans) {
+    // Given the fuzz finding nurbs_cusp_split_on_reread.ngc: knots 0 0 0 0 1 2 2 2 2
+    // and points (0,0) (3,1) (2,0) (3,1) (4,0). Its Bezier spans (Boehm at 1)
+    // are (0,0) (3,1) (2.5,.5) (2.5,.5) and (2.5,.5) (2.5,.5) (3,1) (4,0): a
+    // cusp at (2.5, 0.5), coming in along (-1,-1) and leaving along (1,1).
+    const std::string text = "G21 G90\nG0 X0 Y0 Z0\nF100\nG5.2 X3 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nM2\n";
+    const Program p = read(text);
+    // Then it is two passes, as the G5 moves the writer makes of it read back.
+    ASSERT_EQ(p.passes.size(), 2u);
+    EXPECT_EQ(p.passes[0].path.control_points(),
+              (std::vector<Vec3>{{0, 0, 0}, {3, 1, 0}, {2.5, 0.5, 0}, {2.5, 0.5, 0}}));
+    EXPECT_EQ(p.passes[1].path.control_points(),
+              (std::vector<Vec3>{{2.5, 0.5, 0}, {2.5, 0.5, 0}, {3, 1, 0}, {4, 0, 0}}));
+    EXPECT_EQ(p.passes[0].source_line, 4u);
+    EXPECT_EQ(p.passes[1].source_line, 4u);
+    EXPECT_EQ(read(write(p)).passes.size(), 2u);
+    // A triple control point (0,0) in a block with LinuxCNC's uniform knots
+    // stops the curve there (zero derivative): it arrives along (1,0) from
+    // (-1,0) and leaves along (cos a, sin a). 29 degrees stays one pass
+    // (the default break angle is 30), 31 cuts it at (0,0).
+    for (const double deg : {29.0, 31.0}) {
+        const double a = deg * std::numbers::pi / 180.0;
+        const std::string block = fmt::format(
+            "G21 G90\nG0 X-2 Y0 Z0\nF100\nG5.2 X-1 Y0 P1 L4\nX0 Y0 P1\nX0 Y0 P1\nX0 Y0 P1\nX{:.17g} Y{:.17g} P1\n"
+            "X{:.17g} Y{:.17g} P1\nG5.3\nM2\n",
+            std::cos(a), std::sin(a), 2 * std::cos(a), 2 * std::sin(a));
+        const Program q = read(block);
+        ASSERT_EQ(q.passes.size(), deg < 30 ? 1u : 2u) << deg;
+        if (q.passes.size() == 2) {
+            EXPECT_LT(q.passes[0].path.back().norm(), 1e-15);
+            EXPECT_LT(q.passes[1].path.front().norm(), 1e-15);
+            EXPECT_LT((q.passes[1].path.back() - Vec3(2 * std::cos(a), 2 * std::sin(a), 0)).norm(), 1e-15);
+        }
+        EXPECT_EQ(read(write(q)).passes.size(), q.passes.size()) << deg;
+    }
+}
+
 TEST(Gcode, InchAndIncrementalProgramsBecomeAbsoluteMillimetres) {
     const Program p = read("G20 G91\nG0 X1 Y1 Z0\nG1 X1 Y0 F10\nX1 Y0.1\nM2\n");
     ASSERT_EQ(p.passes.size(), 1u);

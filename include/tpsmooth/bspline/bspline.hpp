@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "tpsmooth/bspline/bezier.hpp"
@@ -52,6 +53,10 @@ public:
     BSpline derivative() const;
     // Boehm knot insertion; the curve is unchanged.
     BSpline insert_knot(double u, int times = 1) const;
+    // The two pieces either side of the interior parameter u, on [t_min, u]
+    // and [u, t_max] (u raised to multiplicity = degree first): exactly the
+    // curve, other knots kept. Throws InvalidSpline when u is not interior.
+    std::pair<BSpline, BSpline> split_at(double u) const;
     // Insert every knot of `extra` (sorted, inside the range).
     BSpline refine(std::span<const double> extra) const;
     // The Bezier segments, one per non-empty span, in order.
