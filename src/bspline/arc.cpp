@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <fmt/core.h>
@@ -21,10 +22,16 @@ constexpr double pi = std::numbers::pi;
 // samples resolve its maximum to a few per cent, which the factor-2 margin
 // below covers.
 constexpr int samples_per_span = 16;
-// Upper bound on the number of spans, far beyond anything a reachable
-// tolerance needs (error falls like N^-4): only an absurd tolerance (near the
-// rounding of the coordinates) hits it.
-constexpr long max_spans = 1L << 20;
+// Upper bound on the number of spans: a full circle of radius 10^6 mm within
+// 1e-4 mm takes 721, a turn of radius 10 mm 41 (1600 helix turns fit). The
+// bound keeps one arc's work and memory to that of 65536 moves: a helix of
+// 10^5 turns (P100000) or a DXF bulge of 10^17 (radius ~10^18 mm) is
+// refused at once instead of taking seconds and gigabytes.
+constexpr long max_spans = 1L << 16;
+// Spans per radian a cubic needs within tolerance tol of radius r are about
+// 0.36 (r / tol)^(1/4) (measured from 1e-3 to 1e9 mm at 1e-4); 0.3 of it is a
+// lower bound, so an arc over max_spans by this estimate is over it in fact.
+constexpr double spans_per_radian_lower = 0.3;
 
 double angle_at(const Arc& arc, double fraction) { return arc.start_angle + fraction * arc.sweep; }
 
@@ -65,6 +72,12 @@ void validate(const Arc& arc, double tolerance, int dimension) {
         throw InvalidSpline(fmt::format("arc length {} mm, expected at least {} mm", length, tol::same_point));
 }
 
+std::string too_many_pieces(const Arc& arc, double tolerance, const std::string& count) {
+    return fmt::format("arc of radius {:.6g} mm over {:.6g} turn(s) needs {} cubic pieces within {} mm, expected "
+                       "at most {} (split it into shorter arcs)",
+                       arc.radius, std::abs(arc.sweep) / (2.0 * pi), count, tolerance, max_spans);
+}
+
 }  // namespace
 
 Vec3 Arc::point_at(double fraction) const {
@@ -76,6 +89,11 @@ Vec3 Arc::point_at(double fraction) const {
 BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
     validate(arc, tolerance, dimension);
     const InterpolationEnds ends{tangent_at(arc, 0.0), tangent_at(arc, 1.0)};
+    const double needed = std::max(std::abs(arc.sweep) / (pi / 4.0),
+                                   spans_per_radian_lower * std::abs(arc.sweep) *
+                                       std::pow(arc.radius / tolerance, 0.25));
+    if (needed > static_cast<double>(max_spans))
+        throw Unsupported(too_many_pieces(arc, tolerance, fmt::format("at least {:.0f}", std::ceil(needed))));
     // Start with at most 45 degrees per span; grow until the check passes.
     long spans = std::max(1L, static_cast<long>(std::ceil(std::abs(arc.sweep) / (pi / 4.0))));
     double previous_worst = std::numeric_limits<double>::infinity();
@@ -106,7 +124,9 @@ BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
         // Growing by half cuts the error about fivefold (spans^-4); when it no
         // longer halves, rounding of the coordinates dominates and more spans
         // cannot help.
-        if (spans >= max_spans || worst > 0.5 * previous_worst)
+        if (spans >= max_spans && worst <= 0.5 * previous_worst)
+            throw Unsupported(too_many_pieces(arc, tolerance, fmt::format("more than {}", max_spans)));
+        if (worst > 0.5 * previous_worst)
             throw Unsupported(fmt::format("arc tolerance {} mm is unreachable for radius {} mm (error {} mm with {} "
                                           "pieces), expected a larger tolerance",
                                           tolerance, arc.radius, worst, spans));

@@ -403,11 +403,14 @@ Arc bulge_arc(const Vec3& a, const Vec3& b, double bulge) {
     const double c = chord.norm();
     const Eigen::Vector2d left(-chord.y() / c, chord.x() / c);
     // The centre lies on the chord's bisector, (c/2)·cot(sweep/2) to the
-    // left: negative (right) for clockwise or major arcs.
-    const Eigen::Vector2d centre = 0.5 * (a2 + b2) + left * (0.5 * c / std::tan(0.5 * sweep));
+    // left: negative (right) for clockwise or major arcs. With the bulge
+    // b = tan(sweep/4), (c/2)·cot(sweep/2) = (c/4)(1/b - b) and the radius
+    // (c/2)/|sin(sweep/2)| = (c/4)(|b| + 1/|b|): exact for any b, where the
+    // trigonometric form loses the digits of a near-full circle (sweep/2 near pi).
+    const Eigen::Vector2d centre = 0.5 * (a2 + b2) + left * (0.25 * c * (1.0 / bulge - bulge));
     Arc arc;
     arc.center = Vec3(centre.x(), centre.y(), 0.0);
-    arc.radius = std::abs(0.5 * c / std::sin(0.5 * sweep));
+    arc.radius = 0.25 * c * (std::abs(bulge) + 1.0 / std::abs(bulge));
     arc.start_angle = std::atan2(a.y() - centre.y(), a.x() - centre.x());
     arc.sweep = sweep;
     arc.z_start = a.z();
@@ -464,7 +467,7 @@ bool clamp_in_place(int degree, std::vector<double>& knots, std::vector<Vec3>& p
     return true;
 }
 
-std::string spline_message(const std::string& type, const InvalidSpline& e) {
+std::string spline_message(const std::string& type, const Error& e) {
     std::string_view what = e.what();
     for (const std::string_view prefix : {std::string_view("error: "), std::string_view("invalid spline: ")})
         if (what.substr(0, prefix.size()) == prefix) what.remove_prefix(prefix.size());
@@ -552,6 +555,8 @@ public:
                      fmt::format("{} with fewer than two distinct vertices, expected a path", e.type));
             add(e.line, end_line, transformed(concatenate(pieces), m));
         } catch (const InvalidSpline& err) {
+            fail(file_, e.line, spline_message(std::string(e.type), err));
+        } catch (const Unsupported& err) {  // an arc too large for its pieces
             fail(file_, e.line, spline_message(std::string(e.type), err));
         }
     }

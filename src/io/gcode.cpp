@@ -448,7 +448,11 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
     piece.is_line = false;
     piece.start = start;
     piece.end = end;
-    piece.spline = pinned_ends(arc_to_cubic(arc, tol::arc_to_cubic, 3), start, end);
+    try {
+        piece.spline = pinned_ends(arc_to_cubic(arc, tol::arc_to_cubic, 3), start, end);
+    } catch (const Unsupported& e) {  // too many turns or too large a radius for its pieces
+        fail(column, std::string(e.what()).substr(std::string_view("error: ").size()));
+    }
     piece.arc = true;
     return piece;
 }

@@ -439,3 +439,15 @@ TEST(Dxf, CoordinatesBeyondMaxCoordinateAreParseErrors) {
     EXPECT_EQ(parse_error_of(inch + entities("50000")),
               "in.dxf:15:1: error: entity reaches a coordinate of 1.27e+06 mm, expected at most 1e+06 mm in magnitude");
 }
+
+// Fuzz finding (timeout): a bulge of 1e15 on a chord of 10 mm is an arc of
+// radius 10 (1e30 + 1) / (4e15) = 2.5e15 mm, one turn less 4e-15 rad:
+// 0.3 * 2 pi * (2.5e19)^(1/4) = 0.3 * 2 pi * 70710.7 = 133287 pieces, refused
+// at its line.
+TEST(Dxf, FuzzFoundHugeBulgeIsRefusedAtItsEntity) {
+    const std::string text = "  0\nSECTION\n  2\nENTITIES\n  0\nLWPOLYLINE\n  8\n0\n 90\n2\n 10\n0\n 20\n0\n 42\n1e15\n"
+                             " 10\n10\n 20\n0\n  0\nENDSEC\n  0\nEOF\n";
+    EXPECT_EQ(parse_error_of(text),
+              "in.dxf:5:1: error: invalid LWPOLYLINE: arc of radius 2.5e+15 mm over 1 turn(s) needs at least 133287 "
+              "cubic pieces within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
+}
