@@ -32,7 +32,7 @@ void run_optimal(benchmark::State& state, int curvature_rounds) {
     state.SetComplexityN(state.range(0));
 }
 
-// The default options (12 curvature rounds for a single path). Capped at
+// The default options (up to 40 curvature rounds for a single path). Capped at
 // 10^5: the rounds' planner checks make 10^6 minutes long, and a G-code
 // program (the only place paths get that long) runs energy-only anyway.
 void BM_SmoothOptimal(benchmark::State& state) { run_optimal(state, tpsmooth::smooth::OptimalOptions{}.curvature_rounds); }
