@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <numbers>
 #include <vector>
 
@@ -158,29 +159,27 @@ TEST(Arc, UnreachableToleranceThrows) {
 }
 
 TEST(Arc, ArcsOverTheirPieceBoundAreRefusedWithTheirCount) {
+    const auto refusal = [](double radius, double turns) -> std::string {
+        try {
+            (void)arc_to_cubic(Arc{Vec3(0, 0, 0), radius, 0.0, turns * 2 * pi}, 1e-4);
+        } catch (const tpsmooth::Unsupported& e) {
+            return e.what();
+        }
+        return "no throw";
+    };
     // A full circle of radius 1e9 mm takes 4054 pieces within 1e-4 mm (see
     // the measurement in arc.cpp), so 20 turns take 81080 > 65536: refused
     // at once by the lower estimate 0.3 (r / tol)^(1/4) per radian:
     // 0.3 * 40 pi * 10^(13/4) = 67039.4.
-    try {
-        (void)arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 20 * 2 * pi}, 1e-4);
-        FAIL() << "no throw";
-    } catch (const tpsmooth::Unsupported& e) {
-        EXPECT_STREQ(e.what(), "error: arc of radius 1e+09 mm over 20 turn(s) needs at least 67040 cubic pieces "
-                               "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
-    }
+    EXPECT_EQ(refusal(1e9, 20), "error: arc of radius 1e+09 mm over 20 turn(s) needs at least 67040 cubic pieces "
+                                "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
     // 8193 turns of a tiny circle need 8 pieces each (45 degrees): 65544.
-    EXPECT_THROW((void)arc_to_cubic(Arc{Vec3(0, 0, 0), 1e-3, 0.0, 8193 * 2 * pi}, 1e-4), tpsmooth::Unsupported);
+    EXPECT_NE(refusal(1e-3, 8193), "no throw");
     // 18 turns at 1e9 mm pass the estimate (60336) and reach the bound while
     // refining (17 turns just fit: 65536 pieces).
-    try {
-        (void)arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 18 * 2 * pi}, 1e-4);
-        FAIL() << "no throw";
-    } catch (const tpsmooth::Unsupported& e) {
-        EXPECT_STREQ(e.what(), "error: arc of radius 1e+09 mm over 18 turn(s) needs more than 65536 cubic pieces "
-                               "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
-    }
-    // 16 turns (64864) fit.
+    EXPECT_EQ(refusal(1e9, 18), "error: arc of radius 1e+09 mm over 18 turn(s) needs more than 65536 cubic pieces "
+                                "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
+    // 16 turns (64859 pieces) fit.
     const BSpline s = arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 16 * 2 * pi}, 1e-4);
     EXPECT_LE(s.span_count(), 65536u);
     EXPECT_GE(s.span_count(), 16u * 4000u);
