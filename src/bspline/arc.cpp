@@ -23,15 +23,18 @@ constexpr double pi = std::numbers::pi;
 // below covers.
 constexpr int samples_per_span = 16;
 // Upper bound on the number of spans: a full circle of radius 10^6 mm within
-// 1e-4 mm takes 721, a turn of radius 10 mm 41 (1600 helix turns fit). The
-// bound keeps one arc's work and memory to that of 65536 moves: a helix of
-// 10^5 turns (P100000) or a DXF bulge of 10^17 (radius ~10^18 mm) is
-// refused at once instead of taking seconds and gigabytes.
-constexpr long max_spans = 1L << 16;
+// 1e-4 mm takes 721, a turn of radius 10 mm 41 (400 helix turns fit, 224 of
+// radius 100 mm). The bound keeps one arc's work and memory to that of 16384
+// moves: a helix of 10^5 turns (P100000) or a DXF bulge of 10^17 (radius
+// ~10^18 mm) is refused at once instead of taking seconds and gigabytes.
+constexpr long max_spans = 1L << 14;
 // Spans per radian a cubic needs within tolerance tol of radius r are about
 // 0.36 (r / tol)^(1/4) (measured from 1e-3 to 1e9 mm at 1e-4); 0.3 of it is a
 // lower bound, so an arc over max_spans by this estimate is over it in fact.
+// The first count tried is 0.37 (r / tol)^(1/4) per radian, which most arcs
+// pass at once (before: from 45 degrees per span, two or three refinements).
 constexpr double spans_per_radian_lower = 0.3;
+constexpr double spans_per_radian_first = 0.37;
 
 double angle_at(const Arc& arc, double fraction) { return arc.start_angle + fraction * arc.sweep; }
 
@@ -94,8 +97,11 @@ BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
                                        std::pow(arc.radius / tolerance, 0.25));
     if (needed > static_cast<double>(max_spans))
         throw Unsupported(too_many_pieces(arc, tolerance, fmt::format("at least {:.0f}", std::ceil(needed))));
-    // Start with at most 45 degrees per span; grow until the check passes.
-    long spans = std::max(1L, static_cast<long>(std::ceil(std::abs(arc.sweep) / (pi / 4.0))));
+    // Start at the first estimate (and at most 45 degrees per span); grow
+    // until the check passes.
+    const double first = std::max(needed, spans_per_radian_first * std::abs(arc.sweep) *
+                                              std::pow(arc.radius / tolerance, 0.25));
+    long spans = std::max(1L, std::min(max_spans, static_cast<long>(std::ceil(first))));
     double previous_worst = std::numeric_limits<double>::infinity();
     for (;;) {
         std::vector<Vec3> points;

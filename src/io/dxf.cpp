@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <sstream>
@@ -21,7 +22,6 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/bspline/arc.hpp"
-#include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
@@ -314,7 +314,8 @@ struct PolylineEvent {
 struct LineEvent {
     Vec3 a, b;
 };
-using Event = std::variant<SplineEvent, PolylineEvent, LineEvent>;
+struct ArcEvent {};  // ARC or CIRCLE: its values are read from the scan's groups
+using Event = std::variant<SplineEvent, PolylineEvent, LineEvent, ArcEvent>;
 
 class Collector : public DL_CreationAdapter {
 public:
@@ -334,6 +335,8 @@ public:
     void addLine(const DL_LineData& d) override {
         events.emplace_back(LineEvent{Vec3(d.x1, d.y1, d.z1), Vec3(d.x2, d.y2, d.z2)});
     }
+    void addArc(const DL_ArcData&) override { events.emplace_back(ArcEvent{}); }
+    void addCircle(const DL_CircleData&) override { events.emplace_back(ArcEvent{}); }
 
 private:
     template <class T>
@@ -564,23 +567,91 @@ public:
     void line(const Entity& e, const LineEvent& ev) {
         const Vec3 a = ev.a * scale_;
         const Vec3 b = ev.b * scale_;
-        if (!chain_.empty() && (a - chain_.back()).norm() > tol::same_point) flush_lines();
-        if (chain_.empty()) {
-            chain_.push_back(a);
-            chain_line_ = e.line;
-        }
-        chain_.push_back(b);
-        chain_end_line_ = e.end_line;
+        if (!chain_.empty() && (a - chain_.back().b).norm() > tol::same_point) flush_lines();
+        append(e, ChainPiece{a, b, std::nullopt});
     }
 
+    // ARC (counter-clockwise from angle 50 to angle 51, degrees, about the
+    // extrusion 210/220/230) joins the chain at either end: CAD files do not
+    // orient arcs along a contour. CIRCLE is a pass of its own, from angle 0.
+    void arc(const Entity& e) {
+        const bool circle = e.type == "CIRCLE";
+        if (circle) flush_lines();
+        const auto gs = groups_of(scan_, e);
+        const auto value = [&](int code) {
+            const Group* g = find_group(gs, code);
+            return g ? real_of(*g) : 0.0;
+        };
+        if (!find_group(gs, 40) || !(value(40) > 0.0))
+            fail(file_, e.line, fmt::format("{} with radius {}, expected a radius > 0 (group 40)", e.type, value(40)));
+        Vec3 normal(value(210), value(220), find_group(gs, 230) ? value(230) : 1.0);
+        if (normal.norm() == 0.0)
+            fail(file_, e.line, fmt::format("{} with a zero extrusion direction, expected a unit vector", e.type));
+        constexpr double degree = std::numbers::pi / 180.0;
+        double sweep = 360.0;
+        if (!circle) {
+            sweep = std::fmod(value(51) - value(50), 360.0);
+            if (sweep <= 0.0) sweep += 360.0;  // equal angles: the full circle
+        }
+        Arc a;
+        a.center = Vec3(value(10), value(20), 0.0) * scale_;
+        a.radius = value(40) * scale_;
+        a.start_angle = circle ? 0.0 : value(50) * degree;
+        a.sweep = sweep * degree;
+        a.z_start = a.z_end = value(30) * scale_;
+        BSpline s = [&] {
+            try {
+                const BSpline ocs = arc_to_cubic(a, tol::arc_to_cubic, 3);
+                return normal == Vec3::UnitZ() ? ocs.with_dimension(dimension_of(ocs.control_points()))
+                                               : transformed(ocs, ocs_to_wcs(normal));
+            } catch (const InvalidSpline& err) {
+                fail(file_, e.line, spline_message(std::string(e.type), err));
+            } catch (const Unsupported& err) {
+                fail(file_, e.line, spline_message(std::string(e.type), err));
+            }
+        }();
+        if (circle) {
+            add(e.line, e.end_line, std::move(s));
+            return;
+        }
+        if (!chain_.empty() && (s.front() - chain_.back().b).norm() > tol::same_point) {
+            if ((s.back() - chain_.back().b).norm() <= tol::same_point) {
+                s = s.reversed();
+            } else {
+                flush_lines();
+            }
+        }
+        const Vec3 from = s.front(), to = s.back();
+        append(e, ChainPiece{from, to, std::move(s)});
+    }
+
+    // A chain of LINEs alone is interpolated through its vertices; with an
+    // ARC in it, it is kept exactly, line and arc pieces end to end (as an
+    // LWPOLYLINE with bulges is).
     void flush_lines() {
         if (chain_.empty()) return;
-        std::vector<Vec3> pts;
-        std::swap(pts, chain_);
+        std::vector<ChainPiece> chain;
+        std::swap(chain, chain_);
+        const bool arcs = std::any_of(chain.begin(), chain.end(), [](const ChainPiece& p) { return p.arc.has_value(); });
         try {
-            add(chain_line_, chain_end_line_, interpolate_cubic(pts, dimension_of(pts)));
+            if (!arcs) {
+                std::vector<Vec3> pts{chain.front().a};
+                for (const ChainPiece& p : chain) pts.push_back(p.b);
+                add(chain_line_, chain_end_line_, interpolate_cubic(pts, dimension_of(pts)));
+                return;
+            }
+            std::vector<BSpline> pieces;
+            for (const ChainPiece& p : chain) {
+                if (p.arc) {
+                    pieces.push_back(*p.arc);
+                } else if ((p.b - p.a).norm() >= tol::same_point) {
+                    pieces.push_back(BSpline::line(p.a, p.b, 3));
+                }
+            }
+            BSpline joined = concatenate(pieces);
+            add(chain_line_, chain_end_line_, joined.with_dimension(dimension_of(joined.control_points())));
         } catch (const InvalidSpline& err) {
-            fail(file_, chain_line_, spline_message("LINE chain", err));
+            fail(file_, chain_line_, spline_message(arcs ? "LINE and ARC chain" : "LINE chain", err));
         }
     }
 
@@ -607,7 +678,17 @@ private:
     const Scan& scan_;
     double scale_;
     std::vector<Pass> passes_;
-    std::vector<Vec3> chain_;
+    struct ChainPiece {
+        Vec3 a, b;                 // start and end, mm
+        std::optional<BSpline> arc;  // an ARC (else a LINE from a to b)
+    };
+    void append(const Entity& e, ChainPiece piece) {
+        if (chain_.empty()) chain_line_ = e.line;
+        chain_.push_back(std::move(piece));
+        chain_end_line_ = e.end_line;
+    }
+
+    std::vector<ChainPiece> chain_;
     int chain_line_ = 0;
     int chain_end_line_ = 0;
 };
@@ -719,26 +800,29 @@ Program read_dxf_text(std::string_view text_view, const std::string& path, const
         if (!dxf.in(in, &collector)) throw IoError(path, "dxflib could not read the file, expected a DXF file");
     }
 
-    std::vector<const Entity*> splines, polylines, lines;
+    std::vector<const Entity*> splines, polylines, lines, arcs;
     for (const Entity& e : s.entities) {
         if (e.type == "SPLINE") splines.push_back(&e);
         if (e.type == "POLYLINE" || e.type == "LWPOLYLINE") polylines.push_back(&e);
         if (e.type == "LINE") lines.push_back(&e);
+        if (e.type == "ARC" || e.type == "CIRCLE") arcs.push_back(&e);
     }
-    std::size_t n_spline = 0, n_polyline = 0, n_line = 0;
+    std::size_t n_spline = 0, n_polyline = 0, n_line = 0, n_arc = 0;
     for (const Event& ev : collector.events) {
         if (std::holds_alternative<SplineEvent>(ev)) ++n_spline;
         if (std::holds_alternative<PolylineEvent>(ev)) ++n_polyline;
         if (std::holds_alternative<LineEvent>(ev)) ++n_line;
+        if (std::holds_alternative<ArcEvent>(ev)) ++n_arc;
     }
-    if (n_spline != splines.size() || n_polyline != polylines.size() || n_line != lines.size())
+    if (n_spline != splines.size() || n_polyline != polylines.size() || n_line != lines.size() ||
+        n_arc != arcs.size())
         throw Error(fmt::format(
-            "{}: error: internal: dxflib reported {} SPLINE, {} POLYLINE and {} LINE entities where the scan "
-            "found {}, {} and {}",
-            path, n_spline, n_polyline, n_line, splines.size(), polylines.size(), lines.size()));
+            "{}: error: internal: dxflib reported {} SPLINE, {} POLYLINE, {} LINE and {} ARC/CIRCLE entities where "
+            "the scan found {}, {}, {} and {}",
+            path, n_spline, n_polyline, n_line, n_arc, splines.size(), polylines.size(), lines.size(), arcs.size()));
 
     Builder builder(path, s, scale);
-    std::size_t i_spline = 0, i_polyline = 0, i_line = 0;
+    std::size_t i_spline = 0, i_polyline = 0, i_line = 0, i_arc = 0;
     for (Event& ev : collector.events) {
         if (auto* sp = std::get_if<SplineEvent>(&ev)) {
             const Entity& e = *splines[i_spline++];
@@ -749,13 +833,16 @@ Program read_dxf_text(std::string_view text_view, const std::string& path, const
         } else if (auto* ln = std::get_if<LineEvent>(&ev)) {
             const Entity& e = *lines[i_line++];
             if (!e.in_blocks) builder.line(e, *ln);
+        } else if (std::holds_alternative<ArcEvent>(ev)) {
+            const Entity& e = *arcs[i_arc++];
+            if (!e.in_blocks) builder.arc(e);
         }
     }
 
     Program program;
     program.passes = builder.take();
     if (program.passes.empty())
-        fail(path, s.entities_line, "no SPLINE, LWPOLYLINE, POLYLINE or LINE entity, expected at least one path");
+        fail(path, s.entities_line, "no SPLINE, LWPOLYLINE, POLYLINE, LINE, ARC or CIRCLE entity, expected at least one path");
     program.units = s.insunits && integer_of(*s.insunits) == 1 ? "inch" : "mm";
     return program;
 }

@@ -167,20 +167,20 @@ TEST(Arc, ArcsOverTheirPieceBoundAreRefusedWithTheirCount) {
         }
         return "no throw";
     };
-    // A full circle of radius 1e9 mm takes 4054 pieces within 1e-4 mm (see
-    // the measurement in arc.cpp), so 20 turns take 81080 > 65536: refused
-    // at once by the lower estimate 0.3 (r / tol)^(1/4) per radian:
+    // A full circle of radius 1e9 mm takes about 4100 pieces within 1e-4 mm
+    // (see the measurement in arc.cpp), so 20 turns take 82000 > 16384:
+    // refused at once by the lower estimate 0.3 (r / tol)^(1/4) per radian:
     // 0.3 * 40 pi * 10^(13/4) = 67039.4.
     EXPECT_EQ(refusal(1e9, 20), "error: arc of radius 1e+09 mm over 20 turn(s) needs at least 67040 cubic pieces "
-                                "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
-    // 8193 turns of a tiny circle need 8 pieces each (45 degrees): 65544.
-    EXPECT_NE(refusal(1e-3, 8193), "no throw");
-    // 18 turns at 1e9 mm pass the estimate (60336) and reach the bound while
-    // refining (17 turns just fit: 65536 pieces).
-    EXPECT_EQ(refusal(1e9, 18), "error: arc of radius 1e+09 mm over 18 turn(s) needs more than 65536 cubic pieces "
-                                "within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
-    // 16 turns (64859 pieces) fit.
-    const BSpline s = arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 16 * 2 * pi}, 1e-4);
-    EXPECT_LE(s.span_count(), 65536u);
-    EXPECT_GE(s.span_count(), 16u * 4000u);
+                                "within 0.0001 mm, expected at most 16384 (split it into shorter arcs)");
+    // 2049 turns of a tiny circle need 8 pieces each (45 degrees): 16392.
+    EXPECT_NE(refusal(1e-3, 2049), "no throw");
+    // 4.5 turns at 1e9 mm pass the estimate (15084) and reach the bound while
+    // refining (4 turns just fit: 16384 pieces).
+    EXPECT_EQ(refusal(1e9, 4.5), "error: arc of radius 1e+09 mm over 4.5 turn(s) needs more than 16384 cubic pieces "
+                                 "within 0.0001 mm, expected at most 16384 (split it into shorter arcs)");
+    // 3 turns (12403 pieces) fit.
+    const BSpline s = arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 3 * 2 * pi}, 1e-4);
+    EXPECT_LE(s.span_count(), 16384u);
+    EXPECT_GE(s.span_count(), 3u * 3600u);
 }

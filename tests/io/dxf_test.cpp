@@ -7,10 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <fmt/core.h>
 
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/bspline/knots.hpp"
@@ -363,7 +367,7 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
         {"knot_count_wrong.dxf", 5,
          "invalid SPLINE: 8 knots for 5 control points of degree 3, expected control points + degree + 1 = 9"},
         {"degree_8.dxf", 5, "invalid SPLINE: degree 8, expected a degree from 1 to 7"},
-        {"no_paths.dxf", 1, "no SPLINE, LWPOLYLINE, POLYLINE or LINE entity, expected at least one path"},
+        {"no_paths.dxf", 1, "no SPLINE, LWPOLYLINE, POLYLINE, LINE, ARC or CIRCLE entity, expected at least one path"},
         {"insunits_miles.dxf", 7,
          "$INSUNITS 3 is not a unit tpsmooth converts, expected 0 (unitless, read as mm), 1 (inch), 2 (foot), "
          "4 (mm), 5 (cm), 6 (m), 8 (microinch), 9 (mil), 13 (micron) or 14 (decimetre)"},
@@ -449,5 +453,105 @@ TEST(Dxf, FuzzFoundHugeBulgeIsRefusedAtItsEntity) {
                              " 10\n10\n 20\n0\n  0\nENDSEC\n  0\nEOF\n";
     EXPECT_EQ(parse_error_of(text),
               "in.dxf:5:1: error: invalid LWPOLYLINE: arc of radius 2.5e+15 mm over 1 turn(s) needs at least 133287 "
-              "cubic pieces within 0.0001 mm, expected at most 65536 (split it into shorter arcs)");
+              "cubic pieces within 0.0001 mm, expected at most 16384 (split it into shorter arcs)");
+}
+
+namespace {
+
+// An ENTITIES section around `body` (group code / value lines).
+std::string entities_dxf(const std::string& body) {
+    return "  0\nSECTION\n  2\nENTITIES\n" + body + "  0\nENDSEC\n  0\nEOF\n";
+}
+std::string line_entity(double x1, double y1, double x2, double y2) {
+    return fmt::format("  0\nLINE\n  8\n0\n 10\n{}\n 20\n{}\n 11\n{}\n 21\n{}\n", x1, y1, x2, y2);
+}
+std::string arc_entity(double cx, double cy, double r, double a1, double a2, const std::string& extra = "") {
+    return fmt::format("  0\nARC\n  8\n0\n 10\n{}\n 20\n{}\n 40\n{}\n{} 50\n{}\n 51\n{}\n", cx, cy, r, extra, a1, a2);
+}
+// Largest |distance to (cx, cy) - r| and largest x over 2001 samples of s
+// where x > x_from (the arc part of a contour).
+std::pair<double, double> arc_part(const BSpline& s, double cx, double cy, double r, double x_from) {
+    double off = 0.0, xmax = -1e300;
+    for (int i = 0; i <= 2000; ++i) {
+        const Vec3 q = s.eval(s.t_min() + (s.t_max() - s.t_min()) * i / 2000.0);
+        xmax = std::max(xmax, q.x());
+        if (q.x() > x_from) off = std::max(off, std::abs(std::hypot(q.x() - cx, q.y() - cy) - r));
+    }
+    return {off, xmax};
+}
+
+}  // namespace
+
+// A slot outline as CAD writes it: LINE, ARC, LINE end to end. The arc
+// (centre (10,5), radius 5, -90 to 90 degrees counter-clockwise) runs from
+// (10,0) through (15,5) to (10,10). One exact pass: the lines stay straight.
+TEST(Dxf, LinesAndArcEndToEndAreOneExactPass) {
+    const Program p = read_dxf_text(
+        entities_dxf(line_entity(0, 0, 10, 0) + arc_entity(10, 5, 5, -90, 90) + line_entity(10, 10, 0, 10)), "in.dxf");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_EQ(s.dimension(), 2);
+    EXPECT_LE((s.front() - Vec3(0, 0, 0)).norm(), 1e-12);
+    EXPECT_LE((s.back() - Vec3(0, 10, 0)).norm(), 1e-12);
+    const auto [off, xmax] = arc_part(s, 10, 5, 5, 10 + 1e-9);
+    EXPECT_LE(off, tol::arc_to_cubic);
+    EXPECT_NEAR(xmax, 15.0, tol::arc_to_cubic);
+    for (int i = 0; i <= 2000; ++i) {  // the lines: y = 0 or 10 exactly (degree-raised lines)
+        const Vec3 q = s.eval(s.t_min() + (s.t_max() - s.t_min()) * i / 2000.0);
+        if (q.x() < 10.0 - 1e-9) {
+            EXPECT_NEAR(q.y(), q.y() < 5 ? 0.0 : 10.0, 1e-12) << q.transpose();
+        }
+    }
+}
+
+// The same outline drawn the other way: the arc (always counter-clockwise
+// in the file) meets the chain with its end, so it is traversed backwards.
+TEST(Dxf, AnArcMeetingTheChainWithItsEndIsReversed) {
+    const Program p = read_dxf_text(
+        entities_dxf(line_entity(0, 10, 10, 10) + arc_entity(10, 5, 5, -90, 90) + line_entity(10, 0, 0, 0)), "in.dxf");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_LE((s.front() - Vec3(0, 10, 0)).norm(), 1e-12);
+    EXPECT_LE((s.back() - Vec3(0, 0, 0)).norm(), 1e-12);
+    EXPECT_NEAR(arc_part(s, 10, 5, 5, 10 + 1e-9).second, 15.0, tol::arc_to_cubic);
+}
+
+// CIRCLE centre (2,3) radius 4: its own closed pass, from angle 0 (6,3),
+// counter-clockwise (positive signed area, pi r^2 = 50.27).
+TEST(Dxf, CircleIsAClosedCounterClockwisePassFromAngleZero) {
+    const Program p = read_dxf_text(
+        entities_dxf("  0\nCIRCLE\n  8\n0\n 10\n2\n 20\n3\n 40\n4\n" + line_entity(20, 0, 30, 0)), "in.dxf");
+    ASSERT_EQ(p.passes.size(), 2u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_LE((s.front() - Vec3(6, 3, 0)).norm(), 1e-12);
+    EXPECT_LE((s.back() - s.front()).norm(), 1e-12);
+    EXPECT_LE(arc_part(s, 2, 3, 4, -1e300).first, tol::arc_to_cubic);
+    double area = 0.0;
+    Vec3 prev = s.front();
+    for (int i = 1; i <= 4000; ++i) {
+        const Vec3 q = s.eval(s.t_min() + (s.t_max() - s.t_min()) * i / 4000.0);
+        area += 0.5 * (prev.x() * q.y() - q.x() * prev.y());
+        prev = q;
+    }
+    EXPECT_NEAR(area, std::numbers::pi * 16.0, 1e-3);
+}
+
+// Extrusion (0,0,-1) mirrors the object coordinates (arbitrary axis
+// algorithm: OCS x = (-1,0,0), y = (0,1,0)): the arc centre (5,0), radius 5,
+// 0 to 180 degrees runs in WCS from (-10,0) through (-5,5) to (0,0).
+TEST(Dxf, ArcWithMirroredExtrusionIsMappedFromItsObjectCoordinates) {
+    const Program p =
+        read_dxf_text(entities_dxf(arc_entity(5, 0, 5, 0, 180, "210\n0\n220\n0\n230\n-1\n")), "in.dxf");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& s = p.passes[0].path;
+    EXPECT_LE((s.front() - Vec3(-10, 0, 0)).norm(), 1e-12);
+    EXPECT_LE((s.back() - Vec3(0, 0, 0)).norm(), 1e-12);
+    EXPECT_LE((s.eval(0.5 * (s.t_min() + s.t_max())) - Vec3(-5, 5, 0)).norm(), 1e-3);
+    EXPECT_LE(arc_part(s, -5, 0, 5, -1e300).first, tol::arc_to_cubic);
+}
+
+// The ARC's "0" group is line 17: 4 lines of section header, 12 of LINE.
+TEST(Dxf, ArcWithoutAPositiveRadiusIsAnErrorAtItsLine) {
+    EXPECT_EQ(parse_error_of(entities_dxf(line_entity(0, 0, 1, 0) + arc_entity(1, 1, 0, 0, 90))),
+              "in.dxf:17:1: error: ARC with radius 0, expected a radius > 0 (group 40)");
 }

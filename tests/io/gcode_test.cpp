@@ -417,7 +417,7 @@ TEST(GcodeBadInput, MissingCoordinates) {
     // 10 mm radius: 0.3 * 2 pi * 104094 * (10 / 1e-4)^(1/4) = 3489208.
     expect_error("G21\nG0 X0 Y0 Z0\nG3 J10 P104094 F100\n",
                  "t.ngc:3:1: error: arc of radius 10 mm over 104094 turn(s) needs at least 3489208 cubic pieces within "
-                 "0.0001 mm, expected at most 65536 (split it into shorter arcs)");
+                 "0.0001 mm, expected at most 16384 (split it into shorter arcs)");
     expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 P1\nG5.3\n",
                  "t.ngc:4:1: error: NURBS control point with only X, expected both X and Y");
     expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 Y2 P1\n",
