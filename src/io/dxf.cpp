@@ -593,12 +593,17 @@ public:
             sweep = std::fmod(value(51) - value(50), 360.0);
             if (sweep <= 0.0) sweep += 360.0;  // equal angles: the full circle
         }
+        const Vec3 centre = Vec3(value(10), value(20), value(30)) * scale_;
+        if (centre.cwiseAbs().maxCoeff() > tol::max_coordinate)  // before the work of a far-out arc
+            fail(file_, e.line,
+                 fmt::format("{} centre at a coordinate of {:.6g} mm, expected at most {:g} mm in magnitude", e.type,
+                             centre.cwiseAbs().maxCoeff(), tol::max_coordinate));
         Arc a;
-        a.center = Vec3(value(10), value(20), 0.0) * scale_;
+        a.center = Vec3(centre.x(), centre.y(), 0.0);
         a.radius = value(40) * scale_;
         a.start_angle = circle ? 0.0 : value(50) * degree;
         a.sweep = sweep * degree;
-        a.z_start = a.z_end = value(30) * scale_;
+        a.z_start = a.z_end = centre.z();
         BSpline s = [&] {
             try {
                 const BSpline ocs = arc_to_cubic(a, tol::arc_to_cubic, 3);

@@ -555,3 +555,8 @@ TEST(Dxf, ArcWithoutAPositiveRadiusIsAnErrorAtItsLine) {
     EXPECT_EQ(parse_error_of(entities_dxf(line_entity(0, 0, 1, 0) + arc_entity(1, 1, 0, 0, 90))),
               "in.dxf:17:1: error: ARC with radius 0, expected a radius > 0 (group 40)");
 }
+
+TEST(Dxf, ArcCentreBeyondMaxCoordinateIsAnErrorAtItsLine) {
+    EXPECT_EQ(parse_error_of(entities_dxf(arc_entity(2e6, 0, 1, 0, 90))),
+              "in.dxf:5:1: error: ARC centre at a coordinate of 2e+06 mm, expected at most 1e+06 mm in magnitude");
+}
