@@ -141,7 +141,9 @@ BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
         // and grow by at least half.
         const double predicted = static_cast<double>(spans) * std::pow(worst / target, 0.25) * 1.1;
         const long at_least = spans + std::max(1L, spans / 2);
-        spans = std::min({std::max(static_cast<long>(std::ceil(predicted)), at_least), 16 * spans, max_spans});
+        // (clamped as a double: a hopeless first try predicts beyond any long)
+        const auto aim = static_cast<long>(std::ceil(std::min(predicted, static_cast<double>(max_spans))));
+        spans = std::min({std::max(aim, at_least), 16 * spans, max_spans});
     }
 }
 

@@ -184,3 +184,10 @@ TEST(Arc, ArcsOverTheirPieceBoundAreRefusedWithTheirCount) {
     EXPECT_LE(s.span_count(), 16384u);
     EXPECT_GE(s.span_count(), 3u * 3600u);
 }
+
+TEST(Arc, HopelessRoundingIsRefusedWithoutOverflow) {
+    // Fuzz finding: a centre at 1e100 mm leaves the points nothing but
+    // rounding (ulp ~1e84), so the first try predicted ~1e23 pieces, beyond
+    // a long (undefined behaviour before the clamp).
+    EXPECT_THROW((void)arc_to_cubic(Arc{Vec3(1e100, 5, 0), 3.0, -pi / 2, pi}, 1e-4), tpsmooth::Unsupported);
+}
