@@ -1,5 +1,7 @@
 // smooth_optimal on noisy synthetic paths of 10^3 .. 10^6 control points
 // (issue 5 section 4: linear growth, 10^6 under 10 s on one core).
+#include <sys/resource.h>
+
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -28,6 +30,12 @@ void run_optimal(benchmark::State& state, int curvature_rounds) {
     state.counters["certified_mm"] = certified;
     // The result's bending energy: a faster solve must not stop higher.
     state.counters["energy"] = energy;
+    // Peak resident memory of the process so far (issue 5 asks for it): the
+    // sizes run in increasing order, so it is this size's peak or an earlier,
+    // smaller one's.
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
     state.SetComplexityN(state.range(0));
 }
