@@ -92,15 +92,14 @@ Vec3 Arc::point_at(double fraction) const {
 BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
     validate(arc, tolerance, dimension);
     const InterpolationEnds ends{tangent_at(arc, 0.0), tangent_at(arc, 1.0)};
-    const double needed = std::max(std::abs(arc.sweep) / (pi / 4.0),
-                                   spans_per_radian_lower * std::abs(arc.sweep) *
-                                       std::pow(arc.radius / tolerance, 0.25));
+    // |sweep| (r / tol)^(1/4): pieces are this times a per-radian constant.
+    const double scale = std::abs(arc.sweep) * std::pow(arc.radius / tolerance, 0.25);
+    const double needed = std::max(std::abs(arc.sweep) / (pi / 4.0), spans_per_radian_lower * scale);
     if (needed > static_cast<double>(max_spans))
         throw Unsupported(too_many_pieces(arc, tolerance, fmt::format("at least {:.0f}", std::ceil(needed))));
     // Start at the first estimate (and at most 45 degrees per span); grow
     // until the check passes.
-    const double first = std::max(needed, spans_per_radian_first * std::abs(arc.sweep) *
-                                              std::pow(arc.radius / tolerance, 0.25));
+    const double first = std::max(needed, spans_per_radian_first * scale);
     long spans = std::max(1L, std::min(max_spans, static_cast<long>(std::ceil(first))));
     double previous_worst = std::numeric_limits<double>::infinity();
     for (;;) {

@@ -609,9 +609,7 @@ public:
                 const BSpline ocs = arc_to_cubic(a, tol::arc_to_cubic, 3);
                 return normal == Vec3::UnitZ() ? ocs.with_dimension(dimension_of(ocs.control_points()))
                                                : transformed(ocs, ocs_to_wcs(normal));
-            } catch (const InvalidSpline& err) {
-                fail(file_, e.line, spline_message(std::string(e.type), err));
-            } catch (const Unsupported& err) {
+            } catch (const Error& err) {  // InvalidSpline, or Unsupported: too many pieces
                 fail(file_, e.line, spline_message(std::string(e.type), err));
             }
         }();

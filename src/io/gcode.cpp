@@ -10,8 +10,9 @@
 //   ((MSG, ...)), a block-delete line, and at a corner sharper than
 //   ReadOptions::break_angle_deg between the end tangent of one move and the
 //   start tangent of the next (the corner point ends one pass and starts the
-//   next; a G5.2 block is cut the same way between its Bezier spans), and at the writer's pass break line `(tpsmooth: pass break)`,
-//   which is dropped (the writer makes it again where passes meet).
+//   next; a G5.2 block is cut the same way between its Bezier spans), and at
+//   the writer's pass break line `(tpsmooth: pass break)`, which is dropped
+//   (the writer makes it again where passes meet).
 // - Blank lines, plain comment lines and zero-length moves inside a pass are
 //   absorbed by it (not reproduced by the writer); after the pass's last move
 //   they stay verbatim lines.

@@ -187,7 +187,15 @@ TEST(Arc, ArcsOverTheirPieceBoundAreRefusedWithTheirCount) {
 
 TEST(Arc, HopelessRoundingIsRefusedWithoutOverflow) {
     // Fuzz finding: a centre at 1e100 mm leaves the points nothing but
-    // rounding (ulp ~1e84), so the first try predicted ~1e23 pieces, beyond
-    // a long (undefined behaviour before the clamp).
-    EXPECT_THROW((void)arc_to_cubic(Arc{Vec3(1e100, 5, 0), 3.0, -pi / 2, pi}, 1e-4), tpsmooth::Unsupported);
+    // rounding (ulp ~1e84), so the first try (16 pieces: 0.37 pi (3e4)^(1/4)
+    // = 15.3) predicted ~1e23 pieces, beyond a long (undefined behaviour
+    // before the clamp; on x86 it became LONG_MIN and the second try had 24
+    // pieces). Clamped, the second try grows by the 16x cap: 256 pieces.
+    try {
+        (void)arc_to_cubic(Arc{Vec3(1e100, 5, 0), 3.0, -pi / 2, pi}, 1e-4);
+        FAIL() << "no throw";
+    } catch (const tpsmooth::Unsupported& e) {
+        EXPECT_NE(std::string(e.what()).find("mm with 256 pieces), expected a larger tolerance"), std::string::npos)
+            << e.what();
+    }
 }
