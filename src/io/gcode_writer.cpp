@@ -23,7 +23,12 @@
 // - 3-D passes, or style g1: G1 polylines; each Bezier segment is halved
 //   until the control points of every piece lie within `chord` of the
 //   piece's chord, so by the convex hull property the whole spline is within
-//   `chord` of the polyline.
+//   `chord` of the polyline, and until every edge of the piece's control
+//   polygon is within polyline_corner_deg / 2 of its chord. The second rule
+//   bounds the polyline's corners (see flatten) so that a pass reads back as
+//   one pass, its corners below the reader's break angle: where the path
+//   bends on a radius under ~0.26 mm the chord rule alone left corners of up
+//   to 72 degrees (a 5 um kink at chord 0.001 mm).
 // - Numbers: fixed point, trailing zeros trimmed, 10 decimals in mm and 12
 //   in inches (round trips keep the geometry to about 1e-10 mm); F with up to
 //   6 decimals.
@@ -34,6 +39,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <ostream>
 
 #include <fmt/core.h>
@@ -51,6 +57,11 @@ constexpr double safe_height = 5.0;       // mm above the highest point of the p
 constexpr double start_gap = 1e-6;        // mm: a pass not starting at the current point is reached by G1
 
 constexpr int mode_none = -1;
+
+// The largest corner of a written G1 polyline inside a pass: a third of the
+// reader's default break angle (30), so a pass reads back whole with any
+// --break-angle of 10 degrees or more.
+constexpr double polyline_corner_deg = 10.0;
 
 class PassWriter {
 public:
@@ -105,12 +116,30 @@ private:
         return (p - (a + t * d)).norm();
     }
 
+    // Whether every nonzero edge of the control polygon is within
+    // polyline_corner_deg / 2 of the chord. The tangent where two pieces meet
+    // is an edge of both (the last nonzero one of the first, the first of the
+    // second: the spline's tangent is continuous there), so the corner
+    // between their chords is at most half the bound on each side.
+    static bool straight_enough(const Bezier& b) {
+        const Vec3 chord = b.points.back() - b.points.front();
+        const double cn = chord.norm();
+        if (!(cn > 0)) return false;
+        const double cos_half = std::cos(0.5 * polyline_corner_deg * std::numbers::pi / 180.0);
+        for (std::size_t k = 1; k < b.points.size(); ++k) {
+            const Vec3 e = b.points[k] - b.points[k - 1];
+            const double en = e.norm();
+            if (en > 0 && e.dot(chord) < cos_half * en * cn) return false;
+        }
+        return true;
+    }
+
     void flatten(const Bezier& b, std::vector<Vec3>& out, int depth) const {
         double d = 0.0;
         for (std::size_t k = 1; k + 1 < b.points.size(); ++k)
             d = std::max(d, segment_distance(b.points[k], b.points.front(), b.points.back()));
         // 2^-40 of a segment is below any machine resolution: stop there.
-        if (d <= options_.chord || depth >= 40) {
+        if ((d <= options_.chord && straight_enough(b)) || depth >= 40) {
             out.push_back(b.points.back());
             return;
         }

@@ -333,6 +333,45 @@ TEST(GcodeWriter, ThreeDPassIsAG1PolylineWithinChord) {
     (void)back;
 }
 
+// Found by the gcode fuzz target: a 3-D pass with a kink of radius ~5 um was
+// written as a G1 polyline whose corners (up to 72 degrees at chord 0.001 mm)
+// exceeded the reader's 30 degree break angle, so one pass read back as
+// several. The writer now also halves pieces until their control polygon
+// stays within 5 degrees of the chord: corners of at most 10 degrees.
+TEST(GcodeWriter, ThreeDPolylineAroundATightKinkHasCornersOfAtMostTenDegrees) {
+    // A line, a quarter circle of radius 5 um (the cubic Bezier with handles
+    // 0.5523 r) and a line, at z = -1 but for the first point (a 3-D pass);
+    // the tangent is continuous.
+    const double r = 0.005, k = 0.5523 * r;
+    const std::vector<Vec3> cp{Vec3(-1, 0, -0.99),    Vec3(-2 / 3.0, 0, -1), Vec3(-1 / 3.0, 0, -1), Vec3(0, 0, -1),
+                               Vec3(k, 0, -1),      Vec3(r, r - k, -1),    Vec3(r, r, -1),        Vec3(r, 1 / 3.0, -1),
+                               Vec3(r, 2 / 3.0, -1), Vec3(r, 1, -1)};
+    Program p;
+    p.passes.emplace_back(BSpline(3, {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3}, cp, 3));
+    ASSERT_FALSE(p.passes[0].path.is_planar());
+    const std::string out = write(p, WriteOptions{.chord = 0.001});
+    std::vector<Vec3> pts{cp.front()};
+    std::istringstream lines(out);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.rfind("G1 X", 0) != 0) continue;
+        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
+        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
+    }
+    ASSERT_GE(pts.size(), 3u);
+    EXPECT_LT((pts.back() - cp.back()).norm(), 1e-9);
+    double worst = 0;
+    for (std::size_t i = 2; i < pts.size(); ++i) {
+        const Vec3 a = pts[i - 1] - pts[i - 2], b = pts[i] - pts[i - 1];
+        worst = std::max(worst, std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0)));
+    }
+    EXPECT_LE(worst * 180 / std::numbers::pi, 10.0);
+    EXPECT_GT(worst * 180 / std::numbers::pi, 5.0);  // not needlessly dense
+    // So it reads back as one pass at the default break angle (and at 10).
+    EXPECT_EQ(read(out).passes.size(), 1u);
+    EXPECT_EQ(read(out, ReadOptions{.break_angle_deg = 10}).passes.size(), 1u);
+}
+
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     // Given a pass followed by a modal (G1) retract "Z5".
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");
