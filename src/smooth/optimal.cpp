@@ -310,12 +310,21 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     int best_round = -1;
     bool all_converged = true;
 
+    const bool curvature_stage = o.curvature_rounds > 0 && p >= 2 && o.solver != OptimalSolver::admm;
     double barrier_t = 0.0;
     detail::BarrierWorkspace work;
     // One centring at a time, refining the pieces between centrings: finer
     // pieces' points are convex combinations of the coarser ones, so x stays
     // strictly feasible and the path goes on at the same t (no restart).
-    auto run_barrier = [&](const BandMatrix& h, const std::vector<double>& g, int max_iterations) {
+    // With refine_at_end, rows refined after the last centring are solved
+    // again. An energy stage without curvature rounds (its result is the
+    // answer: G-code programs, the scale benchmark) skips that: on the noisy
+    // 10^6 path it cost 11 of 39 Newton steps (re-centring 113 000 new rows,
+    // then one more centring) for an energy 0.03 % lower (6.01806 vs 6.02000;
+    // 10^5: 30 -> 27 steps, 4.22240 vs 4.22236). Before curvature rounds it
+    // is kept: they start from its point, and skipping it there lost case 1
+    // at R = 0.25 8.46 -> 8.10 % in average curvature.
+    auto run_barrier = [&](const BandMatrix& h, const std::vector<double>& g, int max_iterations, bool refine_at_end) {
         int adapts = 0, used = 0;
         while (true) {
             settings.max_centrings = 1;
@@ -329,7 +338,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 all_converged = false;
                 break;
             }
-            if (adapts < 6) {
+            if (adapts < 6 && (refine_at_end || !out.converged)) {
                 const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
                 if (pieces != rows.all_pieces()) {
                     rows = ConstraintRows(rows, pieces);
@@ -367,7 +376,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 rows = std::move(next);
             }
         } else {
-            run_barrier(h, g, o.max_iterations);
+            run_barrier(h, g, o.max_iterations, curvature_stage);
         }
         ++res.rounds;
         std::vector<double> q(pv);
@@ -483,7 +492,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // (half the cost of a plan on cases 1-2): at 1 mm and at 2 mm the plan of
     // case 1's result at R = 0.125 was 0.020 s short of the real one (a
     // fillet between samples), which let rounds past the cap.
-    if (o.curvature_rounds > 0 && p >= 2 && o.solver != OptimalSolver::admm) {
+    if (curvature_stage) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
         std::vector<double> q(pv.size());
@@ -549,7 +558,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             }
             run_barrier(qp.h, qp.g,
                         std::min(o.max_iterations, o.curvature_round_steps > 0 ? o.curvature_round_steps
-                                                                                 : o.curvature_max_iterations));
+                                                                                 : o.curvature_max_iterations),
+                        true);
             ++res.rounds;
             // A round that moved nothing has its start's plan and mean: no
             // second plan of the same path (a plan costs more than such a

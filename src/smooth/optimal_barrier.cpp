@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <fmt/core.h>
 
@@ -15,10 +16,17 @@
 namespace tpsmooth::smooth::detail {
 namespace {
 
+using tpsmooth::detail::assign_large;
+using tpsmooth::detail::reserve_large;
+
 // t <- 20 t per centring (B&V 11.3.3: 10..20 typical). Measured on the
 // noisy 10^3/10^4 benchmark paths: 10 -> 81/113 Newton steps, 20 with the
 // inexact centring below -> 63/52, 50 -> a centring that stalls.
 constexpr double barrier_growth = 20.0;
+
+// The primal-dual method evaluates its certified duality gap once the bound
+// 2 m mu is below this multiple of the stopping rule (see dual_bound).
+constexpr double certify_from = 10.0;
 // Centred when lambda^2 / 2 <= 1e-3 m: the suboptimality of an inexact centre
 // is about lambda^2 / t, a tenth of a percent of the gap bound m / t, so a
 // tighter centre buys nothing (B&V 11.3.3); an absolute 1e-4 cost 2x steps.
@@ -123,10 +131,7 @@ struct Kernel {
         // free it first and leave room for the next refinements, instead of
         // a doubling copy that holds both (the peak memory at 10^6 points).
         const std::size_t size = a.rows() * D;
-        if (y.capacity() < size) {
-            std::vector<double>().swap(y);
-            y.reserve(size + size / 4);
-        }
+        reserve_large(y, size, true);
         y.resize(size);
         for (std::size_t s = 0; s < a.spans(); ++s) span_rows(a, s, x.data(), &y[a.span_begin(s) * D]);
     }
@@ -209,6 +214,85 @@ struct Kernel {
             }
         }
         return alpha;
+    }
+
+    // A d of span sp into out (rn rows), the same bits as max_step's.
+    static void span_step_rows(const ConstraintRows& a, std::size_t sp, const double* d, double* out) {
+        if constexpr (D == 2) {
+            v2 bv[P1];
+            bezier_vectors(a, sp, d, bv);
+            const double* t = a.row_table(sp);
+            const std::size_t rn = a.span_end(sp) - a.span_begin(sp);
+            for (std::size_t l = 0; l < rn; ++l) {
+                const v2 av = row_of(&t[l * P1 * 2], bv);
+                std::memcpy(&out[l * D], &av, sizeof av);
+            }
+        } else {
+            span_rows(a, sp, d, out);
+        }
+    }
+
+    // The primal-dual step's multiplier change of a row (y: its current
+    // point, ad: A_r dx), from the linearized lambda s = mu.
+    static double dlambda(const double* y, const double* ad, double lambda, double mu, double r2) {
+        double yy = 0.0, yd = 0.0;
+        for (std::size_t c = 0; c < D; ++c) {
+            yy += y[c] * y[c];
+            yd += y[c] * ad[c];
+        }
+        const double s = r2 - yy;
+        return (mu - lambda * s + 2.0 * lambda * yd) / s;
+    }
+
+    // The primal-dual step lengths: the primal one as max_step's, the dual
+    // one the largest <= 1 (times 0.99) keeping every lambda > 0. A d is
+    // made span by span and not kept (step_update makes it again): one sweep
+    // of the rows reading y and lambda instead of four passes over y, A d
+    // and lambda (memory-bound at 10^6 points: 6 M rows, ~100 MB each).
+    static std::pair<double, double> step_lengths(const ConstraintRows& a, const std::vector<double>& y,
+                                                  const double* d, const std::vector<double>& lambda, double mu,
+                                                  double r2) {
+        double alpha = 1.0, reach = alpha / 0.99, alpha_d = 1.0;
+        double as[max_span_rows * D];
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            span_step_rows(a, sp, d, as);
+            for (std::size_t l = 0; l < rn; ++l) {
+                const double* yr = &y[(r0 + l) * D];
+                const double* ar = &as[l * D];
+                const double dl = dlambda(yr, ar, lambda[r0 + l], mu, r2);
+                if (dl < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r0 + l] / dl);
+                double yy = 0.0, yd = 0.0, dd = 0.0;
+                for (std::size_t c = 0; c < D; ++c) {
+                    yy += yr[c] * yr[c];
+                    yd += yr[c] * ar[c];
+                    dd += ar[c] * ar[c];
+                }
+                if (dd <= 0.0) continue;
+                if (yy + reach * (2.0 * yd + reach * dd) < r2) continue;
+                const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
+                alpha = std::min(alpha, 0.99 * root);
+                reach = alpha / 0.99;
+            }
+        }
+        return {alpha, alpha_d};
+    }
+
+    // lambda += alpha_d dlambda and y += alpha_p A d, row by row (dlambda
+    // from the rows before the step, as step_lengths took it).
+    static void step_update(const ConstraintRows& a, std::vector<double>& y, const double* d,
+                            std::vector<double>& lambda, double mu, double r2, double alpha_p, double alpha_d) {
+        double as[max_span_rows * D];
+        for (std::size_t sp = 0; sp < a.spans(); ++sp) {
+            const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
+            span_step_rows(a, sp, d, as);
+            for (std::size_t l = 0; l < rn; ++l) {
+                double* yr = &y[(r0 + l) * D];
+                const double* ar = &as[l * D];
+                lambda[r0 + l] += alpha_d * dlambda(yr, ar, lambda[r0 + l], mu, r2);
+                for (std::size_t c = 0; c < D; ++c) yr[c] += alpha_p * ar[c];
+            }
+        }
     }
 
     // grad = A^T (g_r y_r) and k += sum_r (w_r w_r^T) (x) M_r, M_r =
@@ -571,7 +655,12 @@ void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::siz
                  BarrierWorkspace& w) {
     const bool reuse = !w.lambda.empty() && w.lambda_pieces.size() == a.spans();
     if (reuse && w.lambda_pieces == a.all_pieces()) return;  // the same rows
-    std::vector<double> lambda(a.rows());
+    // Into the spare buffer, swapped in below: a refinement adds a few
+    // percent of rows, and a fresh vector per refinement cost a quarter of
+    // the page faults of a solve (tens of MB at 10^6 points).
+    std::vector<double>& lambda = w.lambda_spare;
+    reserve_large(lambda, a.rows(), true);
+    lambda.resize(a.rows());
     for (std::size_t sp = 0; sp < a.spans(); ++sp) {
         const std::size_t r0 = a.span_begin(sp), r1 = a.span_end(sp);
         if (reuse && w.lambda_pieces[sp] == a.pieces(sp)) {
@@ -592,7 +681,7 @@ void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::siz
         }
         for (std::size_t r = r0; r < r1; ++r) lambda[r] = std::max(mu * lambda[r], force * lambda[r] / inv_sum);
     }
-    w.lambda = std::move(lambda);
+    w.lambda.swap(lambda);
     w.lambda_pieces = a.all_pieces();
     w.lambda_offsets.resize(a.spans());
     for (std::size_t sp = 0; sp < a.spans(); ++sp) w.lambda_offsets[sp] = a.span_begin(sp);
@@ -612,15 +701,17 @@ void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::siz
 // The right-hand side is the primal barrier's gradient (t = 1 / mu), so
 // rhs^T dx / mu is its Newton decrement and the same centring rule and
 // growth apply; the step keeps every row strictly inside its ball (the
-// exact quadratic, Kernel::max_step, 0.99 of the way) and lambda > 0 (0.99
+// exact quadratic, Kernel::step_lengths, 0.99 of the way) and lambda > 0 (0.99
 // of the way), the two step lengths apart (one common length was blocked by
 // whichever was shorter: 95 steps on the noisy 10^4 path instead of 45).
 // Mehrotra's predictor-corrector (a mu cut per step) was tried first: a
 // full first step took mu down 100x while the dual residual, nonlinear in
 // lambda y, stayed, and the steps that followed were 1e-5 long.
-// Stops on a certified duality gap: q(lambda) = min_x L(x, lambda) bounds
-// f from below (weak duality), at the price of one more factorization of
-// W = H + 2 sum lambda A_r^T A_r once 2 m mu says the gap may be small.
+// Stops on a certified duality gap: q(lambda') = min_x L(x, lambda') bounds
+// f from below (weak duality) for any lambda' >= 0, at the price of two more
+// factorizations of W = H + 2 sum lambda' A_r^T A_r (lambda' = lambda, and
+// lambda with the rows far inside their ball dropped: dual_bound) once
+// 2 m mu says the gap may be within certify_from of the rule.
 template <std::size_t P, std::size_t D>
 AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, const std::vector<char>& fixed,
                              const ConstraintRows& a, const AdmmSettings& st, std::vector<double>& x, double& t,
@@ -632,14 +723,15 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     const std::size_t nd = n * dim;
     const double r2 = st.radius * st.radius;
     AdmmOutcome out;
-    if (x.size() != nd) x.assign(nd, 0.0);
+    if (x.size() != nd) assign_large(x, nd, 0.0);
     const double e0 = st.energy_offset;
     if (!(e0 > 0.0) || m == 0) {
         out.converged = true;
         return out;
     }
-    std::vector<double>&y = work.y, &ad = work.ad, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
+    std::vector<double>&y = work.y, &hx = work.hx, &grad = work.grad, &dx = work.dx, &hd = work.hd;
     std::vector<double>&rhs = work.rhs, &tmp = work.tmp;
+    for (std::vector<double>* v : {&hx, &grad, &dx, &hd, &rhs, &tmp}) reserve_large(*v, nd, true);
     dx.resize(nd);
     rhs.resize(nd);
     K::apply(a, x, y);
@@ -664,14 +756,24 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
             if (fixed[i])
                 for (std::size_t c = 0; c < dim; ++c) v[i * dim + c] = 0.0;
     };
-    // q(lambda) = -1/2 g^T W^-1 g - R^2 sum lambda, the fixed coordinates
-    // pinned (they are not variables). W is factored in k's storage: the
-    // next Newton step refills it anyway (one band matrix less, 16 doubles
-    // per control point in 2-D).
-    auto dual_bound = [&]() {
+    // q(lambda') = -1/2 g^T W^-1 g - R^2 sum lambda', W = H + 2 sum lambda'_r
+    // A_r^T A_r, the fixed coordinates pinned (they are not variables). W is
+    // factored in k's storage: the next Newton step refills it anyway (one
+    // band matrix less, 16 doubles per control point in 2-D). Any lambda' >= 0
+    // bounds f from below (weak duality); lambda itself is loose because
+    // every row far from its sphere still carries mu / s_r, R^2 mu / s_r in
+    // all, which grows with the row count. With `prune` the rows with
+    // s_r > R^2 / 2 (|y_r| < 0.71 R) get lambda'_r = 0: on the noisy 10^6 path
+    // the relative gap one centring before the stop was 0.00579 with lambda,
+    // 0.000931 pruned (10^5: 0.017 -> 0.00152). Pruning alone can be far
+    // worse (W near singular where no row holds a span: -1e27), so the rule
+    // takes the larger of the two.
+    auto dual_bound = [&](bool prune) {
         BandMatrix& wm = k;
+        auto kept = [&](double nn) { return !prune || r2 - nn <= 0.5 * r2; };
         fill_scaled(wm, h, 1.0, st.h_interleaved, dim);
-        K::grad_hess(a, y, [&](std::size_t r, double) { return RowWeights{0.0, 2.0 * lambda[r], 0.0}; }, tmp, wm);
+        K::grad_hess(a, y, [&](std::size_t r, double nn) { return RowWeights{0.0, kept(nn) ? 2.0 * lambda[r] : 0.0, 0.0}; },
+                     tmp, wm);
         pin_fixed(wm, fixed, dim);
         K::factor(wm);
         tmp.assign(g.begin(), g.end());
@@ -680,8 +782,13 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         K::solve(wm, tmp);
         double gwg = 0.0, lsum = 0.0;
         for (std::size_t i = 0; i < nd; ++i) gwg += rhs[i] * tmp[i];
-        for (std::size_t r = 0; r < m; ++r) lsum += lambda[r];
-        return -0.5 * gwg - r2 * lsum;
+        for (std::size_t r = 0; r < m; ++r) {
+            double nn = 0.0;
+            for (std::size_t c = 0; c < dim; ++c) nn += y[r * dim + c] * y[r * dim + c];
+            if (kept(nn)) lsum += lambda[r];
+        }
+        const double q = -0.5 * gwg - r2 * lsum;
+        return std::isfinite(q) ? q : -std::numeric_limits<double>::infinity();
     };
     const double newton_done = centring_tol(m);
     int steps = 0, centrings = 0;
@@ -709,30 +816,13 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
                 out.iterations = steps;
                 return out;
             }
-            const double alpha_p = K::max_step(a, y, dx.data(), r2, ad);
-            // dlambda twice (for its step length, then for the update)
-            // instead of two more vectors of one double per row (the noisy
-            // 10^6 path has 6-12 M rows).
-            auto dlambda = [&](std::size_t r) {
-                double yy = 0.0, yd = 0.0;
-                for (std::size_t c = 0; c < dim; ++c) {
-                    yy += y[r * dim + c] * y[r * dim + c];
-                    yd += y[r * dim + c] * ad[r * dim + c];
-                }
-                const double s = r2 - yy;
-                return (mu - lambda[r] * s + 2.0 * lambda[r] * yd) / s;
-            };
-            double alpha_d = 1.0;
-            for (std::size_t r = 0; r < m; ++r) {
-                const double dl = dlambda(r);
-                if (dl < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r] / dl);
-            }
-            for (std::size_t r = 0; r < m; ++r) lambda[r] += alpha_d * dlambda(r);
+            // The two step lengths apart (see above), then the update.
+            const auto [alpha_p, alpha_d] = K::step_lengths(a, y, dx.data(), lambda, mu, r2);
+            K::step_update(a, y, dx.data(), lambda, mu, r2, alpha_p, alpha_d);
             h.multiply(dx, hd, hd_dim);
             double fd = 0.0, dhd = 0.0;
             for (std::size_t i = 0; i < nd; ++i) fd += (hx[i] + g[i]) * dx[i], dhd += dx[i] * hd[i];
             for (std::size_t i = 0; i < nd; ++i) x[i] += alpha_p * dx[i], hx[i] += alpha_p * hd[i];
-            for (std::size_t i = 0; i < y.size(); ++i) y[i] += alpha_p * ad[i];
             f += alpha_p * fd + 0.5 * alpha_p * alpha_p * dhd;
             if (0.5 * dec <= newton_done) break;
         }
@@ -741,8 +831,10 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         out.energy = energy;
         const double scale = std::max(energy, 1e-8 * e0);
         out.dual = 2.0 * static_cast<double>(m) * mu / scale;
-        if (out.dual <= st.eps_energy) {
-            out.dual = 2.0 * (f - dual_bound()) / scale;
+        // 2 m mu overstates the gap (see dual_bound): the certified bound is
+        // worth its two factorizations from ten times the rule on.
+        if (out.dual <= certify_from * st.eps_energy) {
+            out.dual = 2.0 * (f - std::max(dual_bound(false), dual_bound(true))) / scale;
             if (out.dual <= st.eps_energy) {
                 out.converged = true;
                 break;

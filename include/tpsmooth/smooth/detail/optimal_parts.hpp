@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/detail/large_buffer.hpp"
 
 namespace tpsmooth::smooth::detail {
 
@@ -18,7 +19,7 @@ struct BandMatrix {
     std::size_t bw = 0;
     std::vector<double> a;
     BandMatrix() = default;
-    BandMatrix(std::size_t n_, std::size_t bw_) : n(n_), bw(bw_), a(n_ * (bw_ + 1), 0.0) {}
+    BandMatrix(std::size_t n_, std::size_t bw_) : n(n_), bw(bw_) { tpsmooth::detail::assign_large(a, n_ * (bw_ + 1), 0.0); }
     double& at(std::size_t i, std::size_t k) { return a[i * (bw + 1) + k]; }
     double at(std::size_t i, std::size_t k) const { return a[i * (bw + 1) + k]; }
     // A(i, j) += v for |i - j| <= bw (symmetric: the lower entry).
@@ -191,7 +192,8 @@ AdmmOutcome admm_solve(const BandMatrix& h, const std::vector<double>& g, const 
 // steps on the block-banded Hessian (bandwidth dim (p+1) - 1, coordinates
 // interleaved). settings.primal_dual (the optimizer's default): the rows'
 // multipliers are variables of their own (primal-dual barrier, workspace
-// lambda) and the stop is a certified duality gap <= eps_energy * E;
+// lambda) and the stop is a certified duality gap <= eps_energy * E (the
+// larger of two weak-duality bounds, see optimal_barrier.cpp);
 // otherwise the primal barrier (Armijo line search) stopping when the gap
 // bound 2 m / t falls below eps_energy * max(E, 1e-8 E(0)). Every iterate
 // is strictly feasible, so the rows hold at the end without back-off; some
@@ -209,7 +211,7 @@ struct BarrierWorkspace {
     BandMatrix k;
     // Primal-dual only: the multipliers of the rows (cleared for a new
     // problem), the pieces and row offsets they belong to, and scratch.
-    std::vector<double> lambda;
+    std::vector<double> lambda, lambda_spare;
     std::vector<int> lambda_pieces;
     std::vector<std::size_t> lambda_offsets;
     std::vector<double> rhs, tmp;
