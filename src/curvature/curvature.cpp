@@ -185,7 +185,11 @@ std::vector<double> precision_samples(const BSpline& s, int precision) {
     return out;
 }
 
-CurvatureStats curvature_stats(const BSpline& s, int precision) {
+namespace {
+
+// curvature_stats, and without with_maximum its average alone (the same
+// sums, bit for bit, at 5 of the 38 curvature evaluations per span).
+CurvatureStats stats(const BSpline& s, int precision, bool with_maximum) {
     check_precision(precision);
     CurvatureStats st;
     st.t_at_maximum = s.t_min();
@@ -231,14 +235,14 @@ CurvatureStats curvature_stats(const BSpline& s, int precision) {
         // sharp span must not crowd out the others.
         double span_best = -1.0;
         int span_i = 0;
-        for (int i = 0; i <= dense; ++i) {
+        for (int i = 0; with_maximum && i <= dense; ++i) {
             const double kappa = seg.kappa(static_cast<double>(i) / dense);
             if (kappa > span_best) {
                 span_best = kappa;
                 span_i = i;
             }
         }
-        offer(span_best, k, span_i);
+        if (with_maximum) offer(span_best, k, span_i);
         if (k + 2 + pp == knots.size()) {  // the last span: final end point once
             sum += seg.kappa(1.0);
             ++count;
@@ -289,5 +293,11 @@ CurvatureStats curvature_stats(const BSpline& s, int precision) {
     }
     return st;
 }
+
+}  // namespace
+
+CurvatureStats curvature_stats(const BSpline& s, int precision) { return stats(s, precision, true); }
+
+double curvature_average(const BSpline& s, int precision) { return stats(s, precision, false).average; }
 
 }  // namespace tpsmooth

@@ -54,6 +54,7 @@
 
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
@@ -120,7 +121,8 @@ BSpline refined(const BSpline& s, int k) {
 }
 
 std::vector<double> flatten(const BSpline& s, std::size_t dim) {
-    std::vector<double> v(s.size() * dim);
+    std::vector<double> v;
+    tpsmooth::detail::assign_large(v, s.size() * dim, 0.0);
     for (std::size_t i = 0; i < s.size(); ++i)
         for (std::size_t c = 0; c < dim; ++c) v[i * dim + c] = s.control_points()[i][static_cast<long>(c)];
     return v;
@@ -273,7 +275,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     const double radius = o.tolerance;
 
     OptimalResult res{{input, 0, 0.0, 0.0, 0.0, 0.0, false, ""}, 0.0, 0.0, 1.0, 0, -1};
-    res.curvature_avg_before = curvature_stats(input, o.precision).average;
+    res.curvature_avg_before = curvature_average(input, o.precision);
     res.curvature_avg_after = res.curvature_avg_before;
     res.energy_before = detail::bending_energy(basis);
     res.energy_after = res.energy_before;
@@ -298,7 +300,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     settings.eps_energy = 0.1 * o.accuracy;
     settings.primal_dual = o.solver == OptimalSolver::primal_dual;
 
-    std::vector<double> best_delta(n * dim, 0.0);
+    std::vector<double> best_delta;
+    tpsmooth::detail::assign_large(best_delta, n * dim, 0.0);
     double best_time = std::numeric_limits<double>::infinity();
     double best_kappa = std::numeric_limits<double>::infinity();
     // A negative exponent reweights toward the L1 norm of the curvature (the
@@ -360,6 +363,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         barrier_t = 0.0;  // a new objective: start the barrier path again
         work.lambda.clear();
         std::vector<double> g;
+        tpsmooth::detail::reserve_large(g, pv.size(), true);
         h.multiply(pv, g, dim);
         // P^T H P without the cancellation of P^T (H P) far from the origin;
         // with every weight 1 (round 0) it is the input's energy, taken above.
@@ -590,7 +594,8 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     }
 
     // Certificate and back-off: D(lambda Delta) = lambda D(Delta).
-    std::vector<Vec3> qpts(n);
+    std::vector<Vec3> qpts;
+    tpsmooth::detail::assign_large(qpts, n, Vec3(Vec3::Zero()));
     auto build = [&](double lambda) {
         for (std::size_t i = 0; i < n; ++i) {
             Vec3 v = basis.control_points()[i];
@@ -613,7 +618,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
         return res;
     }
     const double e_after = detail::bending_energy(q);
-    const double avg_after = curvature_stats(q, o.precision).average;  // once: the check and the report
+    const double avg_after = curvature_average(q, o.precision);  // once: the check and the report
     if (res.curvature_stage ? avg_after > res.curvature_avg_before : e_after > res.energy_before) {
         res.reverted = true;
         res.note = "the objective rose above the input's: input returned unchanged";

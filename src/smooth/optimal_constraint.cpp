@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "tpsmooth/detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/smooth/detail/optimal_parts.hpp"
 
@@ -22,7 +23,8 @@ ConstraintRows::ConstraintRows(const BSpline& basis, std::vector<int> pieces)
       spans_(nonempty_spans(basis)),
       pieces_(std::move(pieces)) {
     const std::size_t q = (p_ + 1) * (p_ + 1);
-    auto e = std::make_shared<std::vector<double>>(spans_.size() * q);
+    auto e = std::make_shared<std::vector<double>>();
+    tpsmooth::detail::assign_large(*e, spans_.size() * q, 0.0);
     for (std::size_t s = 0; s < spans_.size(); ++s) bezier_extraction(basis, spans_[s], &(*e)[s * q]);
     extraction_ = std::move(e);
     set_pieces();

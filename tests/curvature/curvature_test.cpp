@@ -187,6 +187,11 @@ TEST(CurvatureStats, AverageIsTheMeanOverThePrecisionSamples) {
                 const double mean = sum / static_cast<double>(ts.size());
                 EXPECT_NEAR(tpsmooth::curvature_stats(s, precision).average, mean, 1e-9 * mean)
                     << degree << " " << precision;
+                // The average alone: the same value against the same second
+                // method, and the very bits of curvature_stats' (the optimizer
+                // reports it in place of that).
+                EXPECT_NEAR(tpsmooth::curvature_average(s, precision), mean, 1e-9 * mean);
+                EXPECT_EQ(tpsmooth::curvature_average(s, precision), tpsmooth::curvature_stats(s, precision).average);
             }
         }
     }
