@@ -216,19 +216,22 @@ BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const
 }
 
 // More pieces where the constraint is active and the hull is loose; returns
-// the new piece counts (equal to the old ones when nothing changes).
-std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, std::size_t p,
-                              std::size_t dim, double radius) {
+// the new piece counts (equal to the old ones when nothing changes). y: the
+// rows A delta when the caller has them (the barrier keeps them; recomputing
+// them here was most of this sweep), else null.
+std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, const double* y,
+                              std::size_t p, std::size_t dim, double radius) {
     std::vector<int> pieces = rows.all_pieces();
     std::array<double, max_p1 * 3> b{};
     std::array<double, (max_pieces * max_degree + 1) * 3> ax{};  // one span's rows
     for (std::size_t s = 0; s < rows.spans(); ++s) {
         if (pieces[s] >= max_pieces) continue;
-        rows.span_rows(s, delta, dim, ax.data());
+        const double* span_y = y != nullptr ? y + rows.span_begin(s) * dim : ax.data();
+        if (y == nullptr) rows.span_rows(s, delta, dim, ax.data());
         double hull = 0.0;
         for (std::size_t r = 0; r < rows.span_end(s) - rows.span_begin(s); ++r) {
             double nn = 0.0;
-            for (std::size_t c = 0; c < dim; ++c) nn += ax[r * dim + c] * ax[r * dim + c];
+            for (std::size_t c = 0; c < dim; ++c) nn += span_y[r * dim + c] * span_y[r * dim + c];
             hull = std::max(hull, std::sqrt(nn));
         }
         // The shared first point of the next span is not in this span's rows.
@@ -342,7 +345,9 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 break;
             }
             if (adapts < 6 && (refine_at_end || !out.converged)) {
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                // barrier_solve leaves y = A x of these rows (empty when it had none).
+                const double* y = work.y.size() == rows.rows() * dim ? work.y.data() : nullptr;
+                const auto pieces = adapt_pieces(rows, state.x, y, p, dim, radius);
                 if (pieces != rows.all_pieces()) {
                     rows = ConstraintRows(rows, pieces);
                     ++adapts;
@@ -373,7 +378,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                 const auto out = detail::admm_solve(h, g, fixed, rows, dim, settings, state);
                 res.iterations += out.iterations;
                 all_converged = all_converged && out.converged;
-                const auto pieces = adapt_pieces(rows, state.x, p, dim, radius);
+                const auto pieces = adapt_pieces(rows, state.x, nullptr, p, dim, radius);
                 if (pieces == rows.all_pieces()) break;
                 ConstraintRows next(rows, pieces);
                 transfer(rows, next, state, dim, radius);

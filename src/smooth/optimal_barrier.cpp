@@ -560,6 +560,7 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
     if (x.size() != nd) x.assign(nd, 0.0);
     const double e0 = st.energy_offset;
     if (!(e0 > 0.0)) {
+        work.y.clear();  // the caller reads y as A x of these rows when it holds them
         out.converged = true;
         return out;
     }
@@ -726,6 +727,7 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     if (x.size() != nd) assign_large(x, nd, 0.0);
     const double e0 = st.energy_offset;
     if (!(e0 > 0.0) || m == 0) {
+        work.y.clear();  // the caller reads y as A x of these rows when it holds them
         out.converged = true;
         return out;
     }
