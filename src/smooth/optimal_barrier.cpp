@@ -515,15 +515,23 @@ struct Kernel {
 
 // k = t H on interleaved coordinates: h is one n x n block per coordinate,
 // or (interleaved) the whole (n dim) x (n dim) matrix.
+// Row by row, each row zeroed and written at once (one sweep of k, which is
+// 128 MB at 10^6 points in 2-D, instead of a fill and then a second pass).
 void fill_scaled(BandMatrix& k, const BandMatrix& h, double t, bool interleaved, std::size_t dim) {
-    std::fill(k.a.begin(), k.a.end(), 0.0);
+    const std::size_t w = k.bw + 1;
     if (interleaved) {
-        for (std::size_t i = 0; i < k.n; ++i)
-            for (std::size_t b = 0; b <= h.bw && b <= i; ++b) k.at(i, b) += t * h.at(i, b);
+        for (std::size_t i = 0; i < k.n; ++i) {
+            double* row = &k.a[i * w];
+            std::fill_n(row, w, 0.0);
+            for (std::size_t b = 0; b <= h.bw && b <= i; ++b) row[b] = t * h.at(i, b);
+        }
     } else {
         for (std::size_t i = 0; i < h.n; ++i)
-            for (std::size_t b = 0; b <= h.bw && b <= i; ++b)
-                for (std::size_t c = 0; c < dim; ++c) k.at(i * dim + c, b * dim) += t * h.at(i, b);
+            for (std::size_t c = 0; c < dim; ++c) {
+                double* row = &k.a[(i * dim + c) * w];
+                std::fill_n(row, w, 0.0);
+                for (std::size_t b = 0; b <= h.bw && b <= i; ++b) row[b * dim] = t * h.at(i, b);
+            }
     }
 }
 
