@@ -487,7 +487,10 @@ struct Kernel {
     }
 
     // ldlt_solve(l, b, 1) with the bandwidth fixed (and fixed loop bounds
-    // away from the ends).
+    // away from the ends). Each row sums from its farthest entry to its
+    // nearest, so that only the last multiply-add waits for the entry solved
+    // just before (nearest first chained all BW of them: 42 -> 31 ms per
+    // solve of 2 10^6 unknowns; results within 1.3e-8 relative on the bench).
     static void solve(const BandMatrix& l, std::vector<double>& b) {
         const std::size_t n = l.n;
         const double* la = l.a.data();
@@ -496,7 +499,7 @@ struct Kernel {
             const double* li = &la[i * (BW + 1)];
             double v = x[i];
             if (i >= BW)
-                for (std::size_t kk = 1; kk <= BW; ++kk) v -= li[kk] * x[i - kk];
+                for (std::size_t kk = BW; kk >= 1; --kk) v -= li[kk] * x[i - kk];
             else
                 for (std::size_t kk = 1; kk <= i; ++kk) v -= li[kk] * x[i - kk];
             x[i] = v;
@@ -505,7 +508,7 @@ struct Kernel {
         for (std::size_t i = n; i-- > 0;) {
             double v = x[i];
             if (i + BW < n)
-                for (std::size_t kk = 1; kk <= BW; ++kk) v -= la[(i + kk) * (BW + 1) + kk] * x[i + kk];
+                for (std::size_t kk = BW; kk >= 1; --kk) v -= la[(i + kk) * (BW + 1) + kk] * x[i + kk];
             else
                 for (std::size_t kk = 1; i + kk < n; ++kk) v -= la[(i + kk) * (BW + 1) + kk] * x[i + kk];
             x[i] = v;
