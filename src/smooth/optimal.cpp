@@ -388,6 +388,14 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             run_barrier(h, g, o.max_iterations, curvature_stage);
         }
         ++res.rounds;
+        const bool last_round = round == o.peak_rounds || o.peak_exponent == 0.0;
+        if (round == 0 && last_round) {
+            // The plain energy alone: nothing to compare it with, so no
+            // measure of it (0.8 s of the 10^6 benchmark path's ~10).
+            best_delta = state.x;
+            best_round = 0;
+            break;
+        }
         std::vector<double> q(pv);
         for (std::size_t i = 0; i < q.size(); ++i) q[i] += state.x[i];
         const PathMeasure after = measure(rows, q, p, dim, o);
@@ -404,7 +412,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
             best_delta = state.x;
             best_round = round;
         }
-        if (round == o.peak_rounds || o.peak_exponent == 0.0) break;
+        if (last_round) break;
         // IRLS toward the curvature peaks: the weight of a span follows the
         // largest curvature of it and its neighbours, relative to the mean.
         const double kref = std::max(after.kappa_mean, 1e-12);
