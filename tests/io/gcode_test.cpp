@@ -46,6 +46,19 @@ std::vector<std::string> verbatim_lines(const Program& p) {
 
 using tpsmooth::test::distance_to;
 
+// The points of a written program's `G1 X Y Z` lines, after `start`.
+std::vector<Vec3> g1_points(const std::string& out, const Vec3& start) {
+    std::vector<Vec3> pts{start};
+    std::istringstream lines(out);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.rfind("G1 X", 0) != 0) continue;
+        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
+        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
+    }
+    return pts;
+}
+
 // Given a program text, when it is read, then it throws ParseError with this message.
 void expect_error(const std::string& text, const std::string& what) {
     try {
@@ -306,14 +319,7 @@ TEST(GcodeWriter, ThreeDPassIsAG1PolylineWithinChord) {
     // Every written point is on the spline; the spline is within chord of
     // the polyline (midpoints of consecutive written points, checked densely).
     const Program back = read(out, ReadOptions{.break_angle_deg = 180});
-    std::vector<Vec3> pts{Vec3(0, 0, 0)};  // the pass starts at the current point
-    std::istringstream lines(out);
-    std::string line;
-    while (std::getline(lines, line)) {
-        if (line.rfind("G1 X", 0) != 0) continue;
-        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
-        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
-    }
+    const std::vector<Vec3> pts = g1_points(out, Vec3(0, 0, 0));  // the pass starts at the current point
     ASSERT_GT(pts.size(), 10u);
     const BSpline& s = p.passes[0].path;
     for (const Vec3& q : pts) EXPECT_LT(distance_to(s, q), 1e-9);
@@ -350,14 +356,7 @@ TEST(GcodeWriter, ThreeDPolylineAroundATightKinkHasCornersOfAtMostTenDegrees) {
     p.passes.emplace_back(BSpline(3, {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3}, cp, 3));
     ASSERT_FALSE(p.passes[0].path.is_planar());
     const std::string out = write(p, WriteOptions{.chord = 0.001});
-    std::vector<Vec3> pts{cp.front()};
-    std::istringstream lines(out);
-    std::string line;
-    while (std::getline(lines, line)) {
-        if (line.rfind("G1 X", 0) != 0) continue;
-        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
-        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
-    }
+    const std::vector<Vec3> pts = g1_points(out, cp.front());
     ASSERT_GE(pts.size(), 3u);
     EXPECT_LT((pts.back() - cp.back()).norm(), 1e-9);
     double worst = 0;
