@@ -124,7 +124,13 @@ private:
     static bool straight_enough(const Bezier& b) {
         const Vec3 chord = b.points.back() - b.points.front();
         const double cn = chord.norm();
-        if (!(cn > 0)) return false;
+        if (!(cn > 0)) {
+            // A piece that does not move has no direction to bend (and
+            // halving it would never change that: 2^40 pieces); a closed
+            // loop is halved until its pieces have a chord.
+            return std::all_of(b.points.begin(), b.points.end(),
+                               [&](const Vec3& q) { return q == b.points.front(); });
+        }
         const double cos_half = std::cos(0.5 * polyline_corner_deg * std::numbers::pi / 180.0);
         for (std::size_t k = 1; k < b.points.size(); ++k) {
             const Vec3 e = b.points[k] - b.points[k - 1];

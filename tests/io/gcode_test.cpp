@@ -371,6 +371,24 @@ TEST(GcodeWriter, ThreeDPolylineAroundATightKinkHasCornersOfAtMostTenDegrees) {
     EXPECT_EQ(read(out, ReadOptions{.break_angle_deg = 10}).passes.size(), 1u);
 }
 
+TEST(GcodeWriter, ThreeDPolylineOfAPieceThatDoesNotMoveIsOnePoint) {
+    // A Bezier segment whose control points coincide has no chord and no
+    // direction: halving it can never make it straight, so it is taken
+    // whole, not split 2^40 times (the test would not end).
+    const Vec3 a(1, 2, -1), b(3, 2, -1.5);
+    Program p;
+    p.passes.emplace_back(BSpline(3, {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3},
+                                  {Vec3(0, 0, 0), Vec3(1 / 3.0, 2 / 3.0, -1 / 3.0), Vec3(2 / 3.0, 4 / 3.0, -2 / 3.0), a,
+                                   a, a, a, Vec3(5 / 3.0, 2, -7 / 6.0), Vec3(7 / 3.0, 2, -4 / 3.0), b},
+                                  3));
+    const std::vector<Vec3> pts = g1_points(write(p, WriteOptions{.chord = 0.001}), Vec3(0, 0, 0));
+    // Two straight segments and the point between: 0 -> a, a (again), a -> b.
+    ASSERT_EQ(pts.size(), 4u);
+    EXPECT_LT((pts[1] - a).norm(), 1e-9);
+    EXPECT_LT((pts[2] - a).norm(), 1e-9);
+    EXPECT_LT((pts[3] - b).norm(), 1e-9);
+}
+
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     // Given a pass followed by a modal (G1) retract "Z5".
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");

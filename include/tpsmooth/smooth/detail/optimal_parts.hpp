@@ -207,7 +207,7 @@ AdmmOutcome barrier_solve(const BandMatrix& h, const std::vector<double>& g, con
 // the band matrix), kept by a caller that solves many times on paths of the
 // same size: no allocation (nor first-touch page faults) per call.
 struct BarrierWorkspace {
-    std::vector<double> y, ad, hx, grad, dx, hd;  // ad: A dx of the current Newton step
+    std::vector<double> y, ad, hx, grad, dx, hd;  // y = A x; ad: A dx of the step (primal barrier only)
     BandMatrix k;
     // Primal-dual only: the multipliers of the rows (cleared for a new
     // problem), the pieces and row offsets they belong to, and scratch.
