@@ -62,6 +62,10 @@ constexpr int mode_none = -1;
 // reader's default break angle (30), so a pass reads back whole with any
 // --break-angle of 10 degrees or more.
 constexpr double polyline_corner_deg = 10.0;
+// mm: pieces of a G1 polyline smaller than this are not halved for their
+// corners (1 nm, 10^4 times the written resolution; a 5 um kink's pieces
+// are 0.9 um).
+constexpr double min_polyline_piece = 1e-6;
 
 class PassWriter {
 public:
@@ -124,13 +128,7 @@ private:
     static bool straight_enough(const Bezier& b) {
         const Vec3 chord = b.points.back() - b.points.front();
         const double cn = chord.norm();
-        if (!(cn > 0)) {
-            // A piece that does not move has no direction to bend (and
-            // halving it would never change that: 2^40 pieces); a closed
-            // loop is halved until its pieces have a chord.
-            return std::all_of(b.points.begin(), b.points.end(),
-                               [&](const Vec3& q) { return q == b.points.front(); });
-        }
+        if (!(cn > 0)) return false;  // a closed loop: halved until its pieces have a chord
         const double cos_half = std::cos(0.5 * polyline_corner_deg * std::numbers::pi / 180.0);
         for (std::size_t k = 1; k < b.points.size(); ++k) {
             const Vec3 e = b.points[k] - b.points[k - 1];
@@ -141,11 +139,16 @@ private:
     }
 
     void flatten(const Bezier& b, std::vector<Vec3>& out, int depth) const {
-        double d = 0.0;
+        double d = 0.0, extent = 0.0;
         for (std::size_t k = 1; k + 1 < b.points.size(); ++k)
             d = std::max(d, segment_distance(b.points[k], b.points.front(), b.points.back()));
-        // 2^-40 of a segment is below any machine resolution: stop there.
-        if ((d <= options_.chord && straight_enough(b)) || depth >= 40) {
+        for (const Vec3& q : b.points) extent = std::max(extent, (q - b.points.front()).norm());
+        // A piece within min_polyline_piece of its start is taken whole
+        // whatever its directions: one that does not move has none (halving
+        // it would never change that: 2^40 pieces), and at a cusp the corner
+        // rule would halve down to moves that the 10 decimals written cannot
+        // orient. 2^-40 of a segment is below any machine resolution too.
+        if ((d <= options_.chord && (extent < min_polyline_piece || straight_enough(b))) || depth >= 40) {
             out.push_back(b.points.back());
             return;
         }

@@ -5,6 +5,7 @@
 
 #include "support/distance.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -387,6 +388,34 @@ TEST(GcodeWriter, ThreeDPolylineOfAPieceThatDoesNotMoveIsOnePoint) {
     EXPECT_LT((pts[1] - a).norm(), 1e-9);
     EXPECT_LT((pts[2] - a).norm(), 1e-9);
     EXPECT_LT((pts[3] - b).norm(), 1e-9);
+}
+
+TEST(GcodeWriter, ThreeDPolylineStopsHalvingAtACuspAboveTheWrittenResolution) {
+    // r(t) = (u^2, u^3, 0.2 u^2), u = t - 1/3: a cusp (r' = 0) at t = 1/3,
+    // which no halving reaches. The corner rule halves the pieces around it
+    // only while they are 1 nm or more across: without that floor they went
+    // down to 2^-40 of the segment (moves of ~1e-12 mm, which 10 decimals
+    // cannot orient).
+    auto bezier_of = [](double a0, double a1, double a2, double a3) {  // power form -> Bezier ordinates
+        return std::array<double, 4>{a0, a0 + a1 / 3, a0 + 2 * a1 / 3 + a2 / 3, a0 + a1 + a2 + a3};
+    };
+    const auto x = bezier_of(1.0 / 9, -2.0 / 3, 1, 0), y = bezier_of(-1.0 / 27, 1.0 / 3, -1, 1);
+    std::vector<Vec3> cp;
+    for (std::size_t i = 0; i < 4; ++i) cp.emplace_back(x[i], y[i], 0.2 * x[i]);
+    Program p;
+    p.passes.emplace_back(BSpline(3, {0, 0, 0, 0, 1, 1, 1, 1}, cp, 3));
+    ASSERT_FALSE(p.passes[0].path.is_planar());
+    const std::vector<Vec3> pts = g1_points(write(p, WriteOptions{.chord = 0.001}), cp.front());
+    ASSERT_GT(pts.size(), 10u);
+    EXPECT_LT(pts.size(), 200u);
+    double shortest = 1e300;
+    for (std::size_t i = 1; i < pts.size(); ++i) shortest = std::min(shortest, (pts[i] - pts[i - 1]).norm());
+    EXPECT_GT(shortest, 1e-8);
+    // Every written point is on the curve: y^2 = x^3 and z = 0.2 x.
+    for (const Vec3& q : pts) {
+        EXPECT_NEAR(q.y() * q.y(), q.x() * q.x() * q.x(), 1e-9);
+        EXPECT_NEAR(q.z(), 0.2 * q.x(), 1e-9);
+    }
 }
 
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
