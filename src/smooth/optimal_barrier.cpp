@@ -76,8 +76,8 @@ struct Kernel {
                 ev[q][k] = v2{e[q * P1 + 2 * k], 2 * k + 1 < P1 ? e[q * P1 + 2 * k + 1] : 0.0};
     }
 
-    // The rows of span s of A x into out (ConstraintRows::apply's loops):
-    // the line search recomputes A dx span by span instead of storing it.
+    // The rows of span s of A x into out (ConstraintRows::apply's loops);
+    // the primal-dual step makes A dx with it span by span, never storing it.
     static void span_rows(const ConstraintRows& a, std::size_t s, const double* x, double* out) {
         const double* t = a.row_table(s);
         const std::size_t rn = a.span_end(s) - a.span_begin(s);
@@ -165,11 +165,35 @@ struct Kernel {
         return true;
     }
 
+    // A row's |y|^2, y . ad and |ad|^2 (y: its point, ad: A_r d).
+    struct RowDots {
+        double yy = 0.0, yd = 0.0, dd = 0.0;
+    };
+    static RowDots dots(const double* y, const double* ad) {
+        RowDots q;
+        for (std::size_t c = 0; c < D; ++c) {
+            q.yy += y[c] * y[c];
+            q.yd += y[c] * ad[c];
+            q.dd += ad[c] * ad[c];
+        }
+        return q;
+    }
+
+    // alpha lowered to 0.99 of the step at which the row leaves the ball
+    // (|y + alpha ad|^2 = R^2, a quadratic in alpha), when that comes before
+    // reach = alpha / 0.99; the root is needed only then.
+    static void limit_step(const RowDots& q, double r2, double& alpha, double& reach) {
+        if (q.dd <= 0.0) return;
+        if (q.yy + reach * (2.0 * q.yd + reach * q.dd) < r2) return;
+        const double root = (-q.yd + std::sqrt(std::max(q.yd * q.yd + q.dd * (r2 - q.yy), 0.0))) / q.dd;
+        alpha = std::min(alpha, 0.99 * root);
+        reach = alpha / 0.99;
+    }
+
     // ad = A d, and the largest alpha <= 1 (times 0.99) keeping every row of
-    // y + alpha ad inside the ball: a quadratic in alpha per row, whose root
-    // is needed only when the row would leave the ball before the current
-    // alpha. ad is kept for the line search and the update: one sweep of
-    // the subdivision per Newton step instead of three (memory for speed).
+    // y + alpha ad inside the ball. ad is kept for the primal barrier's line
+    // search and update: one sweep of the subdivision per Newton step instead
+    // of three (memory for speed).
     static double max_step(const ConstraintRows& a, const std::vector<double>& y, const double* d, double r2,
                            std::vector<double>& ad) {
         if (ad.capacity() < y.size()) {
@@ -180,68 +204,18 @@ struct Kernel {
         double alpha = 1.0, reach = alpha / 0.99;
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            double* as = &ad[r0 * D];
-            v2 bv[P1];
-            if constexpr (D == 2)
-                bezier_vectors(a, sp, d, bv);
-            else
-                span_rows(a, sp, d, as);
-            const double* t = a.row_table(sp);
-            for (std::size_t l = 0; l < rn; ++l) {
-                double yy = 0.0, yd = 0.0, dd = 0.0;
-                if constexpr (D == 2) {
-                    const v2 yv = load2(&y[(r0 + l) * D]), av = row_of(&t[l * P1 * 2], bv);
-                    std::memcpy(&as[l * D], &av, sizeof av);
-                    const v2 a2 = av * av;
-                    dd = a2[0] + a2[1];
-                    if (dd <= 0.0) continue;
-                    const v2 y2 = yv * yv, ya = yv * av;
-                    yy = y2[0] + y2[1];
-                    yd = ya[0] + ya[1];
-                } else {
-                    for (std::size_t c = 0; c < D; ++c) {
-                        const double yc = y[(r0 + l) * D + c], ac = as[l * D + c];
-                        yy += yc * yc;
-                        yd += yc * ac;
-                        dd += ac * ac;
-                    }
-                    if (dd <= 0.0) continue;
-                }
-                if (yy + reach * (2.0 * yd + reach * dd) < r2) continue;
-                const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
-                alpha = std::min(alpha, 0.99 * root);
-                reach = alpha / 0.99;
-            }
+            span_rows(a, sp, d, &ad[r0 * D]);
+            for (std::size_t l = 0; l < rn; ++l)
+                limit_step(dots(&y[(r0 + l) * D], &ad[(r0 + l) * D]), r2, alpha, reach);
         }
         return alpha;
     }
 
-    // A d of span sp into out (rn rows), the same bits as max_step's.
-    static void span_step_rows(const ConstraintRows& a, std::size_t sp, const double* d, double* out) {
-        if constexpr (D == 2) {
-            v2 bv[P1];
-            bezier_vectors(a, sp, d, bv);
-            const double* t = a.row_table(sp);
-            const std::size_t rn = a.span_end(sp) - a.span_begin(sp);
-            for (std::size_t l = 0; l < rn; ++l) {
-                const v2 av = row_of(&t[l * P1 * 2], bv);
-                std::memcpy(&out[l * D], &av, sizeof av);
-            }
-        } else {
-            span_rows(a, sp, d, out);
-        }
-    }
-
-    // The primal-dual step's multiplier change of a row (y: its current
-    // point, ad: A_r dx), from the linearized lambda s = mu.
-    static double dlambda(const double* y, const double* ad, double lambda, double mu, double r2) {
-        double yy = 0.0, yd = 0.0;
-        for (std::size_t c = 0; c < D; ++c) {
-            yy += y[c] * y[c];
-            yd += y[c] * ad[c];
-        }
-        const double s = r2 - yy;
-        return (mu - lambda * s + 2.0 * lambda * yd) / s;
+    // The primal-dual step's multiplier change of a row, from the linearized
+    // lambda s = mu.
+    static double dlambda(const RowDots& q, double lambda, double mu, double r2) {
+        const double s = r2 - q.yy;
+        return (mu - lambda * s + 2.0 * lambda * q.yd) / s;
     }
 
     // The primal-dual step lengths: the primal one as max_step's, the dual
@@ -256,23 +230,12 @@ struct Kernel {
         double as[max_span_rows * D];
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            span_step_rows(a, sp, d, as);
+            span_rows(a, sp, d, as);
             for (std::size_t l = 0; l < rn; ++l) {
-                const double* yr = &y[(r0 + l) * D];
-                const double* ar = &as[l * D];
-                const double dl = dlambda(yr, ar, lambda[r0 + l], mu, r2);
+                const RowDots q = dots(&y[(r0 + l) * D], &as[l * D]);
+                const double dl = dlambda(q, lambda[r0 + l], mu, r2);
                 if (dl < 0.0) alpha_d = std::min(alpha_d, -0.99 * lambda[r0 + l] / dl);
-                double yy = 0.0, yd = 0.0, dd = 0.0;
-                for (std::size_t c = 0; c < D; ++c) {
-                    yy += yr[c] * yr[c];
-                    yd += yr[c] * ar[c];
-                    dd += ar[c] * ar[c];
-                }
-                if (dd <= 0.0) continue;
-                if (yy + reach * (2.0 * yd + reach * dd) < r2) continue;
-                const double root = (-yd + std::sqrt(std::max(yd * yd + dd * (r2 - yy), 0.0))) / dd;
-                alpha = std::min(alpha, 0.99 * root);
-                reach = alpha / 0.99;
+                limit_step(q, r2, alpha, reach);
             }
         }
         return {alpha, alpha_d};
@@ -285,11 +248,11 @@ struct Kernel {
         double as[max_span_rows * D];
         for (std::size_t sp = 0; sp < a.spans(); ++sp) {
             const std::size_t r0 = a.span_begin(sp), rn = a.span_end(sp) - r0;
-            span_step_rows(a, sp, d, as);
+            span_rows(a, sp, d, as);
             for (std::size_t l = 0; l < rn; ++l) {
                 double* yr = &y[(r0 + l) * D];
                 const double* ar = &as[l * D];
-                lambda[r0 + l] += alpha_d * dlambda(yr, ar, lambda[r0 + l], mu, r2);
+                lambda[r0 + l] += alpha_d * dlambda(dots(yr, ar), lambda[r0 + l], mu, r2);
                 for (std::size_t c = 0; c < D; ++c) yr[c] += alpha_p * ar[c];
             }
         }

@@ -33,7 +33,8 @@ struct CurvatureStats {
 // every span densely and refining the best sample (golden-section search).
 CurvatureStats curvature_stats(const BSpline& s, int precision = 5);
 // curvature_stats(s, precision).average, bit for bit, without the search for
-// the maximum (7x less work: the optimizer's report at 10^6 spans).
+// the maximum (5 of its 38 curvature evaluations per span: the optimizer's
+// report at 10^6 spans).
 double curvature_average(const BSpline& s, int precision = 5);
 
 }  // namespace tpsmooth
