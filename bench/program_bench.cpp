@@ -34,6 +34,29 @@ void BM_ProgramParse(benchmark::State& state) {
     state.counters["peak_MiB"] = peak_rss_mib();
 }
 
+// One G5.2 NURBS block of n points, each written three times (a cusp, so a
+// corner the reader cuts the block at): the cuts must cost O(n) together,
+// not a copy of the rest of the block at each (issue 6, whole programs).
+std::string cusped_nurbs_block(std::size_t n) {
+    std::ostringstream out;
+    out << "G21 G90 G64 P0.01\nG0 X0 Y0\nG1 F1000 X0 Y0\nG5.2 X0 Y0 P1 L4\n";
+    for (std::size_t i = 1; i < n; ++i)
+        for (int k = 0; k < 3; ++k) out << 'X' << i << " Y" << (i % 2) << " P1\n";
+    out << "G5.3\nM2\n";
+    return out.str();
+}
+
+void BM_ProgramParseCuspedNurbs(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const std::string text = cusped_nurbs_block(n);
+    for (auto _ : state) {
+        const auto p = tpsmooth::io::read_gcode(text, "cusps.ngc");
+        benchmark::DoNotOptimize(p.passes.data());
+    }
+    state.SetComplexityN(state.range(0));
+    state.counters["points/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_ProgramSmooth(benchmark::State& state) {
     const auto n = static_cast<std::size_t>(state.range(0));
     const int jobs = static_cast<int>(state.range(1));
@@ -77,6 +100,7 @@ void BM_ProgramEndToEnd(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ProgramParse)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProgramParseCuspedNurbs)->RangeMultiplier(10)->Range(1000, 100000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 BENCHMARK(BM_ProgramSmooth)
     ->Args({10000, 1})
     ->Args({10000, 2})

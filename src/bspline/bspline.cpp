@@ -192,6 +192,52 @@ std::pair<BSpline, BSpline> BSpline::split_at(double u) const {
             BSpline(degree_, std::move(right_knots), std::move(right_points), dimension_)};
 }
 
+std::vector<BSpline> BSpline::split_at_each(std::span<const double> cuts) const {
+    for (std::size_t j = 0; j < cuts.size(); ++j) {
+        if (!(cuts[j] > t_min() && cuts[j] < t_max()))
+            throw InvalidSpline(fmt::format("split at {}, expected a value strictly inside ({}, {})", cuts[j],
+                                            t_min(), t_max()));
+        if (j > 0 && !(cuts[j] > cuts[j - 1]))
+            throw InvalidSpline(fmt::format("split {} at {} <= split {} at {}, expected increasing parameters", j,
+                                            cuts[j], j - 1, cuts[j - 1]));
+    }
+    std::vector<double> extra;
+    for (const double u : cuts)
+        for (int m = multiplicity(knots_, u); m < degree_; ++m) extra.push_back(u);
+    const BSpline c = refine(extra);
+    const auto& k = c.knots_;
+    const auto& p = c.points_;
+    const auto d = static_cast<std::size_t>(degree_);
+    // As in split_at: cut u occupies k[first .. first + degree - 1] and the
+    // curve passes through p[first - 1] there, the point both pieces share.
+    std::vector<BSpline> pieces;
+    pieces.reserve(cuts.size() + 1);
+    std::size_t from = 0;  // `first` of the previous cut (0: the start)
+    auto search = k.begin();
+    for (std::size_t j = 0; j <= cuts.size(); ++j) {
+        const bool last = j == cuts.size();
+        std::size_t to = k.size();
+        if (!last) {
+            search = std::lower_bound(search, k.end(), cuts[j]);
+            to = static_cast<std::size_t>(search - k.begin());
+        }
+        std::vector<double> knots;
+        if (j > 0) knots.assign(d + 1, cuts[j - 1]);
+        const std::size_t knot_begin = j > 0 ? from + d : 0;
+        const std::size_t knot_end = last ? k.size() : to + d;
+        knots.insert(knots.end(), k.begin() + static_cast<std::ptrdiff_t>(knot_begin),
+                     k.begin() + static_cast<std::ptrdiff_t>(knot_end));
+        if (!last) knots.push_back(cuts[j]);
+        const std::size_t point_begin = j > 0 ? from - 1 : 0;
+        const std::size_t point_end = last ? p.size() : to;
+        std::vector<Vec3> points(p.begin() + static_cast<std::ptrdiff_t>(point_begin),
+                                 p.begin() + static_cast<std::ptrdiff_t>(point_end));
+        pieces.emplace_back(degree_, std::move(knots), std::move(points), dimension_);
+        from = to;
+    }
+    return pieces;
+}
+
 BSpline BSpline::refine(std::span<const double> extra) const {
     if (extra.empty()) return *this;
     for (std::size_t j = 0; j < extra.size(); ++j) {

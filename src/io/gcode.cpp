@@ -143,21 +143,18 @@ std::vector<BSpline> cut_at_corners(const BSpline& s, double break_angle_deg) {
         return std::all_of(b.points.begin(), b.points.end(),
                            [&](const Vec3& p) { return (p - b.points.front()).norm() < tol::same_point; });
     };
-    std::vector<BSpline> pieces;
-    BSpline rest = s;
+    std::vector<double> cuts;
     const Bezier* before = nullptr;  // the last span that moves
     for (const Bezier& span : spans) {
         if (degenerate(span)) continue;
         if (before != nullptr && turning_angle_deg(polygon_direction(before->points, false),
-                                                   polygon_direction(span.points, true)) > break_angle_deg) {
-            auto [left, right] = rest.split_at(before->t1);
-            pieces.push_back(std::move(left));
-            rest = std::move(right);
-        }
+                                                   polygon_direction(span.points, true)) > break_angle_deg)
+            cuts.push_back(before->t1);
         before = &span;
     }
-    pieces.push_back(std::move(rest));
-    return pieces;
+    // One refinement for all cuts: a block of 12 000 cusps took 1.5 s
+    // splitting at each in turn (the rest copied at every cut).
+    return s.split_at_each(cuts);
 }
 
 Vec3 start_tangent(const Piece& piece) {

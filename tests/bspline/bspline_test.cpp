@@ -240,6 +240,58 @@ TEST(BSpline, SplitPiecesAreTheCurveOnTheirRanges) {
     });
 }
 
+TEST(BSpline, SplitAtEachGivesThePiecesOfSplittingAtEachCutInTurn) {
+    // Second method: split_at at each cut in turn, on the rest. Cuts at
+    // breakpoints (where multiplicity may already be the degree) and
+    // anywhere, several per spline.
+    for_random_splines(kSeed + 12, 1, [](const BSpline& s, std::mt19937& rng) {
+        const auto bp = s.breakpoints();
+        std::uniform_real_distribution<double> at(s.t_min(), s.t_max());
+        std::vector<double> cuts;
+        for (std::size_t i = 1; i + 1 < bp.size(); ++i)
+            if (rng() % 2) cuts.push_back(bp[i]);
+        for (int i = 0; i < 3; ++i) cuts.push_back(at(rng));
+        std::sort(cuts.begin(), cuts.end());
+        cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+        std::erase_if(cuts, [&](double u) { return !(u > s.t_min() && u < s.t_max()); });
+        const std::vector<BSpline> pieces = s.split_at_each(cuts);
+        ASSERT_EQ(pieces.size(), cuts.size() + 1);
+        BSpline rest = s;
+        for (std::size_t j = 0; j <= cuts.size(); ++j) {
+            BSpline expected = rest;
+            if (j < cuts.size()) {
+                auto [left, right] = rest.split_at(cuts[j]);
+                expected = std::move(left);
+                rest = std::move(right);
+            }
+            EXPECT_EQ(pieces[j].knots(), expected.knots());
+            ASSERT_EQ(pieces[j].size(), expected.size());
+            for (std::size_t i = 0; i < expected.size(); ++i)
+                EXPECT_LT((pieces[j].control_points()[i] - expected.control_points()[i]).norm(), 1e-12);
+            EXPECT_EQ(pieces[j].dimension(), s.dimension());
+        }
+    });
+}
+
+TEST(BSpline, SplitAtEachOfTheCuspIsSplitAt) {
+    // The hand-computed example below, through the one-refinement path.
+    const BSpline s(3, {0, 0, 0, 0, 1, 2, 2, 2, 2},
+                    {Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(2, 0, 0), Vec3(3, 1, 0), Vec3(4, 0, 0)});
+    const std::vector<double> cut{1.0};
+    const auto pieces = s.split_at_each(cut);
+    ASSERT_EQ(pieces.size(), 2U);
+    EXPECT_EQ(pieces[0].control_points(),
+              (std::vector<Vec3>{Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(2.5, 0.5, 0), Vec3(2.5, 0.5, 0)}));
+    EXPECT_EQ(pieces[1].control_points(),
+              (std::vector<Vec3>{Vec3(2.5, 0.5, 0), Vec3(2.5, 0.5, 0), Vec3(3, 1, 0), Vec3(4, 0, 0)}));
+    EXPECT_EQ(pieces[1].knots(), (std::vector<double>{1, 1, 1, 1, 2, 2, 2, 2}));
+    EXPECT_EQ(s.split_at_each({}).front().control_points(), s.control_points());
+    const std::vector<double> unsorted{1.5, 0.5}, repeated{1.0, 1.0}, outside{0.0};
+    EXPECT_THROW((void)s.split_at_each(unsorted), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)s.split_at_each(repeated), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)s.split_at_each(outside), tpsmooth::InvalidSpline);
+}
+
 TEST(BSpline, SplitAtACuspGivesTheHandComputedBezierPieces) {
     // Cubic, knots 0 0 0 0 1 2 2 2 2, points (0,0) (3,1) (2,0) (3,1) (4,0).
     // Boehm at u = 1 (twice, alpha = 1/2 each time): the left piece is
