@@ -64,8 +64,9 @@ constexpr int mode_none = -1;
 constexpr double polyline_corner_deg = 10.0;
 // mm: pieces of a G1 polyline smaller than this are not halved for their
 // corners (1 nm, 10^4 times the written resolution; a 5 um kink's pieces
-// are 0.9 um).
-constexpr double min_polyline_piece = 1e-6;
+// are 0.9 um). The finest chord is the same: a piece that small is within
+// any allowed chord of its chord, so both rules stop there.
+constexpr double min_polyline_piece = min_chord;
 
 class PassWriter {
 public:
@@ -158,8 +159,9 @@ private:
     }
 
     int write_polyline(const BSpline& path) {
-        if (!(options_.chord > 0) || !std::isfinite(options_.chord)) {
-            throw Error(fmt::format("error: chord {} mm, expected a positive chord error", options_.chord));
+        if (!(options_.chord >= min_chord) || !std::isfinite(options_.chord)) {
+            throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
+                                    options_.chord, min_chord));
         }
         std::vector<Vec3> points;
         for (const Bezier& b : path.to_bezier()) flatten(b, points, 0);

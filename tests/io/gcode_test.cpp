@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -338,6 +339,28 @@ TEST(GcodeWriter, ThreeDPassIsAG1PolylineWithinChord) {
     EXPECT_LE(worst, 0.001);
     EXPECT_GT(worst, 0.0001);  // not needlessly dense: within a factor 10 of the chord
     (void)back;
+}
+
+TEST(GcodeWriter, ChordFinerThanANanometreIsAnError) {
+    // The G1 lines grow as 1 / sqrt(chord) without bound: below io::min_chord
+    // the writer refuses, naming the chord, and writes nothing; at it, the
+    // pass is written, within it of the spline at the written points.
+    const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 Z-1 F100\nX20 Y3 Z-1.5\nX30 Y5 Z-1.2\nM2\n");
+    for (double chord : {0.99e-6, 1e-9, 0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+        std::ostringstream out;
+        try {
+            write_gcode(out, p, WriteOptions{.chord = chord});
+            ADD_FAILURE() << "chord " << chord << " was accepted";
+        } catch (const tpsmooth::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("chord"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("at least 1e-06 mm"), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(out.str().find("G1 X"), std::string::npos) << chord;  // no line of the pass
+    }
+    const std::string fine = write(p, WriteOptions{.chord = tpsmooth::io::min_chord});
+    const std::vector<Vec3> pts = g1_points(fine, Vec3(0, 0, 0));
+    EXPECT_GT(pts.size(), 1000u);  // ~32x the lines of the default 0.001 mm
+    for (const Vec3& q : pts) EXPECT_LT(distance_to(p.passes[0].path, q), 1e-9);
 }
 
 // Found by the gcode fuzz target: a 3-D pass with a kink of radius ~5 um was

@@ -33,8 +33,15 @@ enum class GcodeStyle {
 
 struct WriteOptions {
     GcodeStyle gcode_style = GcodeStyle::automatic;
-    double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline
+    double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline, >= min_chord
 };
+
+// The finest chord a G1 polyline is written to (mm): 1 nm, the scale below
+// which the writer stops halving a piece for its corners. The lines grow as
+// 1 / sqrt(chord) (a 3-D raster at 1e-9 mm: 153 109 lines where 0.001 mm
+// needs 185), so a finer chord only multiplies them, without bound as the
+// chord goes to 0.
+inline constexpr double min_chord = 1e-6;
 
 // Format from a name ("json", "csv", "gcode", "ngc", "nc", "tap", "dxf"...);
 // std::nullopt when unknown.
