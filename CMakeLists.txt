@@ -14,9 +14,13 @@ option(TPSMOOTH_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(TPSMOOTH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(TPSMOOTH_SANITIZE)
-  # Any report is a failure: UBSan does not recover, ASan aborts.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
-  add_link_options(-fsanitize=address,undefined)
+  # Any report is a failure: UBSan does not recover, ASan aborts. GCC's
+  # "undefined" leaves out float-cast-overflow (a double out of an integer's
+  # range cast to it, e.g. a sample count from a huge length / step), which
+  # clang's includes: asked for by name.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 option(TPSMOOTH_FUZZ "Build the libFuzzer targets (clang) instead of the CLI, tests and benchmarks" OFF)

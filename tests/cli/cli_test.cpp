@@ -124,6 +124,19 @@ TEST(Cli, UnknownExtensionAndMissingFileAreBadInput) {
     EXPECT_NE(r.err.find("/nonexistent/file.json: error: cannot open"), std::string::npos) << r.err;
 }
 
+TEST(Cli, ProfileOfTooManySamplesIsBadInputWithoutOutput) {
+    // --dt 1e-300 passes the option's check (positive, finite) but would
+    // give ~1e300 samples: exit 2 naming the period, and no profile file (it
+    // used to write a profile of 2 samples).
+    const fs::path dir = scratch_dir("profile_dt");
+    const auto r = run_cli("profile " + q(data + "/good/quarter.json") + " -o " + q(dir / "p.csv") + " --dt 1e-300");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("sampling period 1e-300 s"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "p.csv"));
+    EXPECT_EQ(run_cli("profile " + q(data + "/good/quarter.json") + " -o " + q(dir / "p.csv") + " --dt 0.001").status, 0);
+    EXPECT_TRUE(fs::exists(dir / "p.csv"));
+}
+
 TEST(Cli, SmoothCurvatureRoundStepsSelectsInexactRounds) {
     // The noisy line at R = 0.25 with the 40-round curvature stage: centred
     // rounds (the default) take 344 Newton steps, 4 steps per round 184;

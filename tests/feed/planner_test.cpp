@@ -115,6 +115,28 @@ TEST(FeedPlanner, VlimHoldsBetweenSamplesToTheSamplingResolution) {
     EXPECT_LE(worst, 1.0 + 0.01);
 }
 
+TEST(FeedPlanner, ProfileOfTooManySamplesIsAnError) {
+    // Given a plan of ~0.4 s; when sampled at a period that would give more
+    // than max_profile_samples (5e7) samples, down to 1e-300 s, whose count
+    // does not fit an integer; then an Error names the period, and nothing
+    // is sampled (1e-300 s used to give 2 samples: the cast of 4e299 to an
+    // integer is undefined, and was 0 here).
+    const PlanResult r = plan(BSpline::line(Vec3(0, 0, 0), Vec3(40, 0, 0)), paper);
+    const double total = r.plan.time();
+    ASSERT_GT(total, 0.1);
+    for (double dt : {total / 6e7, 1e-12, 1e-300, 5e-324}) {
+        try {
+            (void)r.plan.sample(dt);
+            ADD_FAILURE() << "dt " << dt << " was sampled";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("sampling period"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("at most 5e+07"), std::string::npos) << e.what();
+        }
+    }
+    // 1000.5 periods: samples at 0 .. 1000 dt and the end.
+    EXPECT_EQ(r.plan.sample(total / 1000.5).size(), 1002U);
+}
+
 TEST(FeedPlanner, ProfileIsContinuousMonotoneAndEndsAtRest) {
     const BSpline s = random_path(3, 30, 2.0);
     const PlanResult r = plan(s, paper);

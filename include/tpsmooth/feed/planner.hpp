@@ -47,6 +47,11 @@ struct PlanOptions {
     int max_iterations = 64;   // check-and-repair rounds before the fallback
 };
 
+// The most samples Plan::sample returns (~2.4 GB of them; 14 h of motion at
+// a 1 kHz servo cycle): a finer period over a long plan is an error naming
+// it, not a count that overflows (1e-300 s) or an allocation that fails.
+inline constexpr double max_profile_samples = 5e7;
+
 // A sample of the planned motion at time t.
 struct ProfileSample {
     double t = 0.0;
@@ -69,6 +74,8 @@ public:
     // Speed where the path position is s (clamped to [0, length()]).
     double speed_at(double s) const;
     // Samples at t = 0, dt, 2 dt, ... and a last one at time() exactly.
+    // Throws Error when dt is not positive and finite, or when the samples
+    // would be more than max_profile_samples.
     std::vector<ProfileSample> sample(double dt) const;
 
 private:
