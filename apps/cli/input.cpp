@@ -33,6 +33,15 @@ std::string check_number(const std::string& s, NumberCheck check) {
     return {};
 }
 
+CLI::Validator at_least(double min, const std::string& why) {
+    return CLI::Validator(
+        [min, why](std::string& s) -> std::string {
+            if (std::strtod(s.c_str(), nullptr) >= min) return {};
+            return fmt::format("'{}' is below {}, expected at least {} ({})", s, min, min, why);
+        },
+        "");
+}
+
 const CLI::Validator format_name_check(
     [](std::string& s) -> std::string {
         if (io::format_from_name(s)) return {};

@@ -29,6 +29,9 @@ inline const auto positive_finite = CLI::Validator(
     [](std::string& s) { return check_number(s, NumberCheck::positive_finite); }, "POSITIVE");
 inline const auto finite_number =
     CLI::Validator([](std::string& s) { return check_number(s, NumberCheck::finite); }, "");
+// A number of at least `min` (after positive_finite): finer values of an
+// option only multiply the work without bound. `why` ends the message.
+CLI::Validator at_least(double min, const std::string& why);
 // A format name json, csv, gcode (ngc, nc, tap) or dxf, as --format and --to take.
 extern const CLI::Validator format_name_check;
 

@@ -13,10 +13,15 @@ void add_limits_options(CLI::App& cmd, feed::FeedLimits& limits) {
 }
 
 void add_plan_options(CLI::App& cmd, feed::PlanOptions& options) {
+    // 1 um: finer steps only multiply the samples (280 mm at 1e-6 mm: 2.8e8
+    // samples: still sampling after 20 s), and vlim's own rule (1 % of its
+    // chord) already halves where it bends.
+    constexpr double min_resolution = 1e-3;
     cmd.add_option("--resolution", options.sampling.resolution,
-                   "Largest arc-length step between vlim samples (mm); steps are also halved while vlim "
-                   "leaves its chord by more than 1 %")
+                   "Largest arc-length step between vlim samples (mm, >= 0.001); steps are also halved while "
+                   "vlim leaves its chord by more than 1 %")
         ->check(positive_finite)
+        ->check(at_least(min_resolution, "mm, the finest step"))
         ->capture_default_str();
 }
 

@@ -1,6 +1,5 @@
 #include "output.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -19,17 +18,10 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
     cmd.add_option("--gcode-style", options.write.gcode_style,
                    "G-code motion: auto (G5 for XY passes, G1 for 3-D), g1, g5.2")
         ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case));
-    const CLI::Validator fine_enough(
-        [](std::string& s) -> std::string {
-            if (std::strtod(s.c_str(), nullptr) >= io::min_chord) return {};
-            return fmt::format("'{}' mm is finer than the finest chord, expected at least {} mm (1 nm)", s,
-                               io::min_chord);
-        },
-        "");
     cmd.add_option("--chord", options.write.chord,
                    fmt::format("Largest distance of a G1 polyline from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)
-        ->check(fine_enough)
+        ->check(at_least(io::min_chord, "mm, 1 nm: the finest chord"))
         ->capture_default_str();
     cmd.add_flag("--in-place", options.in_place, "Allow the output to replace the input file");
 }

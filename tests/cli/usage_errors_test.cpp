@@ -102,9 +102,11 @@ std::vector<Mistake> table() {
         {"bench --tolerances nan", "--tolerances"},
         {"bench --tolerances -0.1", "--tolerances"},
         {"bench --tolerances inf", "--tolerances"},
-        // finer than io::min_chord (1e-6 mm)
+        // finer than io::min_chord (1e-6 mm), a --resolution below 1e-3 mm
         {"convert {in} {out} --chord 1e-9", "--chord"},
         {"smooth {in} -o {out} -R 0.1 --chord 9.9e-7", "--chord"},
+        {"analyze {in} --resolution 1e-6", "--resolution"},
+        {"bench --resolution 0.0009", "--resolution"},
     };
     for (const auto& [cmd, flag] : std::vector<std::pair<std::string, std::string>>{
              {"smooth {in} -o {out}", "--tolerance"},
