@@ -471,11 +471,19 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     //
     // Inexact rounds (curvature_round_steps = 4, an option; the default
     // centres every round, because the inexact rounds give back curvature
-    // on 13 of the 15 bench rows and time on the rows where it matters most:
-    // case 3 at R = 0.125 3.3399 -> 3.4789 s, case 4 at R = 0.125 24.3 ->
-    // 12.6 %, case 1 at R = 0.125 5.62 -> 5.10 %, below OCCT's smoothing
-    // (5.21 %); neither mode brings the CPU below the paper's rules, case 1
-    // at 0.4 ms, where one plan of the result costs ~0.3 ms). Centring each
+    // and time on the rows where it matters most. When written: curvature
+    // on 13 of the 15 bench rows, case 3 at R = 0.125 3.3399 -> 3.4789 s,
+    // case 4 at R = 0.125 24.3 -> 12.6 %, case 1 at R = 0.125 5.62 -> 5.10 %,
+    // below OCCT's smoothing (5.21 %). Session 8, the code of then: average
+    // curvature higher on 11 rows (by up to 5.4 %, case 3 at R = 0.25
+    // 0.009580 vs 0.009086 /mm; case 1 at R = 0.125 0.029293 vs 0.029034),
+    // lower on case 4 at R = 0.125 / 0.25; planned time higher on case 3 at
+    // R = 0.125 (3.4505 vs 3.3866 s) and case 4 at R = 0.025 (3.1995 vs
+    // 3.1712 s), lower on 8 rows; 1.9x less CPU in all (301 vs 573 ms), below
+    // the paper's rules on case 4 at R = 0.125 / 0.25 only. Neither mode
+    // brings the CPU below the paper's on cases 1, 2, 5: case 1 takes 0.2-0.4
+    // ms, where the energy stage alone takes 0.6-0.9 ms and one plan of the
+    // result ~0.3 ms). Centring each
     // round's QP to `accuracy` took ~30 Newton steps (3 centrings from the
     // warm gap) and up to 2391 steps per bench row (case 3 at R = 0.25),
     // 4-160x the paper method's CPU. Successive models differ a little (the

@@ -23,8 +23,8 @@
 //               curvature_patience rounds without a new best; each round
 //               centred to `accuracy` (default), or inexact
 //               (curvature_round_steps = 4 Newton steps, the barrier
-//               parameter carried from round to round: 1.8x less CPU on
-//               the bench, averages up to 9 % higher, see optimal.cpp);
+//               parameter carried from round to round: 1.8-1.9x less CPU
+//               on the bench, averages up to 5-9 % higher, see optimal.cpp);
 //   solver      primal-dual barrier Newton on the block-banded Hessian
 //               (default; banded LDL^T, O(n) time and memory per step,
 //               23-42 steps for stage 1 on 10^3..10^6 noisy points, stopped
@@ -80,7 +80,7 @@ struct OptimalOptions {
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per centred round, at most
     int curvature_round_steps = 0;         // 0: every round centred to `accuracy` (the default); N > 0:
-                                           // inexact rounds of N Newton steps (1.8x less CPU, see optimal.cpp)
+                                           // inexact rounds of N Newton steps (1.8-1.9x less CPU, see optimal.cpp)
     // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
     // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the
     // best round.
