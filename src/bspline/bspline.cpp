@@ -172,24 +172,9 @@ BSpline BSpline::insert_knot(double u, int times) const {
 }
 
 std::pair<BSpline, BSpline> BSpline::split_at(double u) const {
-    if (!(u > t_min() && u < t_max()))
-        throw InvalidSpline(fmt::format("split at {}, expected a value strictly inside ({}, {})", u, t_min(),
-                                        t_max()));
-    const BSpline c = insert_knot(u, degree_ - multiplicity(knots_, u));
-    const auto& k = c.knots_;
-    const auto& p = c.points_;
-    // u now occupies k[first .. first + degree - 1], and the curve passes
-    // through p[first - 1] there (the control point shared by both pieces).
-    const auto first = static_cast<std::size_t>(std::lower_bound(k.begin(), k.end(), u) - k.begin());
-    const auto d = static_cast<std::size_t>(degree_);
-    std::vector<double> left_knots(k.begin(), k.begin() + static_cast<std::ptrdiff_t>(first + d));
-    left_knots.push_back(u);
-    std::vector<double> right_knots(d + 1, u);
-    right_knots.insert(right_knots.end(), k.begin() + static_cast<std::ptrdiff_t>(first + d), k.end());
-    std::vector<Vec3> left_points(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(first));
-    std::vector<Vec3> right_points(p.begin() + static_cast<std::ptrdiff_t>(first - 1), p.end());
-    return {BSpline(degree_, std::move(left_knots), std::move(left_points), dimension_),
-            BSpline(degree_, std::move(right_knots), std::move(right_points), dimension_)};
+    const std::array<double, 1> cut{u};
+    std::vector<BSpline> pieces = split_at_each(cut);
+    return {std::move(pieces[0]), std::move(pieces[1])};
 }
 
 std::vector<BSpline> BSpline::split_at_each(std::span<const double> cuts) const {
@@ -208,8 +193,8 @@ std::vector<BSpline> BSpline::split_at_each(std::span<const double> cuts) const 
     const auto& k = c.knots_;
     const auto& p = c.points_;
     const auto d = static_cast<std::size_t>(degree_);
-    // As in split_at: cut u occupies k[first .. first + degree - 1] and the
-    // curve passes through p[first - 1] there, the point both pieces share.
+    // Each cut u now occupies k[first .. first + degree - 1], and the curve
+    // passes through p[first - 1] there, the point both pieces share.
     std::vector<BSpline> pieces;
     pieces.reserve(cuts.size() + 1);
     std::size_t from = 0;  // `first` of the previous cut (0: the start)

@@ -240,10 +240,11 @@ TEST(BSpline, SplitPiecesAreTheCurveOnTheirRanges) {
     });
 }
 
-TEST(BSpline, SplitAtEachGivesThePiecesOfSplittingAtEachCutInTurn) {
-    // Second method: split_at at each cut in turn, on the rest. Cuts at
-    // breakpoints (where multiplicity may already be the degree) and
-    // anywhere, several per spline.
+TEST(BSpline, SplitAtEachPiecesAreTheCurveBetweenTheirCuts) {
+    // Several cuts per random spline, at breakpoints (where multiplicity may
+    // already be the degree) and anywhere. Each piece spans [previous cut,
+    // cut], is the curve there (checked by evaluation, not by the splitting
+    // code), ends where the next starts, and keeps the other knots.
     for_random_splines(kSeed + 12, 1, [](const BSpline& s, std::mt19937& rng) {
         const auto bp = s.breakpoints();
         std::uniform_real_distribution<double> at(s.t_min(), s.t_max());
@@ -256,25 +257,32 @@ TEST(BSpline, SplitAtEachGivesThePiecesOfSplittingAtEachCutInTurn) {
         std::erase_if(cuts, [&](double u) { return !(u > s.t_min() && u < s.t_max()); });
         const std::vector<BSpline> pieces = s.split_at_each(cuts);
         ASSERT_EQ(pieces.size(), cuts.size() + 1);
-        BSpline rest = s;
-        for (std::size_t j = 0; j <= cuts.size(); ++j) {
-            BSpline expected = rest;
-            if (j < cuts.size()) {
-                auto [left, right] = rest.split_at(cuts[j]);
-                expected = std::move(left);
-                rest = std::move(right);
+        for (std::size_t j = 0; j < pieces.size(); ++j) {
+            const BSpline& piece = pieces[j];
+            const double a = j == 0 ? s.t_min() : cuts[j - 1];
+            const double b = j == cuts.size() ? s.t_max() : cuts[j];
+            EXPECT_EQ(piece.t_min(), a);
+            EXPECT_EQ(piece.t_max(), b);
+            EXPECT_EQ(piece.degree(), s.degree());
+            EXPECT_EQ(piece.dimension(), s.dimension());
+            if (j > 0) {
+                EXPECT_EQ(pieces[j - 1].back(), piece.front());
             }
-            EXPECT_EQ(pieces[j].knots(), expected.knots());
-            ASSERT_EQ(pieces[j].size(), expected.size());
-            for (std::size_t i = 0; i < expected.size(); ++i)
-                EXPECT_LT((pieces[j].control_points()[i] - expected.control_points()[i]).norm(), 1e-12);
-            EXPECT_EQ(pieces[j].dimension(), s.dimension());
+            for (int i = 0; i <= 50; ++i) {
+                const double t = a + (b - a) * i / 50.0;
+                EXPECT_LT((piece.eval(t) - s.eval(t)).norm(), 1e-12);
+            }
+            for (double k : s.knots()) {
+                if (k > a && k < b) {
+                    EXPECT_EQ(tpsmooth::multiplicity(piece.knots(), k), tpsmooth::multiplicity(s.knots(), k));
+                }
+            }
         }
     });
 }
 
-TEST(BSpline, SplitAtEachOfTheCuspIsSplitAt) {
-    // The hand-computed example below, through the one-refinement path.
+TEST(BSpline, SplitAtEachOfTheCuspGivesTheHandComputedPieces) {
+    // The hand-computed example below (split_at is split_at_each of one cut).
     const BSpline s(3, {0, 0, 0, 0, 1, 2, 2, 2, 2},
                     {Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(2, 0, 0), Vec3(3, 1, 0), Vec3(4, 0, 0)});
     const std::vector<double> cut{1.0};

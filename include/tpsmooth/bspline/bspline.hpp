@@ -57,10 +57,11 @@ public:
     // and [u, t_max] (u raised to multiplicity = degree first): exactly the
     // curve, other knots kept. Throws InvalidSpline when u is not interior.
     std::pair<BSpline, BSpline> split_at(double u) const;
-    // The pieces between consecutive cut parameters (sorted, strictly
-    // increasing, interior): the same pieces as splitting at each in turn,
-    // in one knot refinement, so O(control points + cuts) where repeated
-    // split_at copies the rest at every cut. Throws InvalidSpline as split_at.
+    // The pieces between consecutive cut parameters (strictly increasing,
+    // interior), each cut raised to multiplicity = degree: split_at at every
+    // cut in one knot refinement, O(control points + cuts), where splitting
+    // the rest again at each cut copied it every time. Throws InvalidSpline
+    // as split_at.
     std::vector<BSpline> split_at_each(std::span<const double> cuts) const;
     // Insert every knot of `extra` (sorted, inside the range).
     BSpline refine(std::span<const double> extra) const;
