@@ -95,9 +95,21 @@ void propagate(Nodes& n, const VelocityLimitCurve& c, const FeedLimits& limits) 
         n.v[k - 1] = std::min(n.v[k - 1], reach(n.v[k], c.s[n.idx[k]] - c.s[n.idx[k - 1]], limits));
 }
 
+// Four running maxima: std::max_element kept its one maximum on the stack
+// (a store and a reload per sample, the planner's hottest loop on 10^5-span
+// paths). The maximum of positive numbers is the same in any order.
 double max_vlim(const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
-    return *std::max_element(c.vlim.begin() + static_cast<std::ptrdiff_t>(a),
-                             c.vlim.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+    const double* v = c.vlim.data();
+    double m0 = v[a], m1 = v[a], m2 = v[a], m3 = v[a];
+    std::size_t i = a + 1;
+    for (; i + 3 <= b; i += 4) {
+        m0 = std::max(m0, v[i]);
+        m1 = std::max(m1, v[i + 1]);
+        m2 = std::max(m2, v[i + 2]);
+        m3 = std::max(m3, v[i + 3]);
+    }
+    for (; i <= b; ++i) m0 = std::max(m0, v[i]);
+    return std::max(std::max(m0, m1), std::max(m2, m3));
 }
 double min_vlim(const VelocityLimitCurve& c, std::size_t a, std::size_t b) {
     return *std::min_element(c.vlim.begin() + static_cast<std::ptrdiff_t>(a),
@@ -218,6 +230,14 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
     std::vector<Segment> segs;
     std::vector<char> dirty;
     std::vector<double> prev_v0, prev_v1, prev_cap;
+    std::vector<std::size_t> inserts;  // new node samples of a round, ascending
+    // The node arrays of the next round, swapped with the current ones: kept
+    // across rounds, so a split copies each segment once into memory already
+    // mapped (new vectors per round, grown by doubling, spent a fifth of
+    // planning a 10^5-span path in copies and page faults).
+    Nodes next;
+    std::vector<Segment> next_segs;
+    std::vector<double> n_v0, n_v1, n_cap;
     int round = 0;
     for (;; ++round) {
         propagate(nodes, c, limits);
@@ -242,7 +262,7 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
         }
         const bool fallback = round >= options.max_iterations;
         bool any = false;
-        std::vector<std::size_t> inserts;  // new node samples, ascending
+        inserts.clear();
         for (std::size_t k = 0; k < m; ++k) {
             if (!dirty[k]) continue;
             const std::size_t a = nodes.idx[k], b = nodes.idx[k + 1];
@@ -295,9 +315,14 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
         if (!inserts.empty()) {
             // Split the segments that got new nodes; the others keep their
             // checked state so that a round costs only what changed.
-            Nodes next;
-            std::vector<Segment> next_segs;
-            std::vector<double> n_v0, n_v1, n_cap;
+            const std::size_t count = nodes.idx.size() + inserts.size();
+            auto make_room = [count](auto& v) {  // with room for later rounds' nodes
+                v.clear();
+                if (v.capacity() < count) v.reserve(2 * count);
+            };
+            for (auto* v : {&next.v, &next.cap, &n_v0, &n_v1, &n_cap}) make_room(*v);
+            make_room(next.idx);
+            make_room(next_segs);
             std::size_t j = 0;
             for (std::size_t k = 0; k < nodes.idx.size(); ++k) {
                 next.idx.push_back(nodes.idx[k]);
@@ -321,11 +346,11 @@ Plan plan_velocity_limit(const VelocityLimitCurve& c, const FeedLimits& limits, 
                 n_v1.push_back(split ? -1.0 : prev_v1[k]);
                 n_cap.push_back(split ? -1.0 : prev_cap[k]);
             }
-            nodes = std::move(next);
-            segs = std::move(next_segs);
-            prev_v0 = std::move(n_v0);
-            prev_v1 = std::move(n_v1);
-            prev_cap = std::move(n_cap);
+            std::swap(nodes, next);
+            segs.swap(next_segs);
+            prev_v0.swap(n_v0);
+            prev_v1.swap(n_v1);
+            prev_cap.swap(n_cap);
         }
     }
     if (iterations) *iterations = round;
