@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "tpsmooth/detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 
 namespace tpsmooth {
@@ -138,9 +139,10 @@ BSpline difference(const BSpline& q, const BSpline& p) {
                                             "same knot vector (use common_basis)",
                                             i, q.knots()[i], p.knots()[i]));
     // eq. 2.5: on a shared basis, D(t) = sum N_i(t) (Q_i - P_i).
-    std::vector<Vec3> d(q.size());
-    for (std::size_t i = 0; i < d.size(); ++i) d[i] = q.control_points()[i] - p.control_points()[i];
-    return BSpline(q.degree(), q.knots(), std::move(d), std::max(q.dimension(), p.dimension()));
+    std::vector<Vec3> d;
+    detail::reserve_large(d, q.size(), true);
+    for (std::size_t i = 0; i < q.size(); ++i) d.push_back(q.control_points()[i] - p.control_points()[i]);
+    return BSpline(q.degree(), detail::copy_large(q.knots()), std::move(d), std::max(q.dimension(), p.dimension()));
 }
 
 std::pair<BSpline, BSpline> common_basis(const BSpline& a, const BSpline& b) {

@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/bspline/knots.hpp"
+#include "tpsmooth/detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -49,6 +50,17 @@ BSpline::BSpline(int degree, std::vector<double> knots, std::vector<Vec3> contro
         if (dimension_ == 2 && p.z() != 0.0)
             throw InvalidSpline(fmt::format("control point {} has z = {} in a 2-D spline, expected z = 0", i, p.z()));
     }
+}
+
+BSpline::BSpline(const BSpline& other)
+    : degree_(other.degree_),
+      dimension_(other.dimension_),
+      knots_(detail::copy_large(other.knots_)),
+      points_(detail::copy_large(other.points_)) {}
+
+BSpline& BSpline::operator=(const BSpline& other) {
+    if (this != &other) *this = BSpline(other);
+    return *this;
 }
 
 BSpline BSpline::line(const Vec3& a, const Vec3& b, int dimension) {
@@ -372,7 +384,7 @@ BSpline BSpline::with_control_points(std::vector<Vec3> points) const {
     if (points.size() != points_.size())
         throw InvalidSpline(fmt::format("{} control points, expected {} to match the knots", points.size(),
                                         points_.size()));
-    return BSpline(degree_, knots_, std::move(points), dimension_);
+    return BSpline(degree_, detail::copy_large(knots_), std::move(points), dimension_);
 }
 
 BSpline BSpline::reparameterized(double t0, double t1) const {

@@ -221,7 +221,7 @@ BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const
 // them here was most of this sweep), else null.
 std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, const double* y,
                               std::size_t p, std::size_t dim, double radius) {
-    std::vector<int> pieces = rows.all_pieces();
+    std::vector<int> pieces = tpsmooth::detail::copy_large(rows.all_pieces());
     std::array<double, max_p1 * 3> b{};
     std::array<double, (max_pieces * max_degree + 1) * 3> ax{};  // one span's rows
     for (std::size_t s = 0; s < rows.spans(); ++s) {
@@ -615,15 +615,15 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     }
 
     // Certificate and back-off: D(lambda Delta) = lambda D(Delta).
-    std::vector<Vec3> qpts;
-    tpsmooth::detail::assign_large(qpts, n, Vec3(Vec3::Zero()));
     auto build = [&](double lambda) {
+        std::vector<Vec3> qpts;
+        tpsmooth::detail::reserve_large(qpts, n, true);
         for (std::size_t i = 0; i < n; ++i) {
             Vec3 v = basis.control_points()[i];
             for (std::size_t c = 0; c < dim; ++c) v[static_cast<long>(c)] += lambda * best_delta[i * dim + c];
-            qpts[i] = v;
+            qpts.push_back(v);
         }
-        return basis.with_control_points(qpts);
+        return basis.with_control_points(std::move(qpts));
     };
     double lambda = 1.0;
     BSpline q = build(lambda);

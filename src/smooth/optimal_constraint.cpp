@@ -31,7 +31,11 @@ ConstraintRows::ConstraintRows(const BSpline& basis, std::vector<int> pieces)
 }
 
 ConstraintRows::ConstraintRows(const ConstraintRows& base, std::vector<int> pieces)
-    : p_(base.p_), vars_(base.vars_), spans_(base.spans_), pieces_(std::move(pieces)), extraction_(base.extraction_) {
+    : p_(base.p_),
+      vars_(base.vars_),
+      spans_(tpsmooth::detail::copy_large(base.spans_)),
+      pieces_(std::move(pieces)),
+      extraction_(base.extraction_) {
     set_pieces();
 }
 
@@ -41,7 +45,7 @@ void ConstraintRows::set_pieces() {
                                         spans_.size()));
     tables_.assign(max_log_pieces + 1, {});
     row_tables_.assign(max_log_pieces + 1, {});
-    offset_.assign(spans_.size() + 1, 0);
+    tpsmooth::detail::assign_large(offset_, spans_.size() + 1, std::size_t{0});
     for (std::size_t s = 0; s < spans_.size(); ++s) {
         const int m = pieces_[s];
         if (m < 1 || !std::has_single_bit(static_cast<unsigned>(m)) || std::bit_width(static_cast<unsigned>(m)) > max_log_pieces + 1)

@@ -220,7 +220,7 @@ std::vector<std::size_t> nonempty_spans(const BSpline& s) {
     const auto& u = s.knots();
     const auto p = static_cast<std::size_t>(s.degree());
     std::vector<std::size_t> out;
-    out.reserve(s.size());
+    tpsmooth::detail::reserve_large(out, s.size(), true);
     for (std::size_t k = p; k < s.size(); ++k)
         if (u[k + 1] > u[k]) out.push_back(k);
     return out;

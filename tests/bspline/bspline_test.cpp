@@ -497,3 +497,29 @@ TEST(BSpline, MaxCoordinateMagnitudeIsTheLargestAbsoluteControlCoordinate) {
     // and every sample of the curve stays within it.
     for (int i = 0; i <= 100; ++i) EXPECT_LE(s.eval(i / 100.0).cwiseAbs().maxCoeff(), 7.5);
 }
+
+TEST(BSpline, CopiesOfShortAndLongSplinesAreEqualAndIndependent) {
+    // 250 000 control points (6 MB): the copy takes the huge-page path.
+    for (const std::size_t n : {std::size_t{8}, std::size_t{250'000}}) {
+        std::vector<Vec3> pts(n);
+        for (std::size_t i = 0; i < n; ++i) pts[i] = Vec3(static_cast<double>(i), std::sin(0.1 * static_cast<double>(i)), 0.0);
+        std::vector<double> interior;
+        for (std::size_t i = 1; i + 3 < n; ++i) interior.push_back(static_cast<double>(i));
+        const BSpline s(3, tpsmooth::clamped_knots(3, 0.0, static_cast<double>(n - 3), interior), pts);
+        BSpline c(s);
+        EXPECT_EQ(c.knots(), s.knots());
+        EXPECT_EQ(c.control_points(), s.control_points());
+        EXPECT_EQ(c.degree(), 3);
+        const double t = 0.37 * static_cast<double>(n - 3);
+        EXPECT_EQ(c.eval(t), s.eval(t));
+        BSpline a = BSpline::line(Vec3(0, 0, 0), Vec3(1, 0, 0));
+        a = s;
+        EXPECT_EQ(a.control_points(), s.control_points());
+        const BSpline& same = a;
+        a = same;  // self-assignment keeps the spline
+        EXPECT_EQ(a.knots(), s.knots());
+        c = BSpline::line(Vec3(0, 0, 0), Vec3(2, 0, 0));  // the copy is independent of s
+        EXPECT_EQ(s.size(), n);
+        EXPECT_EQ(c.size(), 2u);
+    }
+}

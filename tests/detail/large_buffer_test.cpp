@@ -58,3 +58,18 @@ TEST(LargeBuffer, AdviceAcceptsSmallUnalignedAndNullRegions) {
     big.back() = 'x';
     EXPECT_EQ(big.back(), 'x');
 }
+
+TEST(LargeBuffer, CopyHasTheSameEntriesAboveAndBelowTheAdviceSize) {
+    using tpsmooth::detail::copy_large;
+    // 600 000 doubles (4.8 MB) take the advised path, 1000 the plain copy.
+    for (const std::size_t n : {std::size_t{1000}, std::size_t{600'000}}) {
+        std::vector<double> v(n);
+        std::iota(v.begin(), v.end(), 0.5);
+        const std::vector<double> c = copy_large(v);
+        ASSERT_EQ(c.size(), n);
+        EXPECT_EQ(c, v);
+        EXPECT_NE(c.data(), v.data());
+        EXPECT_EQ(c.capacity(), n);  // exact: a copy is not grown later
+    }
+    EXPECT_TRUE(copy_large(std::vector<int>{}).empty());
+}

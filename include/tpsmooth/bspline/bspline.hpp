@@ -20,6 +20,14 @@ public:
     // dimension is 2 (z of every point must be 0) or 3. Throws InvalidSpline.
     BSpline(int degree, std::vector<double> knots, std::vector<Vec3> control_points,
             int dimension = 2);
+    // Copies of long splines take storage on huge pages (detail::copy_large):
+    // the optimizer copies a 10^6-point path several times, and 4 KiB page
+    // faults were a tenth of its run on a virtual machine.
+    BSpline(const BSpline& other);
+    BSpline& operator=(const BSpline& other);
+    BSpline(BSpline&&) noexcept = default;
+    BSpline& operator=(BSpline&&) noexcept = default;
+    ~BSpline() = default;
 
     // The chord-free straight spline from a to b, degree 1.
     static BSpline line(const Vec3& a, const Vec3& b, int dimension = 2);

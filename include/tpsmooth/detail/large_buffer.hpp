@@ -33,6 +33,19 @@ void reserve_large(std::vector<T>& v, std::size_t n, bool discard) {
     v.swap(grown);
 }
 
+// A copy of v; from 4 MiB up in storage advised before its first touch (a
+// plain copy of a 10^6-point spline's control points and knots faulted in
+// 8 000 pages of 4 KiB, ~0.1 s on this kind of machine).
+template <class T>
+std::vector<T> copy_large(const std::vector<T>& v) {
+    if (v.size() * sizeof(T) < (std::size_t{4} << 20)) return v;
+    std::vector<T> out;
+    out.reserve(v.size());
+    advise_huge_pages(out.data(), out.capacity() * sizeof(T));
+    out.assign(v.begin(), v.end());
+    return out;
+}
+
 // v resized to n entries of `value` (all of them, not only new ones), its
 // storage grown as by reserve_large(v, n, true).
 template <class T>
