@@ -808,9 +808,14 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         const double scale = std::max(energy, 1e-8 * e0);
         out.dual = 2.0 * static_cast<double>(m) * mu / scale;
         // 2 m mu overstates the gap (see dual_bound): the certified bound is
-        // worth its two factorizations from ten times the rule on.
+        // worth its factorizations from ten times the rule on. The pruned
+        // bound first: it is the tighter one near the stop (the noisy 10^5
+        // and 10^6 paths stop on it at its first evaluation), and when it
+        // meets the rule the larger of the two does too, so the unpruned
+        // one's factorization is spent only when the pruned bound fails.
         if (out.dual <= certify_from * st.eps_energy) {
-            out.dual = 2.0 * (f - std::max(dual_bound(false), dual_bound(true))) / scale;
+            out.dual = 2.0 * (f - dual_bound(true)) / scale;
+            if (out.dual > st.eps_energy) out.dual = std::min(out.dual, 2.0 * (f - dual_bound(false)) / scale);
             if (out.dual <= st.eps_energy) {
                 out.converged = true;
                 break;
