@@ -36,6 +36,7 @@
 #include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/report/html.hpp"
+#include "tpsmooth/smooth/optimal.hpp"
 #include "tpsmooth/smooth/program.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
 
@@ -283,6 +284,14 @@ int run_smooth(SmoothArgs& args) {
     if (args.free_ends) args.options.fix_ends = false;
     // Outside G-code, each method keeps its own default for the ends.
     if (!gcode_in && !args.options.fix_ends) args.options.fix_ends = *method == smooth::Method::optimal;
+    // Outside G-code (a spline, CSV or DXF path) the optimal method runs its
+    // curvature stage, as `bench` does, so that smooth reproduces a bench
+    // row; G-code programs take the energy stage alone (smooth_pass). Until
+    // session 9 every input took the energy stage, whatever the help said:
+    // case 4 at R = 0.125 came out 17 % *above* its input's average
+    // curvature (0.4316 /mm; the bench row 0.2785).
+    if (!gcode_in && !args.options.curvature_rounds)
+        args.options.curvature_rounds = smooth::OptimalOptions{}.curvature_rounds;
     args.metrics.precision = args.options.precision;
     check_not_overwriting_input(args.in, args.out, args.output.in_place);
 
@@ -419,8 +428,8 @@ void register_smooth(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--fix-tangents", args->options.fix_tangents, "Optimal: keep the end tangents");
     cmd->add_option("--curvature-rounds", args->options.curvature_rounds,
-                    "Optimal: rounds of the curvature stage after the energy solve; default 40 for one path, "
-                    "0 (energy stage alone) for G-code programs")
+                    "Optimal: rounds of the curvature stage after the energy solve; default 40 for a path read "
+                    "from a spline, CSV or DXF file (as bench runs it), 0 (energy stage alone) for G-code programs")
         ->check(CLI::Range(0, 100));
     cmd->add_option("--curvature-round-steps", args->options.curvature_round_steps,
                     "Optimal: Newton steps per curvature round; 0 centres every round (the default), N > 0 "

@@ -159,3 +159,32 @@ TEST(Cli, SmoothCurvatureRoundStepsSelectsInexactRounds) {
     EXPECT_EQ(run_cli("smooth " + in + " -o " + q(dir / "bad.json") + " --method optimal -R 0.25 --curvature-round-steps -1").status, 2);
     EXPECT_FALSE(fs::exists(dir / "bad.json"));
 }
+
+TEST(Cli, SmoothOfOnePathRunsTheCurvatureStageAsBenchDoes) {
+    // A spline file with --method optimal runs the 40 curvature rounds by
+    // default, as the help and bench say (until session 9 it ran the energy
+    // stage alone: case 4 at R = 0.125 ended 17 % above its input's average
+    // curvature, 0.4316 /mm, where its bench row has 0.2785); a G-code
+    // program keeps the energy stage alone.
+    const auto dir = scratch_dir("cli_default_rounds");
+    auto smooth = [&](const fs::path& in, const std::string& out, const std::string& extra) {
+        const auto r = run_cli("smooth " + q(in) + " -o " + q(dir / out) + " --method optimal -R 0.125 --json" + extra);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return nlohmann::json::parse(r.out);
+    };
+    const fs::path spline = fs::path(TPSMOOTH_SOURCE_DIR) / "examples/cases/case4-snow-tire.json";
+    const auto by_default = smooth(spline, "d.json", "");
+    const auto forty = smooth(spline, "f.json", " --curvature-rounds 40");
+    const auto energy = smooth(spline, "e.json", " --curvature-rounds 0");
+    EXPECT_EQ(by_default["iterations"], forty["iterations"]);
+    EXPECT_EQ(by_default["after"]["curvature_avg"], forty["after"]["curvature_avg"]);
+    EXPECT_GT(by_default["iterations"].get<int>(), energy["iterations"].get<int>());
+    EXPECT_LT(by_default["after"]["curvature_avg"].get<double>(), 0.8 * by_default["before"]["curvature_avg"].get<double>());
+    EXPECT_GT(energy["after"]["curvature_avg"].get<double>(), energy["before"]["curvature_avg"].get<double>());
+
+    const fs::path program = fs::path(TPSMOOTH_SOURCE_DIR) / "examples/programs/04_noisy_contour_2d.ngc";
+    const auto program_default = smooth(program, "d.ngc", "");
+    const auto program_energy = smooth(program, "e.ngc", " --curvature-rounds 0");
+    EXPECT_EQ(program_default["iterations"], program_energy["iterations"]);
+    EXPECT_EQ(program_default["after"]["time"], program_energy["after"]["time"]);
+}
