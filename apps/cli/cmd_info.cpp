@@ -41,10 +41,10 @@ int run_info(const InfoArgs& args) {
                               {"source_line", pass.source_line}});
         } else {
             const std::string line = pass.source_line ? fmt::format(" (line {})", pass.source_line) : "";
-            fmt::print("pass {}{}: degree {}, {}-D, {} control points, {} spans, length {:.6f} mm, "
+            fmt::print("pass {}{}: degree {}, {}-D, {} control points, {} span{}, length {:.6f} mm, "
                        "curvature avg {:.6g} /mm, max {:.6g} /mm at t = {:.6g}\n",
-                       i + 1, line, s.degree(), s.dimension(), s.size(), s.span_count(), length, k.average,
-                       k.maximum, k.t_at_maximum);
+                       i + 1, line, s.degree(), s.dimension(), s.size(), s.span_count(),
+                       s.span_count() == 1 ? "" : "s", length, k.average, k.maximum, k.t_at_maximum);
         }
     }
     if (args.json) std::cout << nlohmann::json{{"passes", passes}}.dump(2) << '\n';

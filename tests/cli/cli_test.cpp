@@ -37,6 +37,9 @@ TEST(Cli, InfoTextNamesEveryPass) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("2 passes"), std::string::npos);
     EXPECT_NE(r.out.find("pass 2: degree 3, 3-D, 4 control points"), std::string::npos) << r.out;
+    // One Bezier span is "1 span", not "1 spans".
+    const auto one = run_cli("info " + q(data + "/good/quarter.json"));
+    EXPECT_NE(one.out.find("3 control points, 1 span, length"), std::string::npos) << one.out;
 }
 
 TEST(Cli, EvalSamplesIncludeBothEndsWithTheIssuesHeader) {
