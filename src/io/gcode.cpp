@@ -219,6 +219,7 @@ private:
     double scale() const { return inch_ ? mm_per_inch : 1.0; }
     Vec3 target(const std::array<const Word*, 26>& w) const;
     void require_known_start(int column) const;
+    void require_feed(int column) const;
     Piece arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const;
 
     const std::string file_;
@@ -234,6 +235,7 @@ private:
     int plane_ = 170;
     int motion_ = mode_none;
     std::optional<double> feed_;
+    int feed_line_ = 0;  // where feed_ was programmed
     Vec3 pos_ = Vec3::Zero();
     std::array<int, 3> unknown_since_{0, 0, 0};  // line that made an axis unknown, 0 = known
     std::optional<Vec3> g5_mirror_;                // previous G5's (-P, -Q) in mm, right after a G5
@@ -336,6 +338,16 @@ Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const
         }
     }
     return end;
+}
+
+void GcodeLineReader::Reader::require_feed(int column) const {
+    // LinuxCNC: "Cannot do G1 with zero feed rate" (G2, G3, G5 alike; the
+    // rate is 0 until the first F word).
+    if (!feed_) fail(column, "feed move before any F word (a zero feed rate), expected a positive F word first");
+    if (*feed_ == 0.0) {
+        fail(column, fmt::format("feed move with a zero feed rate (F0 on line {}), expected a positive F word first",
+                                 feed_line_));
+    }
 }
 
 void GcodeLineReader::Reader::require_known_start(int column) const {
@@ -596,6 +608,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         if (l == 'E') fail(word.column, "unsupported word E, expected RS274NGC words (E is not a LinuxCNC axis)");
         auto& slot = w[static_cast<std::size_t>(l - 'A')];
         if (slot != nullptr) fail(word.column, fmt::format("two {} words on one line, expected one", l));
+        // LinuxCNC refuses these lines ("Negative f word used", "Negative
+        // spindle speed used"), so a program with them never runs.
+        if ((l == 'F' || l == 'S') && word.value < 0.0) {
+            fail(word.column, fmt::format("negative {} word {}{}, expected a {} >= 0", l == 'F' ? "feed rate" : "spindle speed",
+                                          l, word.value, l == 'F' ? "feed rate" : "spindle speed"));
+        }
         slot = &word;
     }
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
@@ -638,7 +656,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         state_changed = true;
     }
-    if (const Word* f = word('F')) feed_ = f->value;
+    if (const Word* f = word('F')) feed_ = f->value, feed_line_ = line_number_;
     if (motion_code == mode_cancel) motion_ = mode_none;
 
     const bool axis_words = word('X') || word('Y') || word('Z');
@@ -739,6 +757,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         if (word('Z')) fail(word('Z')->column, "Z word in a G5.2 NURBS block, expected X Y P control points");
         const Word* p = word('P');
         if (!in_nurbs_) {
+            require_feed(column);
             require_known_start(column);
             begin_pass_line();
             in_nurbs_ = true;
@@ -838,6 +857,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         verbatim(text);
         return;
     }
+    require_feed(column);
     const bool xy_moves = std::hypot(end.x() - start.x(), end.y() - start.y()) >= tol::same_point;
     const bool z_moves = std::abs(end.z() - start.z()) >= tol::same_point;
     if (mode == mode_line && !xy_moves) {

@@ -526,12 +526,31 @@ TEST(GcodeBadInput, MissingCoordinates) {
     expect_error("G21\nG0 X0 Y0 Z0\nG3 J10 P104094 F100\n",
                  "t.ngc:3:1: error: arc of radius 10 mm over 104094 turn(s) needs at least 3489208 cubic pieces within "
                  "0.0001 mm, expected at most 16384 (split it into shorter arcs)");
-    expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 P1\nG5.3\n",
+    expect_error("G21 F100\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 P1\nG5.3\n",
                  "t.ngc:4:1: error: NURBS control point with only X, expected both X and Y");
-    expect_error("G21\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 Y2 P1\n",
+    expect_error("G21 F100\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 Y2 P1\n",
                  "t.ngc:3:1: error: G5.2 NURBS block not closed, expected G5.3 after its control points");
     expect_error("G21\nG18\nG0 X0 Y0 Z0\nG2 X10 Z0 I5 K0 F100\n",
                  "t.ngc:4:1: error: unsupported G2 in plane G18 (arcs outside the XY plane), expected G17 arcs");
+}
+
+// LinuxCNC refuses these programs (tests/io/rs274_test.cpp runs its
+// interpreter on the same texts): the feed rate is 0 until the first F word,
+// and no F or S word may be negative.
+TEST(GcodeBadInput, FeedRatesTheControllerRefuses) {
+    expect_error("G21 G90\nG0 X0 Y0\nG1 X10 Y0\nM2\n",
+                 "t.ngc:3:1: error: feed move before any F word (a zero feed rate), expected a positive F word first");
+    expect_error("G21 G90\nG0 X0 Y0\nF0\nM3 S1000\nG2 X10 Y0 I5 J0\nM2\n",
+                 "t.ngc:5:1: error: feed move with a zero feed rate (F0 on line 3), expected a positive F word first");
+    expect_error("G21 G90 F0\nG0 X0 Y0\nG5.2 X1 Y1 P1 L3\nX2 Y0 P1\nG5.3\nM2\n",
+                 "t.ngc:3:1: error: feed move with a zero feed rate (F0 on line 1), expected a positive F word first");
+    expect_error("G21 G90\nG0 X0 Y0\nG1 X10 Y0 F-600\nM2\n",
+                 "t.ngc:3:11: error: negative feed rate word F-600, expected a feed rate >= 0");
+    expect_error("G21 G90\nS-1000 M3\nM2\n", "t.ngc:2:1: error: negative spindle speed word S-1000, expected a spindle speed >= 0");
+    // Only a feed move needs a rate: rapids, and an F0 replaced before the
+    // first feed move, are fine.
+    EXPECT_EQ(read("G21 G90 F0\nG0 X0 Y0\nG0 X5 Y5 Z1\nF600\nG1 X10 Y0\nM2\n").passes.size(), 1u);
+    EXPECT_EQ(read("G21 G90\nG0 X0 Y0\nG0 X5 Y5\nM2\n").passes.size(), 0u);
 }
 
 TEST(GcodeBadInput, RationalNurbs) {
@@ -599,7 +618,7 @@ TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
     // not: a full turn of radius 34 118 in = 866 597 mm around X = -866 343 mm
     // reaches X = -1.73e6 mm (a little beyond: cubic control points).
     try {
-        read("G20 G90\nG0 X10 Y0 Z0\nG2 X10 Y0 Z-2 I-34118\nM1\n");
+        read("G20 G90\nG0 X10 Y0 Z0\nG2 X10 Y0 Z-2 I-34118 F10\nM1\n");
         ADD_FAILURE() << "no error";
     } catch (const ParseError& e) {
         EXPECT_EQ(std::string(e.what()).rfind("t.ngc:3:1: error: arc reaches a coordinate of 1.73", 0), 0u) << e.what();

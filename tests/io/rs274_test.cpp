@@ -156,3 +156,29 @@ TEST(Rs274, BadProgramIsRejectedByRs274Too) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("Radius to end of arc differs from radius to start"), std::string::npos) << r.err;
 }
+
+// tpsmooth's feed-rate errors (GcodeBadInput.FeedRatesTheControllerRefuses)
+// are LinuxCNC's: each program is refused by its interpreter with its own
+// message, and the same program with a positive F is accepted.
+TEST(Rs274, FeedRatesTpsmoothRefusesAreRefusedByRs274) {
+    require_rs274();
+    struct Case {
+        std::string bad, good, message;
+    };
+    const Case cases[] = {
+        {"G21 G90\nG0 X0 Y0\nG1 X10 Y0\nM2\n", "G21 G90\nG0 X0 Y0\nG1 X10 Y0 F600\nM2\n",
+         "Cannot do g1 with zero feed rate"},
+        {"G21 G90\nG0 X0 Y0\nF0\nG2 X10 Y0 I5 J0\nM2\n", "G21 G90\nG0 X0 Y0\nF1\nG2 X10 Y0 I5 J0\nM2\n",
+         "zero feed rate"},
+        {"G21 G90\nG0 X0 Y0\nG1 X10 Y0 F-600\nM2\n", "G21 G90\nG0 X0 Y0\nG1 X10 Y0 F600\nM2\n",
+         "Negative f word used"},
+        {"G21 G90\nS-1000 M3\nM2\n", "G21 G90\nS1000 M3\nM2\n", "Negative spindle speed used"},
+    };
+    for (const Case& c : cases) {
+        const Rs274Result bad = run_rs274(c.bad);
+        EXPECT_NE(bad.status, 0) << c.bad;
+        EXPECT_NE(bad.err.find(c.message), std::string::npos) << c.bad << "\n" << bad.err;
+        const Rs274Result good = run_rs274(c.good);
+        EXPECT_EQ(good.status, 0) << c.good << "\n" << good.err;
+    }
+}
