@@ -105,6 +105,53 @@ std::optional<std::string> unsupported_g_reason(int c) {
     }
 }
 
+// RS274NGC's modal groups (LinuxCNC's G-code reference, "Modal Groups"):
+// at most one code of a group on a line, or the interpreter stops with "Two
+// g codes used from same modal group" (the same code twice included). The
+// motion group is checked with the motion word itself. -1: no group known.
+struct ModalGroup {
+    int number;
+    const char* name;
+};
+
+std::optional<ModalGroup> g_modal_group(int c) {
+    switch (c) {
+        case 40: case 100: case 280: case 300: case 530: case 920: case 921: case 922: case 923:
+            return ModalGroup{0, "non-modal"};
+        case 170: case 180: case 190: case 171: case 181: case 191: return ModalGroup{2, "plane selection"};
+        case 900: case 910: return ModalGroup{3, "distance mode"};
+        case 901: case 911: return ModalGroup{4, "arc distance mode"};
+        case 930: case 940: case 950: return ModalGroup{5, "feed rate mode"};
+        case 200: case 210: return ModalGroup{6, "units"};
+        case 400: case 410: case 411: case 420: case 421: return ModalGroup{7, "cutter compensation"};
+        case 430: case 431: case 432: case 490: return ModalGroup{8, "tool length offset"};
+        case 980: case 990: return ModalGroup{10, "canned cycle return mode"};
+        case 540: case 550: case 560: case 570: case 580: case 590: case 591: case 592: case 593:
+            return ModalGroup{12, "coordinate system"};
+        case 610: case 611: case 640: return ModalGroup{13, "path control mode"};
+        case 960: case 970: return ModalGroup{14, "spindle speed mode"};
+        case 70: case 80: return ModalGroup{15, "lathe diameter mode"};
+        default: return std::nullopt;
+    }
+}
+
+std::optional<ModalGroup> m_modal_group(int c) {
+    if (c >= 1000 && c <= 1990) return ModalGroup{10, "user-defined"};
+    switch (c) {
+        case 0: case 10: case 20: case 300: case 600: return ModalGroup{4, "stopping"};
+        case 620: case 630: case 640: case 650: case 660: case 670: case 680: return ModalGroup{5, "I/O"};
+        case 60: case 610: return ModalGroup{6, "tool change"};
+        case 30: case 40: case 50: case 190: return ModalGroup{7, "spindle"};
+        case 70: case 80: case 90: return ModalGroup{8, "coolant"};
+        case 480: case 490: case 500: case 510: case 520: case 530: return ModalGroup{9, "override switches"};
+        default: return std::nullopt;
+    }
+}
+
+std::string m_name(int code10) {
+    return code10 % 10 == 0 ? fmt::format("M{}", code10 / 10) : fmt::format("M{}.{}", code10 / 10, code10 % 10);
+}
+
 struct Piece {
     bool is_line = true;
     Vec3 start;
@@ -235,7 +282,8 @@ private:
     int plane_ = 170;
     int motion_ = mode_none;
     std::optional<double> feed_;
-    int feed_line_ = 0;  // where feed_ was programmed
+    int feed_line_ = 0;       // where feed_ was programmed
+    int feed_zeroed_by_ = -1;  // G94 or G95 (times ten) when that set feed_ to 0, -1 when an F word did
     Vec3 pos_ = Vec3::Zero();
     std::array<int, 3> unknown_since_{0, 0, 0};  // line that made an axis unknown, 0 = known
     std::optional<Vec3> g5_mirror_;                // previous G5's (-P, -Q) in mm, right after a G5
@@ -345,8 +393,9 @@ void GcodeLineReader::Reader::require_feed(int column) const {
     // rate is 0 until the first F word).
     if (!feed_) fail(column, "feed move before any F word (a zero feed rate), expected a positive F word first");
     if (*feed_ == 0.0) {
-        fail(column, fmt::format("feed move with a zero feed rate (F0 on line {}), expected a positive F word first",
-                                 feed_line_));
+        fail(column, fmt::format("feed move with a zero feed rate ({} on line {}{}), expected a positive F word first",
+                                 feed_zeroed_by_ < 0 ? "F0" : g_name(feed_zeroed_by_), feed_line_,
+                                 feed_zeroed_by_ < 0 ? "" : " sets it to 0"));
     }
 }
 
@@ -569,6 +618,9 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     const Word* motion_word = nullptr;
     int motion_code = mode_none;
     bool program_end = false;
+    std::array<int, 16> g_in_group, m_in_group;  // the code of each modal group on this line
+    g_in_group.fill(-1);
+    m_in_group.fill(-1);
     for (const Word& word : line.words) {
         const char l = word.letter;
         if (l == 'G') {
@@ -578,6 +630,16 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                 fail(word.column, fmt::format("{} G-code word {}{}, {}", *reason == "unknown" ? "unknown" : "unsupported",
                                               g_name(c), *reason == "unknown" ? "" : " (" + *reason + ")",
                                               expected_g_words));
+            }
+            if (const auto group = g_modal_group(c)) {
+                int& first = g_in_group[static_cast<std::size_t>(group->number)];
+                if (first >= 0) {
+                    fail(word.column, first == c ? fmt::format("{} twice on one line, expected it once", g_name(c))
+                                                 : fmt::format("{} and {} on one line, both of modal group {} ({}), "
+                                                               "expected at most one", g_name(first), g_name(c),
+                                                               group->number, group->name));
+                }
+                first = c;
             }
             const bool is_motion = c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 ||
                                    c == 53 || c == mode_cancel;
@@ -595,6 +657,16 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         if (l == 'M') {
             const int c = code_times_ten(word.value);
+            if (const auto group = m_modal_group(c)) {
+                int& first = m_in_group[static_cast<std::size_t>(group->number)];
+                if (first >= 0) {
+                    fail(word.column, first == c ? fmt::format("{} twice on one line, expected it once", m_name(c))
+                                                 : fmt::format("{} and {} on one line, both of modal group {} ({}), "
+                                                               "expected at most one", m_name(first), m_name(c),
+                                                               group->number, group->name));
+                }
+                first = c;
+            }
             if (c == 980 || c == 990) {
                 fail(word.column, fmt::format("unsupported M-code word M{} (subprograms), expected M-codes that do "
                                               "not jump", c / 10));
@@ -648,6 +720,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                 if (!units_) units_ = inch_ ? "inch" : "mm";
                 break;
             case 900: incremental_ = false; break;
+            case 940: case 950:  // RS274NGC zeroes the rate on every G94/G95; an F on the line comes after
+                feed_ = 0.0;
+                feed_line_ = line_number_;
+                feed_zeroed_by_ = c;
+                break;
             case 910: incremental_ = true; break;
             case 901: arc_absolute_ = true; break;
             case 911: arc_absolute_ = false; break;
@@ -656,7 +733,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         state_changed = true;
     }
-    if (const Word* f = word('F')) feed_ = f->value, feed_line_ = line_number_;
+    if (const Word* f = word('F')) feed_ = f->value, feed_line_ = line_number_, feed_zeroed_by_ = -1;
     if (motion_code == mode_cancel) motion_ = mode_none;
 
     const bool axis_words = word('X') || word('Y') || word('Z');

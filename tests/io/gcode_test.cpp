@@ -542,6 +542,15 @@ TEST(GcodeBadInput, FeedRatesTheControllerRefuses) {
                  "t.ngc:3:1: error: feed move before any F word (a zero feed rate), expected a positive F word first");
     expect_error("G21 G90\nG0 X0 Y0\nF0\nM3 S1000\nG2 X10 Y0 I5 J0\nM2\n",
                  "t.ngc:5:1: error: feed move with a zero feed rate (F0 on line 3), expected a positive F word first");
+    // RS274NGC zeroes the rate on every G94 or G95, changed or not; an F word
+    // on the same line comes after it.
+    expect_error("G21 G90 F600\nG0 X0 Y0\nG94\nG1 X10 Y0\nM2\n",
+                 "t.ngc:4:1: error: feed move with a zero feed rate (G94 on line 3 sets it to 0), expected a positive F "
+                 "word first");
+    expect_error("G21 G90 F600\nG95 G1 X10 Y0\nM2\n",
+                 "t.ngc:2:5: error: feed move with a zero feed rate (G95 on line 2 sets it to 0), expected a positive F "
+                 "word first");
+    EXPECT_EQ(read("G21 G90 F600\nG0 X0 Y0\nG94 F300\nG1 X10 Y0\nM2\n").passes.size(), 1u);
     expect_error("G21 G90 F0\nG0 X0 Y0\nG5.2 X1 Y1 P1 L3\nX2 Y0 P1\nG5.3\nM2\n",
                  "t.ngc:3:1: error: feed move with a zero feed rate (F0 on line 1), expected a positive F word first");
     expect_error("G21 G90\nG0 X0 Y0\nG1 X10 Y0 F-600\nM2\n",
@@ -551,6 +560,33 @@ TEST(GcodeBadInput, FeedRatesTheControllerRefuses) {
     // first feed move, are fine.
     EXPECT_EQ(read("G21 G90 F0\nG0 X0 Y0\nG0 X5 Y5 Z1\nF600\nG1 X10 Y0\nM2\n").passes.size(), 1u);
     EXPECT_EQ(read("G21 G90\nG0 X0 Y0\nG0 X5 Y5\nM2\n").passes.size(), 0u);
+}
+
+// Two codes of one modal group on a line: RS274NGC stops there (so does
+// rs274: Rs274.ModalGroupConflictsTpsmoothRefusesAreRefusedByRs274), and
+// reading one of them would silently pick units, plane or distance mode.
+TEST(GcodeBadInput, TwoCodesOfOneModalGroupOnALine) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"G20 G21", "t.ngc:2:5: error: G20 and G21 on one line, both of modal group 6 (units), expected at most one"},
+        {"G17 G18", "t.ngc:2:5: error: G17 and G18 on one line, both of modal group 2 (plane selection), expected at most one"},
+        {"G90 G91", "t.ngc:2:5: error: G90 and G91 on one line, both of modal group 3 (distance mode), expected at most one"},
+        {"G90.1 G91.1", "t.ngc:2:7: error: G90.1 and G91.1 on one line, both of modal group 4 (arc distance mode), "
+                        "expected at most one"},
+        {"G28 G53 G0 X0", "t.ngc:2:5: error: G28 and G53 on one line, both of modal group 0 (non-modal), expected at most one"},
+        {"G61 G64", "t.ngc:2:5: error: G61 and G64 on one line, both of modal group 13 (path control mode), expected at most one"},
+        {"G54 G59.3", "t.ngc:2:5: error: G54 and G59.3 on one line, both of modal group 12 (coordinate system), expected at "
+                      "most one"},
+        {"G17 G17", "t.ngc:2:5: error: G17 twice on one line, expected it once"},
+        {"S1000 M3 M5", "t.ngc:2:10: error: M3 and M5 on one line, both of modal group 7 (spindle), expected at most one"},
+        {"M7 M8", "t.ngc:2:4: error: M7 and M8 on one line, both of modal group 8 (coolant), expected at most one"},
+        {"M0 M1", "t.ngc:2:4: error: M0 and M1 on one line, both of modal group 4 (stopping), expected at most one"},
+        {"M6 T1 M61 Q1", "t.ngc:2:7: error: M6 and M61 on one line, both of modal group 6 (tool change), expected at most one"},
+        {"M48 M49", "t.ngc:2:5: error: M48 and M49 on one line, both of modal group 9 (override switches), expected at most one"},
+        {"M9 M9", "t.ngc:2:4: error: M9 twice on one line, expected it once"},
+    };
+    for (const auto& [line, what] : cases) expect_error(std::string("G21 F600\n") + line + "\nG1 X1 Y1\nM2\n", what);
+    // One code of each group is a line RS274NGC runs.
+    EXPECT_EQ(read("G21\nG17 G21 G90 G90.1 G94 G40 G49 G54 G64 G97 G98 M5 M9 M48 F600\nG1 X1 Y1\nM2\n").passes.size(), 1u);
 }
 
 TEST(GcodeBadInput, RationalNurbs) {

@@ -173,6 +173,10 @@ TEST(Rs274, FeedRatesTpsmoothRefusesAreRefusedByRs274) {
         {"G21 G90\nG0 X0 Y0\nG1 X10 Y0 F-600\nM2\n", "G21 G90\nG0 X0 Y0\nG1 X10 Y0 F600\nM2\n",
          "Negative f word used"},
         {"G21 G90\nS-1000 M3\nM2\n", "G21 G90\nS1000 M3\nM2\n", "Negative spindle speed used"},
+        {"G21 G90 F600\nG0 X0 Y0\nG94\nG1 X10 Y0\nM2\n", "G21 G90 F600\nG0 X0 Y0\nG94 F300\nG1 X10 Y0\nM2\n",
+         "zero feed rate"},
+        {"G21 G90 F600\nG95 G1 X10 Y0\nM2\n", "G21 G90 F600\nS1000 M3\nG95 G1 X10 Y0 F0.1\nM2\n",
+         "zero feed rate"},
     };
     for (const Case& c : cases) {
         const Rs274Result bad = run_rs274(c.bad);
@@ -181,4 +185,22 @@ TEST(Rs274, FeedRatesTpsmoothRefusesAreRefusedByRs274) {
         const Rs274Result good = run_rs274(c.good);
         EXPECT_EQ(good.status, 0) << c.good << "\n" << good.err;
     }
+}
+
+// The modal-group conflicts of GcodeBadInput.TwoCodesOfOneModalGroupOnALine
+// are LinuxCNC's: rs274 stops on each line, and runs one code of each group.
+TEST(Rs274, ModalGroupConflictsTpsmoothRefusesAreRefusedByRs274) {
+    require_rs274();
+    const char* lines[] = {"G20 G21", "G17 G18", "G90 G91", "G90.1 G91.1", "G28 G53 G0 X0", "G61 G64", "G54 G59.3",
+                           "G17 G17", "S1000 M3 M5", "M7 M8", "M0 M1", "M6 T1 M61 Q1", "M48 M49", "M9 M9"};
+    for (const char* line : lines) {
+        const std::string program = std::string("G21 F600\n") + line + "\nG1 X1 Y1\nM2\n";
+        const Rs274Result r = run_rs274(program);
+        EXPECT_NE(r.status, 0) << program;
+        EXPECT_NE(r.err.find(line[0] == 'G' ? "Two g codes used from same modal group" : "Two m codes used from same modal group"),
+                  std::string::npos)
+            << program << "\n" << r.err;
+    }
+    const Rs274Result ok = run_rs274("G21\nG17 G21 G90 G90.1 G94 G40 G49 G54 G64 G97 G98 M5 M9 M48 F600\nG1 X1 Y1\nM2\n");
+    EXPECT_EQ(ok.status, 0) << ok.err;
 }
