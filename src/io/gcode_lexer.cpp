@@ -100,19 +100,36 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
         if (has_sign) ++j;
         while (j < n && is_space(text[j])) ++j;
         const std::size_t digits_begin = j;
-        bool any_digit = false;
-        while (j < n && is_digit(text[j])) {
+        // RS274NGC ignores white space inside a number too ("X1 0.5" is
+        // X10.5, as LinuxCNC reads it): a space run followed by a digit (or
+        // the point) continues it, and only then is the number copied.
+        bool any_digit = false, spaced = false;
+        const auto continues = [&](auto is_part) {
+            if (j < n && is_part(text[j])) return true;
+            std::size_t k = j;
+            while (k < n && is_space(text[k])) ++k;
+            if (k == j || k == n || !is_part(text[k])) return false;
+            j = k;
+            spaced = true;
+            return true;
+        };
+        while (continues(is_digit)) {
             ++j;
             any_digit = true;
         }
-        if (j < n && text[j] == '.') {
+        if (continues([](char ch) { return ch == '.'; })) {
             ++j;
-            while (j < n && is_digit(text[j])) {
+            while (continues(is_digit)) {
                 ++j;
                 any_digit = true;
             }
         }
-        const std::string_view number = text.substr(digits_begin, j - digits_begin);
+        std::string compact;
+        if (spaced) {
+            for (std::size_t k = digits_begin; k < j; ++k)
+                if (!is_space(text[k])) compact.push_back(text[k]);
+        }
+        const std::string_view number = spaced ? std::string_view(compact) : text.substr(digits_begin, j - digits_begin);
         const auto digits = [&] { return fmt::format("{}{}", has_sign ? text.substr(sign_at, 1) : "", number); };
         if (!any_digit) {
             const std::string rest = lower_prefix(text.substr(number_begin), 4);

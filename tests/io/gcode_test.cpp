@@ -104,6 +104,24 @@ TEST(Gcode, G1RunBecomesCubicThroughItsPoints) {
     EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90", "G0 X0 Y0 Z0", "F600", "<pass 0>", "G0 Z5", "M2"}));
 }
 
+// RS274NGC ignores white space everywhere outside comments, inside numbers
+// too: LinuxCNC's rs274 runs this line as G01 X10.5 Y-2 F300
+// (STRAIGHT_FEED(10.5000, -2.0000, ...), SET_FEED_RATE(300), checked by hand
+// and in Rs274.SpacesInsideNumbersAreReadAsRs274ReadsThem).
+TEST(Gcode, SpacesInsideNumbersAreIgnoredAsInRs274ngc) {
+    const Program p = read("G21 G90 F600\nG0 X0 Y0\nG 0 1 X1 0 . 5 Y - 2 F3 00 M 8\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_EQ(p.passes[0].path.front(), Vec3(0, 0, 0));
+    EXPECT_EQ(p.passes[0].path.back(), Vec3(10.5, -2, 0));
+    EXPECT_EQ(p.passes[0].gcode.feed, 300.0);
+    // The other words keep their text, on a line of their own before the pass.
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90 F600", "G0 X0 Y0", "M 8", "<pass 0>", "M2"}));
+    // A space run followed by a letter ends the number: X1 then Y0.
+    EXPECT_EQ(read("G21 G90 F600\nG0 X0 Y0\nG1 X1 Y0\nM2\n").passes[0].path.back(), Vec3(1, 0, 0));
+    // "1 ." and ". 5" continue it; "1 . " alone is 1.
+    EXPECT_EQ(read("G21 G90 F600\nG0 X0 Y0\nG1 X1 . Y0\nM2\n").passes[0].path.back(), Vec3(1, 0, 0));
+}
+
 TEST(Gcode, SharpCornersSplitPassesAndShareTheCorner) {
     // Given a square: four 90-degree corners.
     const std::string square = "G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX10 Y10\nX0 Y10\nX0 Y0\nM2\n";

@@ -204,3 +204,12 @@ TEST(Rs274, ModalGroupConflictsTpsmoothRefusesAreRefusedByRs274) {
     const Rs274Result ok = run_rs274("G21\nG17 G21 G90 G90.1 G94 G40 G49 G54 G64 G97 G98 M5 M9 M48 F600\nG1 X1 Y1\nM2\n");
     EXPECT_EQ(ok.status, 0) << ok.err;
 }
+
+// The reading of Gcode.SpacesInsideNumbersAreIgnoredAsInRs274ngc is rs274's.
+TEST(Rs274, SpacesInsideNumbersAreReadAsRs274ReadsThem) {
+    require_rs274();
+    const Rs274Result r = run_rs274("G21 G90 F600\nG0 X0 Y0\nG 0 1 X1 0 . 5 Y - 2 F3 00 M 8\nM2\n");
+    EXPECT_EQ(r.status, 0) << r.err;
+    ASSERT_FALSE(r.moves.empty());
+    EXPECT_EQ(r.moves.back(), intended_moves("G21 G90 F600\nG0 X0 Y0\nG1 X10.5 Y-2 F300\nM2\n").back());
+}
