@@ -77,9 +77,13 @@ const char* const expected_g_words =
     "(G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 "
     "G94 G95 G96 G97 G98 G99)";
 
-std::string g_name(int code10) {
-    return code10 % 10 == 0 ? fmt::format("G{}", code10 / 10) : fmt::format("G{}.{}", code10 / 10, code10 % 10);
+// "G5.2" or "M61" from the letter and ten times the number.
+std::string code_name(char letter, int code10) {
+    return code10 % 10 == 0 ? fmt::format("{}{}", letter, code10 / 10)
+                            : fmt::format("{}{}.{}", letter, code10 / 10, code10 % 10);
 }
+
+std::string g_name(int code10) { return code_name('G', code10); }
 
 // Why a G word is refused, or empty when it is accepted.
 std::optional<std::string> unsupported_g_reason(int c) {
@@ -108,7 +112,7 @@ std::optional<std::string> unsupported_g_reason(int c) {
 // RS274NGC's modal groups (LinuxCNC's G-code reference, "Modal Groups"):
 // at most one code of a group on a line, or the interpreter stops with "Two
 // g codes used from same modal group" (the same code twice included). The
-// motion group is checked with the motion word itself. -1: no group known.
+// motion group is checked with the motion word itself.
 struct ModalGroup {
     int number;
     const char* name;
@@ -146,10 +150,6 @@ std::optional<ModalGroup> m_modal_group(int c) {
         case 480: case 490: case 500: case 510: case 520: case 530: return ModalGroup{9, "override switches"};
         default: return std::nullopt;
     }
-}
-
-std::string m_name(int code10) {
-    return code10 % 10 == 0 ? fmt::format("M{}", code10 / 10) : fmt::format("M{}.{}", code10 / 10, code10 % 10);
 }
 
 struct Piece {
@@ -621,6 +621,19 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     std::array<int, 16> g_in_group, m_in_group;  // the code of each modal group on this line
     g_in_group.fill(-1);
     m_in_group.fill(-1);
+    const auto claim_group = [&](std::array<int, 16>& in_group, const std::optional<ModalGroup>& group, const Word& word,
+                                 int c) {
+        if (!group) return;
+        int& first = in_group[static_cast<std::size_t>(group->number)];
+        if (first >= 0) {
+            const char l = word.letter;
+            fail(word.column, first == c ? fmt::format("{} twice on one line, expected it once", code_name(l, c))
+                                         : fmt::format("{} and {} on one line, both of modal group {} ({}), expected at "
+                                                       "most one", code_name(l, first), code_name(l, c), group->number,
+                                                       group->name));
+        }
+        first = c;
+    };
     for (const Word& word : line.words) {
         const char l = word.letter;
         if (l == 'G') {
@@ -631,16 +644,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                                               g_name(c), *reason == "unknown" ? "" : " (" + *reason + ")",
                                               expected_g_words));
             }
-            if (const auto group = g_modal_group(c)) {
-                int& first = g_in_group[static_cast<std::size_t>(group->number)];
-                if (first >= 0) {
-                    fail(word.column, first == c ? fmt::format("{} twice on one line, expected it once", g_name(c))
-                                                 : fmt::format("{} and {} on one line, both of modal group {} ({}), "
-                                                               "expected at most one", g_name(first), g_name(c),
-                                                               group->number, group->name));
-                }
-                first = c;
-            }
+            claim_group(g_in_group, g_modal_group(c), word, c);
             const bool is_motion = c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 ||
                                    c == 53 || c == mode_cancel;
             if (is_motion) {
@@ -657,16 +661,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         if (l == 'M') {
             const int c = code_times_ten(word.value);
-            if (const auto group = m_modal_group(c)) {
-                int& first = m_in_group[static_cast<std::size_t>(group->number)];
-                if (first >= 0) {
-                    fail(word.column, first == c ? fmt::format("{} twice on one line, expected it once", m_name(c))
-                                                 : fmt::format("{} and {} on one line, both of modal group {} ({}), "
-                                                               "expected at most one", m_name(first), m_name(c),
-                                                               group->number, group->name));
-                }
-                first = c;
-            }
+            claim_group(m_in_group, m_modal_group(c), word, c);
             if (c == 980 || c == 990) {
                 fail(word.column, fmt::format("unsupported M-code word M{} (subprograms), expected M-codes that do "
                                               "not jump", c / 10));
