@@ -195,6 +195,7 @@ private:
     Vec3 target(const std::array<const Word*, 26>& w) const;
     void require_known_start(int column) const;
     void require_feed(int column) const;
+    void check_word_uses(const std::array<const Word*, 26>& w, bool m66, int motion_code) const;
     Piece arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const;
 
     const std::string file_;
@@ -314,6 +315,34 @@ Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const
         }
     }
     return end;
+}
+
+// Words of a line that LinuxCNC stops on although tpsmooth would only copy
+// them (rs274's messages in quotes; tests/io/rs274_test.cpp runs them).
+void GcodeLineReader::Reader::check_word_uses(const std::array<const Word*, 26>& w, bool m66, int motion_code) const {
+    const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    const auto has_g = [&](int c) {
+        return std::any_of(g_codes_.begin(), g_codes_.end(), [&](const auto& g) { return g.first == c; });
+    };
+    if (const Word* h = word('H'); h && !has_g(430)) {  // "H word with no G43 or G76 to use it"
+        fail(h->column, "H word without G43, expected H (the tool length offset's tool) only beside G43");
+    }
+    if (const Word* d = word('D'); d && !has_g(960)) {  // "D word with no ... G96 to use it"
+        fail(d->column, "D word without G96, expected D (the maximum spindle speed) only beside G96 (cutter "
+                        "compensation is not supported)");
+    }
+    if (const Word* l = word('L'); l && !m66 && !in_nurbs_ && motion_code != mode_nurbs) {
+        fail(l->column, "L word without G5.2 or M66, expected L (an order or a wait mode) only with them");
+    }
+    const auto g4 = std::find_if(g_codes_.begin(), g_codes_.end(), [](const auto& g) { return g.first == 40; });
+    if (g4 != g_codes_.end()) {  // "Dwell time missing with G4"
+        const Word* p = word('P');
+        if (p == nullptr) fail(g4->second->column, "G4 without P, expected G4 P<seconds>");
+        if (p->value < 0.0) fail(p->column, fmt::format("dwell P{} with G4, expected P >= 0 seconds", p->value));
+    }
+    if (const Word* t = word('T'); t && (t->value < 0.0 || t->value != std::floor(t->value))) {
+        fail(t->column, fmt::format("tool T{}, expected a whole tool number >= 0", t->value));
+    }
 }
 
 void GcodeLineReader::Reader::require_feed(int column) const {
@@ -545,7 +574,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     g_codes.clear();
     const Word* motion_word = nullptr;
     int motion_code = mode_none;
-    bool program_end = false;
+    bool program_end = false, m66 = false;
     std::array<int, detail::modal_group_count> g_in_group, m_in_group;  // the code of each modal group on this line
     g_in_group.fill(-1);
     m_in_group.fill(-1);
@@ -595,6 +624,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                                               "not jump", c / 10));
             }
             if (c == 20 || c == 300) program_end = true;
+            if (c == 660) m66 = true;
             continue;
         }
         if (l == 'A' || l == 'B' || l == 'C' || l == 'U' || l == 'V' || l == 'W') {
@@ -632,6 +662,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             }
         }
     }
+
+    check_word_uses(w, m66, motion_code);
 
     // Modal state of the line (RS274NGC runs it before the motion).
     const std::optional<double> feed_before = feed_;

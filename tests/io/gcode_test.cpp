@@ -607,6 +607,27 @@ TEST(GcodeBadInput, TwoCodesOfOneModalGroupOnALine) {
     EXPECT_EQ(read("G21\nG17 G21 G90 G90.1 G94 G40 G49 G54 G64 G97 G98 M5 M9 M48 F600\nG1 X1 Y1\nM2\n").passes.size(), 1u);
 }
 
+// Words tpsmooth would only copy but LinuxCNC stops on (rs274 refuses the
+// same lines: Rs274.WordsWithoutAUseTpsmoothRefusesAreRefusedByRs274).
+TEST(GcodeBadInput, WordsTheControllerHasNoUseFor) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"G49 H1", "t.ngc:2:5: error: H word without G43, expected H (the tool length offset's tool) only beside G43"},
+        {"M6 T1 H1", "t.ngc:2:7: error: H word without G43, expected H (the tool length offset's tool) only beside G43"},
+        {"G97 S100 D2000", "t.ngc:2:10: error: D word without G96, expected D (the maximum spindle speed) only beside G96 "
+                           "(cutter compensation is not supported)"},
+        {"G64 P0.1 L2", "t.ngc:2:10: error: L word without G5.2 or M66, expected L (an order or a wait mode) only with "
+                        "them"},
+        {"G4", "t.ngc:2:1: error: G4 without P, expected G4 P<seconds>"},
+        {"G4 P-1", "t.ngc:2:4: error: dwell P-1 with G4, expected P >= 0 seconds"},
+        {"T-1", "t.ngc:2:1: error: tool T-1, expected a whole tool number >= 0"},
+        {"T1.5 M6", "t.ngc:2:1: error: tool T1.5, expected a whole tool number >= 0"},
+    };
+    for (const auto& [line, what] : cases) expect_error(std::string("G21 F600\n") + line + "\nG1 X1 Y1\nM2\n", what);
+    // Their uses are fine.
+    EXPECT_EQ(read("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG1 X1 Y1\nM2\n").passes.size(),
+              1u);
+}
+
 TEST(GcodeBadInput, RationalNurbs) {
     expect_error("G21\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P0.5\nX3 Y1 P1\nG5.3\n",
                  "t.ngc:5:7: error: rational NURBS (weight P0.5), expected weights of 1");

@@ -213,3 +213,23 @@ TEST(Rs274, SpacesInsideNumbersAreReadAsRs274ReadsThem) {
     ASSERT_FALSE(r.moves.empty());
     EXPECT_EQ(r.moves.back(), intended_moves("G21 G90 F600\nG0 X0 Y0\nG1 X10.5 Y-2 F300\nM2\n").back());
 }
+
+// The lines of GcodeBadInput.WordsTheControllerHasNoUseFor: rs274 stops on
+// each, and runs their uses.
+TEST(Rs274, WordsWithoutAUseTpsmoothRefusesAreRefusedByRs274) {
+    require_rs274();
+    const std::pair<const char*, const char*> lines[] = {
+        {"G49 H1", "H word with no G43"},    {"M6 T1 H1", "H word with no G43"},
+        {"G97 S100 D2000", "D word with no"}, {"G64 P0.1 L2", "L word with no"},
+        {"G4", "Dwell time missing"},         {"G4 P-1", "Dwell time missing"},
+        {"T-1", "Negative tool id"},          {"T1.5 M6", "Non integer value"},
+    };
+    for (const auto& [line, message] : lines) {
+        const std::string program = std::string("G21 F600\n") + line + "\nG1 X1 Y1\nM2\n";
+        const Rs274Result r = run_rs274(program);
+        EXPECT_NE(r.status, 0) << program;
+        EXPECT_NE(r.err.find(message), std::string::npos) << program << "\n" << r.err;
+    }
+    const Rs274Result ok = run_rs274("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG1 X1 Y1\nM2\n");
+    EXPECT_EQ(ok.status, 0) << ok.err;
+}
