@@ -636,8 +636,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         // LinuxCNC refuses these lines ("Negative f word used", "Negative
         // spindle speed used"), so a program with them never runs.
         if ((l == 'F' || l == 'S') && word.value < 0.0) {
-            fail(word.column, fmt::format("negative {} word {}{}, expected a {} >= 0", l == 'F' ? "feed rate" : "spindle speed",
-                                          l, word.value, l == 'F' ? "feed rate" : "spindle speed"));
+            const char* what = l == 'F' ? "feed rate" : "spindle speed";
+            fail(word.column, fmt::format("negative {} word {}{}, expected a {} >= 0", what, l, word.value, what));
         }
         slot = &word;
     }
