@@ -324,8 +324,8 @@ void GcodeLineReader::Reader::check_word_uses(const std::array<const Word*, 26>&
     const auto has_g = [&](int c) {
         return std::any_of(g_codes_.begin(), g_codes_.end(), [&](const auto& g) { return g.first == c; });
     };
-    if (const Word* h = word('H'); h && !has_g(430)) {  // "H word with no G43 or G76 to use it"
-        fail(h->column, "H word without G43, expected H (the tool length offset's tool) only beside G43");
+    if (const Word* h = word('H'); h && !has_g(430) && !has_g(432)) {  // "H word with no G43 or G76 to use it"
+        fail(h->column, "H word without G43 or G43.2, expected H (the tool length offset's tool) only beside them");
     }
     if (const Word* d = word('D'); d && !has_g(960)) {  // "D word with no ... G96 to use it"
         fail(d->column, "D word without G96, expected D (the maximum spindle speed) only beside G96 (cutter "
@@ -700,6 +700,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             fail(first->column, "axis words without a motion mode, expected G0, G1, G2, G3 or G5 first");
         }
         mode = motion_;
+    }
+    if (has_g(530) && incremental_) {  // rs274: "Cannot use G53 incremental"
+        const auto g53 = std::find_if(g_codes.begin(), g_codes.end(), [](const auto& g) { return g.first == 530; });
+        fail(g53->second->column, "G53 in incremental distance mode (G91), expected G90 first (G53 moves to machine "
+                                  "coordinates, which are absolute)");
     }
     if (has_g(530) && mode != mode_rapid && mode != mode_line) {
         fail(1, "G53 without G0 or G1, expected G53 G0 or G53 G1");

@@ -6,7 +6,8 @@ namespace tpsmooth::io::detail {
 
 const char* const expected_g_words =
     "expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a non-motion word "
-    "(G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 "
+    "(G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 "
+    "G90.1 G91.1 "
     "G94 G95 G96 G97 G98 G99)";
 
 std::string code_name(char letter, int code10) {
@@ -18,7 +19,7 @@ std::optional<std::string> unsupported_g_reason(int c) {
     switch (c) {
         case 0: case 10: case 20: case 30: case 50: case 51: case 52: case 53:
         case 40: case 170: case 180: case 190: case 200: case 210: case 280: case 300:
-        case 400: case 430: case 431: case 490: case 530:
+        case 281: case 301: case 400: case 430: case 431: case 432: case 490: case 530:
         case 540: case 550: case 560: case 570: case 580: case 590: case 591: case 592: case 593:
         case 610: case 611: case 640: case 800: case 900: case 910: case 901: case 911:
         case 940: case 950: case 960: case 970: case 980: case 990:
@@ -39,7 +40,7 @@ std::optional<std::string> unsupported_g_reason(int c) {
 
 std::optional<ModalGroup> g_modal_group(int c) {
     switch (c) {
-        case 40: case 100: case 280: case 300: case 530: case 920: case 921: case 922: case 923:
+        case 40: case 100: case 280: case 281: case 300: case 301: case 530: case 920: case 921: case 922: case 923:
             return ModalGroup{0, "non-modal"};
         case 170: case 180: case 190: case 171: case 181: case 191: return ModalGroup{2, "plane selection"};
         case 900: case 910: return ModalGroup{3, "distance mode"};

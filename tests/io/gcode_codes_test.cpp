@@ -30,9 +30,9 @@ TEST(GcodeCodes, EveryAcceptedNonMotionGCodeHasAModalGroup) {
         if (std::find(std::begin(motion), std::end(motion), c) != std::end(motion)) continue;
         EXPECT_TRUE(g_modal_group(c).has_value()) << g_name(c);
     }
-    // expected_g_words counted by hand: 8 motion codes, G4 ... G53 13, G54-G59.3 9,
+    // expected_g_words counted by hand: 8 motion codes, G4 ... G53 16, G54-G59.3 9,
     // G61 ... G91.1 8, G94 ... G99 6.
-    EXPECT_EQ(accepted, 8 + 13 + 9 + 8 + 6);
+    EXPECT_EQ(accepted, 8 + 16 + 9 + 8 + 6);
 }
 
 TEST(GcodeCodes, GroupNumbersAreLinuxCncs) {
@@ -44,7 +44,7 @@ TEST(GcodeCodes, GroupNumbersAreLinuxCncs) {
             EXPECT_LT(g->number, modal_group_count) << code_name('M', c);
         }
     }
-    const std::pair<int, int> g_codes[] = {{40, 0},   {280, 0},  {530, 0},  {170, 2},  {190, 2},
+    const std::pair<int, int> g_codes[] = {{40, 0},   {280, 0},  {301, 0},  {530, 0},  {432, 8},  {170, 2},  {190, 2},
                                            {900, 3},  {911, 4},  {940, 5},  {200, 6},  {210, 6},
                                            {400, 7},  {431, 8},  {990, 10}, {593, 12}, {611, 13},
                                            {970, 14}};

@@ -505,13 +505,13 @@ TEST(GcodeBadInput, MessagesNameTheProblemAndPosition) {
     expect_error("G0 X1e5\n", "t.ngc:1:4: error: exponent notation in X1e..., expected a plain decimal number");
     expect_error("G21\nG81 X0 Y0 Z-1 R1\n",
                  "t.ngc:2:1: error: unsupported G-code word G81 (canned cycle), expected one of G0 G1 G2 G3 G5 G5.1 "
-                 "G5.2 G5.3 or a non-motion word (G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 "
-                 "G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
+                 "G5.2 G5.3 or a non-motion word (G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 "
+                 "G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
     EXPECT_THROW(read("G38.2 Z-5 F10\n"), ParseError);
     expect_error("G21\n  G12.5 X1\n",
                  "t.ngc:2:3: error: unknown G-code word G12.5, expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a "
-                 "non-motion word (G4 G17 G18 G19 G20 G21 G28 G30 G40 G43 G43.1 G49 G53 G54-G59.3 G61 G61.1 G64 G80 "
-                 "G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
+                 "non-motion word (G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 G53 G54-G59.3 "
+                 "G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
     expect_error("o100 sub\n", "t.ngc:1:1: error: unsupported O-word (subroutines and control flow), expected plain G-code words");
     expect_error("#1 = 5\n", "t.ngc:1:1: error: unsupported parameter '#' (named or numbered parameters), expected plain numbers");
     expect_error("G0 X[1+2]\n", "t.ngc:1:5: error: unsupported expression '[' (expressions), expected plain numbers");
@@ -611,8 +611,10 @@ TEST(GcodeBadInput, TwoCodesOfOneModalGroupOnALine) {
 // same lines: Rs274.WordsWithoutAUseTpsmoothRefusesAreRefusedByRs274).
 TEST(GcodeBadInput, WordsTheControllerHasNoUseFor) {
     const std::pair<const char*, const char*> cases[] = {
-        {"G49 H1", "t.ngc:2:5: error: H word without G43, expected H (the tool length offset's tool) only beside G43"},
-        {"M6 T1 H1", "t.ngc:2:7: error: H word without G43, expected H (the tool length offset's tool) only beside G43"},
+        {"G49 H1", "t.ngc:2:5: error: H word without G43 or G43.2, expected H (the tool length offset's tool) only beside "
+                   "them"},
+        {"M6 T1 H1", "t.ngc:2:7: error: H word without G43 or G43.2, expected H (the tool length offset's tool) only "
+                     "beside them"},
         {"G97 S100 D2000", "t.ngc:2:10: error: D word without G96, expected D (the maximum spindle speed) only beside G96 "
                            "(cutter compensation is not supported)"},
         {"G64 P0.1 L2", "t.ngc:2:10: error: L word without G5.2 or M66, expected L (an order or a wait mode) only with "
@@ -626,6 +628,26 @@ TEST(GcodeBadInput, WordsTheControllerHasNoUseFor) {
     // Their uses are fine.
     EXPECT_EQ(read("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG1 X1 Y1\nM2\n").passes.size(),
               1u);
+}
+
+// G53 moves in machine coordinates, absolute only: rs274 stops on it in G91
+// ("Cannot use g53 incremental"; Rs274.G53InG91AndTheStoreAndOffsetCodes).
+// The distance mode set on the same line counts, as it runs first.
+TEST(GcodeBadInput, G53InIncrementalModeIsAnError) {
+    const char* what = "error: G53 in incremental distance mode (G91), expected G90 first (G53 moves to machine coordinates, "
+                       "which are absolute)";
+    expect_error("G21 F600\nG91 G53 G0 X0\nM2\n", std::string("t.ngc:2:5: ") + what);
+    expect_error("G21 F600\nG91\nG0 G53 Z0\nM2\n", std::string("t.ngc:3:4: ") + what);
+    EXPECT_EQ(read("G21 F600\nG91\nG90 G53 G0 Z0\nG0 X0 Y0 Z1\nG1 X1 Y1\nM2\n").passes.size(), 1u);
+}
+
+// G28.1 / G30.1 (store a home position) and G43.2 (an added tool length
+// offset) move nothing and change no reading of coordinates: copied, and the
+// axis words beside G28.1 are a move in the modal motion, as in rs274.
+TEST(Gcode, StoreAndOffsetCodesAreCopied) {
+    const Program p = read("G21 G90 F600\nG0 X0 Y0\nG28.1\nG30.1\nG43.2 H1\nG1 X10 Y0\nX20 Y1\nM2\n");
+    EXPECT_EQ(verbatim_lines(p),
+              (std::vector<std::string>{"G21 G90 F600", "G0 X0 Y0", "G28.1", "G30.1", "G43.2 H1", "<pass 0>", "M2"}));
 }
 
 TEST(GcodeBadInput, RationalNurbs) {

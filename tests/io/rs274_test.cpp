@@ -233,3 +233,18 @@ TEST(Rs274, WordsWithoutAUseTpsmoothRefusesAreRefusedByRs274) {
     const Rs274Result ok = run_rs274("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG1 X1 Y1\nM2\n");
     EXPECT_EQ(ok.status, 0) << ok.err;
 }
+
+
+// GcodeBadInput.G53InIncrementalModeIsAnError and
+// Gcode.StoreAndOffsetCodesAreCopied against rs274.
+TEST(Rs274, G53InG91AndTheStoreAndOffsetCodes) {
+    require_rs274();
+    for (const char* program : {"G21 F600\nG91 G53 G0 X0\nM2\n", "G21 F600\nG91\nG0 G53 Z0\nM2\n"}) {
+        const Rs274Result r = run_rs274(program);
+        EXPECT_NE(r.status, 0) << program;
+        EXPECT_NE(r.err.find("Cannot use g53 incremental"), std::string::npos) << program << "\n" << r.err;
+    }
+    const Rs274Result ok = run_rs274("G21 G90 F600\nG0 X0 Y0\nG28.1\nG30.1\nG43.2 H1\nG1 X10 Y0\nX20 Y1\nM2\n");
+    EXPECT_EQ(ok.status, 0) << ok.err;
+    EXPECT_EQ(ok.err, "");
+}
