@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "input.hpp"
 #include "limits_options.hpp"
+#include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/arc_length.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/feed/planner.hpp"
@@ -31,12 +32,16 @@ struct AnalyzeArgs {
 struct PassFigures {
     double length, curvature_avg, curvature_max, time, feedrate_avg, vlim_min, vlim_min_s;
     std::size_t curvature_samples;
+    // Certified distance of the analysed path from the programmed one: a G1
+    // run is analysed as the cubic through its points, which can be far from
+    // the polyline the controller is given (0 when the path is the input).
+    double interpolation_deviation;
 };
 
 nlohmann::json to_json(const PassFigures& f) {
     return {{"length", f.length},     {"curvature_avg", f.curvature_avg}, {"curvature_max", f.curvature_max},
             {"time", f.time},         {"feedrate_avg", f.feedrate_avg},   {"vlim_min", f.vlim_min},
-            {"vlim_min_s", f.vlim_min_s}};
+            {"vlim_min_s", f.vlim_min_s}, {"interpolation_deviation", f.interpolation_deviation}};
 }
 
 int run_analyze(const AnalyzeArgs& args) {
@@ -48,18 +53,21 @@ int run_analyze(const AnalyzeArgs& args) {
         const CurvatureStats k = curvature_stats(s, args.precision);
         const feed::PlanResult r = feed::plan(s, args.limits, args.plan);
         const double length = arc_length(s);
+        const double interpolation = pass.programmed ? deviation_bound(s, *pass.programmed).certified : 0.0;
         figures.push_back({length, k.average, k.maximum, r.time, r.time > 0.0 ? length / r.time : 0.0, r.vlim_min,
-                           r.vlim_min_s, static_cast<std::size_t>(args.precision) * s.span_count() + 1});
+                           r.vlim_min_s, static_cast<std::size_t>(args.precision) * s.span_count() + 1,
+                           interpolation});
     }
     // The whole program: sums, the largest curvature, the mean over every
     // curvature sample of every pass, and the slowest point.
-    PassFigures total{0, 0, 0, 0, 0, figures.empty() ? 0.0 : figures[0].vlim_min, 0, 0};
+    PassFigures total{0, 0, 0, 0, 0, figures.empty() ? 0.0 : figures[0].vlim_min, 0, 0, 0};
     std::size_t slowest = 0;
     for (std::size_t i = 0; i < figures.size(); ++i) {
         const PassFigures& f = figures[i];
         total.length += f.length;
         total.time += f.time;
         total.curvature_max = std::max(total.curvature_max, f.curvature_max);
+        total.interpolation_deviation = std::max(total.interpolation_deviation, f.interpolation_deviation);
         total.curvature_avg += f.curvature_avg * static_cast<double>(f.curvature_samples);
         total.curvature_samples += f.curvature_samples;
         if (f.vlim_min < total.vlim_min) slowest = i;
@@ -102,9 +110,13 @@ int run_analyze(const AnalyzeArgs& args) {
         const PassFigures& f = figures[i];
         const std::size_t line = program.passes[i].source_line;
         fmt::print("pass {}{}: length {:.6f} mm, curvature avg {:.6g} /mm, max {:.6g} /mm, time {:.6f} s, "
-                   "feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s at s = {:.4f} mm\n",
+                   "feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s at s = {:.4f} mm{}\n",
                    i + 1, line ? fmt::format(" (line {})", line) : "", f.length, f.curvature_avg, f.curvature_max,
-                   f.time, f.feedrate_avg, f.vlim_min, f.vlim_min_s);
+                   f.time, f.feedrate_avg, f.vlim_min, f.vlim_min_s,
+                   program.passes[i].programmed
+                       ? fmt::format("; G1 points analysed as the cubic through them, {:.4g} mm from their polyline",
+                                     f.interpolation_deviation)
+                       : "");
     }
     if (figures.size() > 1)
         fmt::print("total: length {:.6f} mm, time {:.6f} s, feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s "

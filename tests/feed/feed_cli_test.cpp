@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "support/run_cli.hpp"
+#include "tpsmooth/bspline/interpolate.hpp"
 
 namespace fs = std::filesystem;
 using tpsmooth::test::run_cli;
@@ -68,6 +69,35 @@ TEST(FeedCli, AnalyzeLimitsFlagsChangeTheTime) {
     const auto r = run_cli("analyze --json --jerk 1e6 " + q(line_file(dir, 100.0)));
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(nlohmann::json::parse(r.out)["time"].get<double>(), 0.354, 1e-9);
+}
+
+// A G1 run is analysed as the cubic through its points; analyze says how far
+// that is from the polyline the controller is given. Second method: the
+// largest |cubic(t) - polyline(t)| over 20 001 parameters, a lower bound of
+// the certified value, which a convex-hull bound exceeds by little here.
+TEST(FeedCli, AnalyzeNamesHowFarTheG1CubicIsFromItsPoints) {
+    const fs::path dir = scratch_dir("analyze-g1");
+    const fs::path file = dir / "corner.ngc";
+    std::ofstream(file) << "G21 G90 F6000\nG0 X0 Y0\nG1 X50 Y0\nG1 X100 Y15\nM2\n";
+    const auto r = run_cli("analyze --json " + q(file));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const double certified = nlohmann::json::parse(r.out)["interpolation_deviation"].get<double>();
+    const std::vector<tpsmooth::Vec3> points = {{0, 0, 0}, {50, 0, 0}, {100, 15, 0}};
+    const tpsmooth::BSpline cubic = tpsmooth::interpolate_cubic(points, 3), line = tpsmooth::polyline(points, 3);
+    const double t0 = cubic.knots().front(), t1 = cubic.knots().back();
+    double sampled = 0.0;
+    for (int i = 0; i <= 20000; ++i) {
+        const double t = t0 + (t1 - t0) * i / 20000.0;
+        sampled = std::max(sampled, (cubic.eval(t) - line.eval(t)).norm());
+    }
+    EXPECT_GT(sampled, 1.0);  // the cubic bulges well away from the corner's legs
+    EXPECT_GE(certified, sampled);
+    EXPECT_LE(certified, 1.01 * sampled);
+    const auto text = run_cli("analyze " + q(file));
+    EXPECT_NE(text.out.find("G1 points analysed as the cubic through them"), std::string::npos) << text.out;
+    // A spline file is analysed as it is.
+    const auto spline = run_cli("analyze --json " + q(data + "/good/quarter.json"));
+    EXPECT_EQ(nlohmann::json::parse(spline.out)["interpolation_deviation"].get<double>(), 0.0);
 }
 
 TEST(FeedCli, AnalyzeTextNamesTimeAndFeedrate) {
