@@ -25,7 +25,7 @@
 //   piece's chord, so by the convex hull property the whole spline is within
 //   `chord` of the polyline, and until every edge of the piece's control
 //   polygon is within polyline_corner_deg / 2 of its chord. The second rule
-//   bounds the polyline's corners (see flatten) so that a pass reads back as
+//   bounds the polyline's corners (see detail/g1_drawing) so that a pass reads back as
 //   one pass, its corners below the reader's break angle: where the path
 //   bends on a radius under ~0.26 mm the chord rule alone left corners of up
 //   to 72 degrees (a 5 um kink at chord 0.001 mm).
@@ -45,6 +45,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/g1_drawing.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
 
@@ -58,15 +59,6 @@ constexpr double start_gap = 1e-6;        // mm: a pass not starting at the curr
 
 constexpr int mode_none = -1;
 
-// The largest corner of a written G1 polyline inside a pass: a third of the
-// reader's default break angle (30), so a pass reads back whole with any
-// --break-angle of 10 degrees or more.
-constexpr double polyline_corner_deg = 10.0;
-// mm: pieces of a G1 polyline smaller than this are not halved for their
-// corners (1 nm, 10^4 times the written resolution; a 5 um kink's pieces
-// are 0.9 um). The finest chord is the same: a piece that small is within
-// any allowed chord of its chord, so both rules stop there.
-constexpr double min_polyline_piece = min_chord;
 
 class PassWriter {
 public:
@@ -114,58 +106,15 @@ private:
         out_ << '\n';
     }
 
-    static double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-        const Vec3 d = b - a;
-        const double len2 = d.squaredNorm();
-        const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-        return (p - (a + t * d)).norm();
-    }
-
-    // Whether every nonzero edge of the control polygon is within
-    // polyline_corner_deg / 2 of the chord. The tangent where two pieces meet
-    // is an edge of both (the last nonzero one of the first, the first of the
-    // second: the spline's tangent is continuous there), so the corner
-    // between their chords is at most half the bound on each side.
-    static bool straight_enough(const Bezier& b) {
-        const Vec3 chord = b.points.back() - b.points.front();
-        const double cn = chord.norm();
-        if (!(cn > 0)) return false;  // a closed loop: halved until its pieces have a chord
-        const double cos_half = std::cos(0.5 * polyline_corner_deg * std::numbers::pi / 180.0);
-        for (std::size_t k = 1; k < b.points.size(); ++k) {
-            const Vec3 e = b.points[k] - b.points[k - 1];
-            const double en = e.norm();
-            if (en > 0 && e.dot(chord) < cos_half * en * cn) return false;
-        }
-        return true;
-    }
-
-    void flatten(const Bezier& b, std::vector<Vec3>& out, int depth) const {
-        double d = 0.0, extent = 0.0;
-        for (std::size_t k = 1; k + 1 < b.points.size(); ++k)
-            d = std::max(d, segment_distance(b.points[k], b.points.front(), b.points.back()));
-        for (const Vec3& q : b.points) extent = std::max(extent, (q - b.points.front()).norm());
-        // A piece within min_polyline_piece of its start is taken whole
-        // whatever its directions: one that does not move has none (halving
-        // it would never change that: 2^40 pieces), and at a cusp the corner
-        // rule would halve down to moves that the 10 decimals written cannot
-        // orient. 2^-40 of a segment is below any machine resolution too.
-        if ((d <= options_.chord && (extent < min_polyline_piece || straight_enough(b))) || depth >= 40) {
-            out.push_back(b.points.back());
-            return;
-        }
-        const auto halves = b.split(0.5);
-        flatten(halves.first, out, depth + 1);
-        flatten(halves.second, out, depth + 1);
-    }
-
     int write_polyline(const BSpline& path) {
         if (!(options_.chord >= min_chord) || !std::isfinite(options_.chord)) {
             throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
                                     options_.chord, min_chord));
         }
-        std::vector<Vec3> points;
-        for (const Bezier& b : path.to_bezier()) flatten(b, points, 0);
-        for (const Vec3& p : points) line(fmt::format("G1 {}", xyz(p)));
+        for (const Bezier& b : path.to_bezier()) {
+            detail::g1_pieces(b, options_.chord,
+                              [&](const Bezier& piece) { line(fmt::format("G1 {}", xyz(piece.points.back()))); });
+        }
         return 10;
     }
 

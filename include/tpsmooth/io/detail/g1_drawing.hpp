@@ -1,0 +1,34 @@
+#pragma once
+// How the G-code writer draws a spline as G1 moves (3-D passes, or
+// --gcode-style g1), shared with the reader so that the two measure corners
+// on the same drawing: a pass the reader takes as one is then written as a
+// polyline that reads back as one pass. Internal to io.
+
+#include <functional>
+
+#include "tpsmooth/bspline/bezier.hpp"
+#include "tpsmooth/io/format.hpp"
+
+namespace tpsmooth::io::detail {
+
+// The largest corner of a written G1 polyline inside a pass: a third of the
+// reader's default break angle (30), so a pass reads back whole with any
+// --break-angle of 10 degrees or more.
+inline constexpr double polyline_corner_deg = 10.0;
+// mm: pieces of a G1 polyline smaller than this are not halved for their
+// corners (1 nm, 10^4 times the written resolution; a 5 um kink's pieces
+// are 0.9 um). The finest chord is the same: a piece that small is within
+// any allowed chord of its chord, so both rules stop there. A G1 move this
+// short has no direction the reader measures corners with.
+inline constexpr double min_polyline_piece = min_chord;
+
+// Calls `piece` with each piece `b` is drawn with, in order: `b` halved until each
+// piece's control points lie within `chord` of its chord and every edge of
+// its control polygon within polyline_corner_deg / 2 of the chord, or until
+// the piece is under min_polyline_piece across (or 40 halvings deep). The
+// polyline through the pieces' end points is then within `chord` of `b`
+// (convex hull property) and its corners are at most polyline_corner_deg
+// except inside pieces under min_polyline_piece.
+void g1_pieces(const Bezier& b, double chord, const std::function<void(const Bezier&)>& piece);
+
+}  // namespace tpsmooth::io::detail
