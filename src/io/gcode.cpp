@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <istream>
 #include <memory>
 #include <numbers>
@@ -47,6 +48,7 @@
 #include "tpsmooth/bspline/arc.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/io/detail/g1_drawing.hpp"
 #include "tpsmooth/io/detail/gcode_codes.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
@@ -132,11 +134,82 @@ std::vector<BSpline> cut_at_corners(const BSpline& s, double break_angle_deg) {
     return s.split_at_each(cuts);
 }
 
-Vec3 start_tangent(const Piece& piece) {
-    return piece.is_line ? Vec3(piece.end - piece.start) : polygon_direction(piece.spline->control_points(), true);
+// Sum of the angles between consecutive nonzero edges of a control polygon:
+// a bound of the curve's own turning.
+double polygon_turning_deg(const std::vector<Vec3>& p) {
+    double sum = 0.0;
+    Vec3 before = Vec3::Zero();
+    for (std::size_t k = 1; k < p.size(); ++k) {
+        const Vec3 e = p[k] - p[k - 1];
+        if (!(e.norm() > 0)) continue;
+        if (before.norm() > 0) sum += turning_angle_deg(before, e);
+        before = e;
+    }
+    return sum;
 }
-Vec3 end_tangent(const Piece& piece) {
-    return piece.is_line ? Vec3(piece.end - piece.start) : polygon_direction(piece.spline->control_points(), false);
+
+double polygon_extent(const std::vector<Vec3>& p) {
+    double extent = 0.0;
+    for (const Vec3& q : p) extent = std::max(extent, (q - p.front()).norm());
+    return extent;
+}
+
+// A piece as the G1 writer draws it (detail/g1_drawing): the directions it
+// starts and ends with, none for moves under min_polyline_piece (the
+// drawing cannot orient them), and the parameters inside it where the
+// drawing turns by more than break_angle_deg across such moves: a cusp or a
+// hairpin, which any drawing shows as a corner. Cutting the pass there is
+// what keeps its G1 rewrite one pass when read back (fuzzing found a G5
+// reversing within 4e-7 mm of its start, read as one pass with the G1 move
+// before it and written back as seven).
+struct DrawnTurns {
+    std::optional<Vec3> start, end;
+    std::vector<double> cuts;
+};
+
+DrawnTurns drawn_turns(const Piece& piece, double break_angle_deg) {
+    DrawnTurns out;
+    if (piece.is_line) {
+        const Vec3 d = piece.end - piece.start;
+        if (d.norm() >= detail::min_polyline_piece) out.start = out.end = d;
+        return out;
+    }
+    const BSpline& s = *piece.spline;
+    const std::vector<Vec3>& cp = s.control_points();
+    // No concentrated turn without the polygon turning by 90 degrees at least
+    // (a cusp reverses the tangent): the common case, answered without
+    // splitting anything.
+    if (piece.arc || (polygon_extent(cp) >= detail::min_polyline_piece && polygon_turning_deg(cp) < 90.0)) {
+        out.start = polygon_direction(cp, true);
+        out.end = polygon_direction(cp, false);
+        return out;
+    }
+    bool skipped = false;
+    double skipped_from = 0.0;
+    auto element = [&](const std::vector<Vec3>& points, double t0) {
+        if (polygon_extent(points) < detail::min_polyline_piece) {
+            if (!skipped) skipped_from = t0;
+            skipped = true;
+            return;
+        }
+        const Vec3 ds = polygon_direction(points, true);
+        if (!out.start) {
+            out.start = ds;
+        } else if (skipped && turning_angle_deg(*out.end, ds) > break_angle_deg) {
+            out.cuts.push_back(skipped_from);
+        }
+        out.end = polygon_direction(points, false);
+        skipped = false;
+    };
+    for (const Bezier& span : s.to_bezier()) {
+        if (polygon_extent(span.points) >= detail::min_polyline_piece && polygon_turning_deg(span.points) < 90.0) {
+            element(span.points, span.t0);
+            continue;
+        }
+        detail::g1_pieces(span, std::numeric_limits<double>::infinity(),
+                          [&](const Bezier& leaf) { element(leaf.points, leaf.t0); });
+    }
+    return out;
 }
 
 // Moves the first and last control point onto `start` and `end` exactly and
@@ -171,6 +244,7 @@ private:
     struct Run {
         bool open = false;
         std::vector<Piece> pieces;
+        std::optional<Vec3> last_direction;  // of the last piece with one (drawn_turns)
         GcodeState state;
         std::size_t first_line = 0;
         std::size_t last_line = 0;
@@ -483,9 +557,23 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
                                 piece.arc ? "arc" : "spline", far, tol::max_coordinate));
         }
     }
-    if (run_.open && !run_.pieces.empty()) {
-        const double angle = turning_angle_deg(end_tangent(run_.pieces.back()), start_tangent(piece));
-        if (angle > options_.break_angle_deg) close_run();
+    DrawnTurns turns = drawn_turns(piece, options_.break_angle_deg);
+    if (!turns.cuts.empty()) {
+        bool first = true;
+        for (BSpline& part : piece.spline->split_at_each(turns.cuts)) {
+            if (!first) close_run();  // the turn found above, whatever the parts' polygons say
+            first = false;
+            Piece p;
+            p.is_line = false;
+            p.start = part.front();
+            p.end = part.back();
+            p.spline = std::move(part);
+            add_piece(std::move(p), feed_word, first_line);
+        }
+        return;
+    }
+    if (run_.open && !run_.pieces.empty() && run_.last_direction && turns.start) {
+        if (turning_angle_deg(*run_.last_direction, *turns.start) > options_.break_angle_deg) close_run();
     }
     if (!run_.open) {
         run_.open = true;
@@ -503,6 +591,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
                             "(the memory bound: split the pass, or raise --max-memory)",
                             run_.first_line, options_.max_pass_moves, options_.max_pass_moves));
     }
+    if (turns.end) run_.last_direction = turns.end;
     run_.pieces.push_back(std::move(piece));
     run_.last_line = static_cast<std::size_t>(line_number_);
 }

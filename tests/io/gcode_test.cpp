@@ -413,6 +413,39 @@ TEST(GcodeWriter, ThreeDPolylineAroundATightKinkHasCornersOfAtMostTenDegrees) {
     EXPECT_EQ(read(out, ReadOptions{.break_angle_deg = 10}).passes.size(), 1u);
 }
 
+// Found by the gcode fuzz target (session 10): a G1 move to X402482 and a G5
+// from there whose first control point offset (0.87, -0.22) starts it along
+// the move, but which reverses within 4e-7 mm of its start (the rest of it
+// runs back 402 480 mm). Read as one pass (14 degrees between the move and
+// the G5's control polygon), written as a G1 polyline, it read back as seven:
+// the drawing shows the reversal as a corner. The reader now measures corners
+// on the G1 drawing (detail/g1_drawing): moves under 1 nm have no direction,
+// and a turn across them beyond the break angle cuts the pass.
+TEST(GcodeReader, SplineReversingWithinANanometreIsACornerOfItsDrawing) {
+    // A cusp in the middle of a G5: (0,0) -> (1,0) -> (0,0) -> (-1,0) runs
+    // out to x = sqrt(2) - 1 at t = 1 - 1/sqrt(2), where x' = 0 (x'(t) is
+    // 3 (1 - 4t + 2t^2), y' = 0 throughout), and back to -1. The G1 move
+    // before it makes the pass 3-D, so it is written as G1.
+    const std::string cusp = "G21 G90 F600\nG0 X-5 Y0 Z0\nG1 X0 Y0 Z-0.5\nG5 X-1 Y0 I1 J0 P1 Q0\nM2\n";
+    const Program p = read(cusp);
+    ASSERT_EQ(p.passes.size(), 2u);
+    EXPECT_LT((p.passes[0].path.back() - Vec3(std::sqrt(2.0) - 1.0, 0, -0.5)).norm(), 1e-6);
+    EXPECT_EQ(p.passes[1].path.front(), p.passes[0].path.back());
+    EXPECT_EQ(p.passes[1].path.back(), Vec3(-1, 0, -0.5));
+    const std::string written = write(p, WriteOptions{.gcode_style = GcodeStyle::g1});
+    EXPECT_EQ(read(written).passes.size(), 2u) << written;
+    // The fuzz input: the same pass count read, written as G1 and read again.
+    const std::string fuzz = tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR
+                                                   "/tests/fuzz/regressions/gcode/g5_reversing_within_1_nm_split_on_reread.ngc");
+    const Program f = read(fuzz);
+    EXPECT_EQ(read(write(f)).passes.size(), f.passes.size());
+    // A G1 move shorter than 1 nm has no direction: the corner is measured
+    // across it (here none: the moves on either side are collinear).
+    EXPECT_EQ(read("G21 G90 F600\nG0 X0 Y0\nG1 X10 Y0\nG1 X10.0000005 Y0.0000005\nG1 X20 Y0\nM2\n").passes.size(), 1u);
+    // A G5 turning gently is not cut (the polygon turns under 90 degrees).
+    EXPECT_EQ(read("G21 G90 F600\nG0 X0 Y0\nG1 X10 Y0\nG5 X20 Y5 I3 J0 P-3 Q0\nM2\n").passes.size(), 1u);
+}
+
 TEST(GcodeWriter, ThreeDPolylineOfAPieceThatDoesNotMoveIsOnePoint) {
     // A Bezier segment whose control points coincide has no chord and no
     // direction: halving it can never make it straight, so it is taken
