@@ -265,6 +265,7 @@ private:
     }
     void close_run();
     void add_piece(Piece piece, bool feed_word, std::size_t first_line);
+    void add_parts(std::vector<BSpline> parts, bool feed_word, std::size_t first_line);
     double scale() const { return inch_ ? mm_per_inch : 1.0; }
     Vec3 target(const std::array<const Word*, 26>& w) const;
     void require_known_start(int column) const;
@@ -547,6 +548,22 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
     return piece;
 }
 
+// Spline pieces cut at corners found inside them: a pass ends between two,
+// whatever their own polygons say at the cut.
+void GcodeLineReader::Reader::add_parts(std::vector<BSpline> parts, bool feed_word, std::size_t first_line) {
+    bool first = true;
+    for (BSpline& part : parts) {
+        if (!first) close_run();
+        first = false;
+        Piece piece;
+        piece.is_line = false;
+        piece.start = part.front();
+        piece.end = part.back();
+        piece.spline = std::move(part);
+        add_piece(std::move(piece), feed_word, first_line);
+    }
+}
+
 void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t first_line) {
     // End points are bounded where they are read; an arc or a spline can
     // still swing beyond them (a large radius), and the writer's points with it.
@@ -559,17 +576,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     DrawnTurns turns = drawn_turns(piece, options_.break_angle_deg);
     if (!turns.cuts.empty()) {
-        bool first = true;
-        for (BSpline& part : piece.spline->split_at_each(turns.cuts)) {
-            if (!first) close_run();  // the turn found above, whatever the parts' polygons say
-            first = false;
-            Piece p;
-            p.is_line = false;
-            p.start = part.front();
-            p.end = part.back();
-            p.spline = std::move(part);
-            add_piece(std::move(p), feed_word, first_line);
-        }
+        add_parts(piece.spline->split_at_each(turns.cuts), feed_word, first_line);
         return;
     }
     if (run_.open && !run_.pieces.empty() && run_.last_direction && turns.start) {
@@ -947,17 +954,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         motion_ = mode_none;
         g5_mirror_.reset();
         pos_ = block.back();
-        bool first = true;
-        for (BSpline& cut : cut_at_corners(block, options_.break_angle_deg)) {
-            if (!first) close_run();  // the corner found above, whatever the whole polygons say
-            first = false;
-            Piece piece;
-            piece.is_line = false;
-            piece.start = cut.front();
-            piece.end = cut.back();
-            piece.spline = std::move(cut);
-            add_piece(std::move(piece), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
-        }
+        add_parts(cut_at_corners(block, options_.break_angle_deg), nurbs_feed_word_,
+                  static_cast<std::size_t>(nurbs_line_));
         run_.state.motion_after = mode_none;
         ended_ = program_end;
         return;
