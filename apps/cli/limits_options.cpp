@@ -23,6 +23,12 @@ void add_plan_options(CLI::App& cmd, feed::PlanOptions& options) {
         ->check(positive_finite)
         ->check(at_least(min_resolution, "mm, the finest step"))
         ->capture_default_str();
+    cmd.add_option("--corner-tolerance", options.sampling.corner_tolerance,
+                   "How far a corner (a tangent discontinuity) may be rounded, as a controller blends it (mm; "
+                   "LinuxCNC's G64 P): the speed there is that of the largest arc within it; 0 stops at corners")
+        ->check(finite_number)
+        ->check(at_least(0.0, "mm"))
+        ->capture_default_str();
 }
 
 }  // namespace tpsmooth::cli

@@ -17,8 +17,27 @@ double velocity_limit(double kappa, const FeedLimits& limits) {
     return std::min({limits.feed, std::sqrt(limits.accel / kappa), std::cbrt(limits.jerk / (kappa * kappa))});
 }
 
+double corner_velocity_limit(double theta, double corner_tolerance, const FeedLimits& limits) {
+    if (!(theta > 0.0)) return limits.feed;
+    const double c = std::cos(0.5 * theta);
+    if (!(c > 0.0) || !(corner_tolerance > 0.0)) return 0.0;
+    const double r = corner_tolerance * c / (1.0 - c);  // inf when 1 - c rounds to 0
+    return std::isfinite(r) ? velocity_limit(1.0 / r, limits) : limits.feed;
+}
+
 namespace detail {
 namespace {
+
+// The direction a Bezier span leaves its start (at_start) or reaches its end
+// with: its first nonzero control polygon edge from that end.
+Vec3 end_direction(const Bezier& b, bool at_start) {
+    const std::size_t n = b.points.size();
+    for (std::size_t k = 1; k < n; ++k) {
+        const Vec3 d = at_start ? Vec3(b.points[k] - b.points[0]) : Vec3(b.points[n - 1] - b.points[n - 1 - k]);
+        if (d.norm() > 0.0) return d;
+    }
+    return Vec3::Zero();
+}
 
 // One Bezier span with its first and second hodographs in power form
 // (coefficients of u^k, u in [0, 1]), evaluated by Horner's rule: this is the
@@ -196,8 +215,15 @@ VelocityLimitCurve sample_velocity_limit(const BSpline& path, const FeedLimits& 
         room(local.size());
         for (std::size_t i = 0; i < local.size(); ++i) {
             if (i == 0 && k > 0) {
-                // The joint: keep the smaller limit of the two sides.
-                curve.vlim.back() = std::min(curve.vlim.back(), local[0].vlim);
+                // The joint: keep the smaller limit of the two sides, and of
+                // the corner when the tangent turns there.
+                const Vec3 a = detail::end_direction(spans[k - 1], false), b = detail::end_direction(spans[k], true);
+                double corner = limits.feed;
+                if (a.norm() > 0.0 && b.norm() > 0.0) {
+                    const double theta = std::atan2(a.cross(b).norm(), a.dot(b));
+                    corner = corner_velocity_limit(theta, res.corner_tolerance, limits);
+                }
+                curve.vlim.back() = std::min({curve.vlim.back(), local[0].vlim, corner});
                 continue;
             }
             curve.s.push_back(s0 + local[i].s);

@@ -107,6 +107,10 @@ std::vector<Mistake> table() {
         {"smooth {in} -o {out} -R 0.1 --chord 9.9e-7", "--chord"},
         {"analyze {in} --resolution 1e-6", "--resolution"},
         {"bench --resolution 0.0009", "--resolution"},
+        // a corner tolerance is a distance: >= 0 and finite
+        {"analyze {in} --corner-tolerance -0.01", "--corner-tolerance"},
+        {"smooth {in} -o {out} -R 0.1 --corner-tolerance nan", "--corner-tolerance"},
+        {"bench --corner-tolerance inf", "--corner-tolerance"},
     };
     for (const auto& [cmd, flag] : std::vector<std::pair<std::string, std::string>>{
              {"smooth {in} -o {out}", "--tolerance"},

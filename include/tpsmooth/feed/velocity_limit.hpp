@@ -21,7 +21,19 @@ struct Resolution {
     double resolution = 0.5;   // largest arc-length step, mm
     double rel_change = 0.01;  // largest distance of vlim from its chord, relative
     double min_step = 1e-6;    // no halving below this arc length, mm
+    // Not a step: how far a corner may be rounded (mm), for
+    // corner_velocity_limit at every tangent discontinuity of the path.
+    double corner_tolerance = 0.01;
 };
+
+// The speed at a corner turning by theta (radians) without curvature (a
+// tangent discontinuity at a knot): a controller blends it within its path
+// tolerance (LinuxCNC's G64 P), and the largest arc that stays within
+// `corner_tolerance` of the corner point has radius
+// r = tolerance cos(theta/2) / (1 - cos(theta/2)); the limit is vlim on
+// curvature 1/r. 0 when theta is a reversal or the tolerance is 0 (the tool
+// stops), F when the corner is too slight to matter.
+double corner_velocity_limit(double theta, double corner_tolerance, const FeedLimits& limits);
 
 // Steady motion at speed v on curvature kappa has normal acceleration
 // kappa v^2 and normal jerk kappa^2 v^3: vlim keeps both within A and J.
@@ -35,7 +47,8 @@ struct VelocityLimitCurve {
 };
 
 // Samples vlim along `path` (arc length by 5-point Gauss-Legendre per sample
-// interval). At a knot where the curvature jumps the smaller limit is kept.
+// interval). At a knot where the curvature jumps the smaller limit is kept;
+// where the tangent turns, corner_velocity_limit too.
 VelocityLimitCurve sample_velocity_limit(const BSpline& path, const FeedLimits& limits,
                                          const Resolution& resolution = {});
 
