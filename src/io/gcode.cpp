@@ -555,11 +555,10 @@ void GcodeLineReader::Reader::add_parts(std::vector<BSpline> parts, bool feed_wo
     for (BSpline& part : parts) {
         if (!first) close_run();
         first = false;
-        Piece piece;
-        piece.is_line = false;
-        piece.start = part.front();
-        piece.end = part.back();
-        piece.spline = std::move(part);
+        // Built whole (designated initializers run in order: the ends are
+        // read before the spline moves): assigning into an empty optional
+        // drew GCC 12's -Wmaybe-uninitialized in the sanitizer build.
+        Piece piece{.is_line = false, .start = part.front(), .end = part.back(), .spline = std::move(part)};
         add_piece(std::move(piece), feed_word, first_line);
     }
 }
