@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "tpsmooth/tolerances.hpp"
+
 namespace tpsmooth {
 
 Vec3 Bezier::eval(double u) const {
@@ -54,6 +56,15 @@ double Bezier::max_point_norm() const {
     double m = 0.0;
     for (const Vec3& p : points) m = std::max(m, p.norm());
     return m;
+}
+
+Vec3 polygon_direction(const std::vector<Vec3>& p, bool at_start) {
+    const std::size_t n = p.size();
+    for (std::size_t k = 1; k < n; ++k) {
+        const Vec3 d = at_start ? Vec3(p[k] - p[0]) : Vec3(p[n - 1] - p[n - 1 - k]);
+        if (d.norm() > tol::same_point) return d;
+    }
+    return Vec3::Zero();
 }
 
 }  // namespace tpsmooth

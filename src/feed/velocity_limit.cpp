@@ -28,16 +28,6 @@ double corner_velocity_limit(double theta, double corner_tolerance, const FeedLi
 namespace detail {
 namespace {
 
-// The direction a Bezier span leaves its start (at_start) or reaches its end
-// with: its first nonzero control polygon edge from that end.
-Vec3 end_direction(const Bezier& b, bool at_start) {
-    const std::size_t n = b.points.size();
-    for (std::size_t k = 1; k < n; ++k) {
-        const Vec3 d = at_start ? Vec3(b.points[k] - b.points[0]) : Vec3(b.points[n - 1] - b.points[n - 1 - k]);
-        if (d.norm() > 0.0) return d;
-    }
-    return Vec3::Zero();
-}
 
 // One Bezier span with its first and second hodographs in power form
 // (coefficients of u^k, u in [0, 1]), evaluated by Horner's rule: this is the
@@ -217,7 +207,7 @@ VelocityLimitCurve sample_velocity_limit(const BSpline& path, const FeedLimits& 
             if (i == 0 && k > 0) {
                 // The joint: keep the smaller limit of the two sides, and of
                 // the corner when the tangent turns there.
-                const Vec3 a = detail::end_direction(spans[k - 1], false), b = detail::end_direction(spans[k], true);
+                const Vec3 a = polygon_direction(spans[k - 1].points, false), b = polygon_direction(spans[k].points, true);
                 double corner = limits.feed;
                 if (a.norm() > 0.0 && b.norm() > 0.0) {
                     const double theta = std::atan2(a.cross(b).norm(), a.dot(b));

@@ -90,17 +90,6 @@ struct Piece {
     bool arc = false;               // G2/G3: `spline` is within tol::arc_to_cubic of the arc
 };
 
-// First nonzero direction from an end of a control polygon: for a clamped
-// spline it is the end tangent (P1 - P0 unless P1 coincides with P0).
-Vec3 polygon_direction(const std::vector<Vec3>& p, bool at_start) {
-    const std::size_t n = p.size();
-    for (std::size_t k = 1; k < n; ++k) {
-        const Vec3 d = at_start ? Vec3(p[k] - p[0]) : Vec3(p[n - 1] - p[n - 1 - k]);
-        if (d.norm() > tol::same_point) return d;
-    }
-    return Vec3::Zero();
-}
-
 // Turning angle in degrees from direction a to direction b; 180 when either
 // is zero (no direction: treated as a reversal, the safe side of a break).
 double turning_angle_deg(const Vec3& a, const Vec3& b) {
@@ -179,7 +168,10 @@ DrawnTurns drawn_turns(const Piece& piece, double break_angle_deg) {
     // No concentrated turn without the polygon turning by 90 degrees at least
     // (a cusp reverses the tangent): the common case, answered without
     // splitting anything.
-    if (piece.arc || (polygon_extent(cp) >= detail::min_polyline_piece && polygon_turning_deg(cp) < 90.0)) {
+    const auto smooth = [](const std::vector<Vec3>& points) {
+        return polygon_extent(points) >= detail::min_polyline_piece && polygon_turning_deg(points) < 90.0;
+    };
+    if (piece.arc || smooth(cp)) {
         out.start = polygon_direction(cp, true);
         out.end = polygon_direction(cp, false);
         return out;
@@ -202,7 +194,7 @@ DrawnTurns drawn_turns(const Piece& piece, double break_angle_deg) {
         skipped = false;
     };
     for (const Bezier& span : s.to_bezier()) {
-        if (polygon_extent(span.points) >= detail::min_polyline_piece && polygon_turning_deg(span.points) < 90.0) {
+        if (smooth(span.points)) {
             element(span.points, span.t0);
             continue;
         }
@@ -270,6 +262,12 @@ private:
     Vec3 target(const std::array<const Word*, 26>& w) const;
     void require_known_start(int column) const;
     void require_feed(int column) const;
+    // The word of G code `code10` on the line being read (g_codes_), or null.
+    const Word* g_word(int code10) const {
+        for (const auto& [c, w] : g_codes_)
+            if (c == code10) return w;
+        return nullptr;
+    }
     void check_word_uses(const std::array<const Word*, 26>& w, bool m66, int motion_code) const;
     Piece arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const;
 
@@ -396,9 +394,7 @@ Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const
 // them (rs274's messages in quotes; tests/io/rs274_test.cpp runs them).
 void GcodeLineReader::Reader::check_word_uses(const std::array<const Word*, 26>& w, bool m66, int motion_code) const {
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
-    const auto has_g = [&](int c) {
-        return std::any_of(g_codes_.begin(), g_codes_.end(), [&](const auto& g) { return g.first == c; });
-    };
+    const auto has_g = [&](int c) { return g_word(c) != nullptr; };
     if (const Word* h = word('H'); h && !has_g(430) && !has_g(432)) {  // "H word with no G43 or G76 to use it"
         fail(h->column, "H word without G43 or G43.2, expected H (the tool length offset's tool) only beside them");
     }
@@ -409,10 +405,9 @@ void GcodeLineReader::Reader::check_word_uses(const std::array<const Word*, 26>&
     if (const Word* l = word('L'); l && !m66 && !in_nurbs_ && motion_code != mode_nurbs) {
         fail(l->column, "L word without G5.2 or M66, expected L (an order or a wait mode) only with them");
     }
-    const auto g4 = std::find_if(g_codes_.begin(), g_codes_.end(), [](const auto& g) { return g.first == 40; });
-    if (g4 != g_codes_.end()) {  // "Dwell time missing with G4"
+    if (const Word* g4 = g_word(40)) {  // "Dwell time missing with G4"
         const Word* p = word('P');
-        if (p == nullptr) fail(g4->second->column, "G4 without P, expected G4 P<seconds>");
+        if (p == nullptr) fail(g4->column, "G4 without P, expected G4 P<seconds>");
         if (p->value < 0.0) fail(p->column, fmt::format("dwell P{} with G4, expected P >= 0 seconds", p->value));
     }
     if (const Word* t = word('T'); t && (t->value < 0.0 || t->value != std::floor(t->value))) {
@@ -737,11 +732,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         slot = &word;
     }
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
-    const auto has_g = [&](int c) {
-        for (const auto& g : g_codes)
-            if (g.first == c) return true;
-        return false;
-    };
+    const auto has_g = [&](int c) { return g_word(c) != nullptr; };
 
     if (in_nurbs_ && motion_code != mode_nurbs_end && motion_code != mode_none && motion_code != mode_nurbs) {
         fail(motion_word->column, fmt::format("{} inside a G5.2 NURBS block, expected X Y P control points or G5.3",
@@ -796,10 +787,9 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         mode = motion_;
     }
-    if (has_g(530) && incremental_) {  // rs274: "Cannot use G53 incremental"
-        const auto g53 = std::find_if(g_codes.begin(), g_codes.end(), [](const auto& g) { return g.first == 530; });
-        fail(g53->second->column, "G53 in incremental distance mode (G91), expected G90 first (G53 moves to machine "
-                                  "coordinates, which are absolute)");
+    if (const Word* g53 = g_word(530); g53 && incremental_) {  // rs274: "Cannot use G53 incremental"
+        fail(g53->column, "G53 in incremental distance mode (G91), expected G90 first (G53 moves to machine "
+                          "coordinates, which are absolute)");
     }
     if (has_g(530) && mode != mode_rapid && mode != mode_line) {
         fail(1, "G53 without G0 or G1, expected G53 G0 or G53 G1");

@@ -24,4 +24,9 @@ struct Bezier {
     double max_point_norm() const;
 };
 
+// The first direction longer than tol::same_point from an end of a control
+// polygon: the end tangent of a Bezier or a clamped spline (P1 - P0 unless P1
+// coincides with P0); zero when every point coincides.
+Vec3 polygon_direction(const std::vector<Vec3>& points, bool at_start);
+
 }  // namespace tpsmooth
