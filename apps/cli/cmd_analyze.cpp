@@ -12,6 +12,7 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/arc_length.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
 #include "tpsmooth/report/html.hpp"
 
@@ -23,6 +24,7 @@ struct AnalyzeArgs {
     InputOptions input;
     feed::FeedLimits limits;
     feed::PlanOptions plan;
+    ControllerOptions controller;
     bool json = false;
     int precision = 5;
     std::string report;   // --report FILE.html
@@ -46,7 +48,15 @@ nlohmann::json to_json(const PassFigures& f) {
 
 int run_analyze(const AnalyzeArgs& args) {
     feed::validate(args.limits);
-    const io::Program program = load(args.file, args.input);
+    const bool gcode_in = io::format_for(args.file, args.input.format) == io::Format::gcode;
+    const bool controller = args.controller.linuxcnc(gcode_in);
+    if (controller && !gcode_in)
+        throw Error("error: --planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
+    const feed::Machine machine = controller ? args.controller.machine(args.limits) : feed::Machine{};
+    InputOptions input = args.input;
+    std::vector<feed::Move> moves;
+    if (controller) input.read.on_move = [&moves](const feed::Move& m) { moves.push_back(m); };
+    const io::Program program = load(args.file, input);
     std::vector<PassFigures> figures;
     for (const io::Pass& pass : program.passes) {
         const BSpline& s = pass.path;
@@ -54,10 +64,12 @@ int run_analyze(const AnalyzeArgs& args) {
         const feed::PlanResult r = feed::plan(s, args.limits, args.plan);
         const double length = arc_length(s);
         const double interpolation = pass.programmed ? deviation_bound(s, *pass.programmed).certified : 0.0;
-        figures.push_back({length, k.average, k.maximum, r.time, r.time > 0.0 ? length / r.time : 0.0, r.vlim_min,
+        const double time = controller ? feed::linuxcnc_time(pass.moves, machine).motion : r.time;
+        figures.push_back({length, k.average, k.maximum, time, time > 0.0 ? length / time : 0.0, r.vlim_min,
                            r.vlim_min_s, static_cast<std::size_t>(args.precision) * s.span_count() + 1,
                            interpolation});
     }
+    const feed::ControllerTime whole = controller ? feed::linuxcnc_time(moves, machine) : feed::ControllerTime{};
     // The whole program: sums, the largest curvature, the mean over every
     // curvature sample of every pass, and the slowest point.
     PassFigures total{0, 0, 0, 0, 0, figures.empty() ? 0.0 : figures[0].vlim_min, 0, 0, 0};
@@ -101,11 +113,21 @@ int run_analyze(const AnalyzeArgs& args) {
             t["vlim_min_pass"] = slowest + 1;
             out = {{"passes", passes}, {"total", t}};
         }
+        out["planner"] = controller ? "linuxcnc" : "scurve";
+        if (controller) {
+            out["program"] = {{"time", whole.motion}, {"dwell", whole.dwell}, {"segments", whole.segments}};
+        }
         std::cout << out.dump(2) << '\n';
         return 0;
     }
-    fmt::print("{}: {} pass{}, limits F {} mm/s, A {} mm/s^2, J {} mm/s^3\n", args.file, figures.size(),
-               figures.size() == 1 ? "" : "es", args.limits.feed, args.limits.accel, args.limits.jerk);
+    if (controller) {
+        fmt::print("{}: {} pass{}, times of LinuxCNC 2.9's planner (model), {} mm/s, {} mm/s^2, servo period {} ms\n",
+                   args.file, figures.size(), figures.size() == 1 ? "" : "es", machine.max_velocity,
+                   machine.max_acceleration, machine.servo_period * 1e3);
+    } else {
+        fmt::print("{}: {} pass{}, limits F {} mm/s, A {} mm/s^2, J {} mm/s^3\n", args.file, figures.size(),
+                   figures.size() == 1 ? "" : "es", args.limits.feed, args.limits.accel, args.limits.jerk);
+    }
     for (std::size_t i = 0; i < figures.size(); ++i) {
         const PassFigures& f = figures[i];
         const std::size_t line = program.passes[i].source_line;
@@ -122,6 +144,11 @@ int run_analyze(const AnalyzeArgs& args) {
         fmt::print("total: length {:.6f} mm, time {:.6f} s, feedrate avg {:.3f} mm/s, vlim min {:.4g} mm/s "
                    "(pass {})\n",
                    total.length, total.time, total.feedrate_avg, total.vlim_min, slowest + 1);
+    if (controller) {
+        fmt::print("program: {:.6f} s in motion on LinuxCNC (rapids and moves outside passes included; {} planner "
+                   "segments){}\n",
+                   whole.motion, whole.segments, whole.dwell > 0 ? fmt::format(", plus {:.6g} s of dwells", whole.dwell) : "");
+    }
     return 0;
 }
 
@@ -134,6 +161,7 @@ void register_analyze(CLI::App& app, Action& action) {
     add_input_options(*cmd, args->input);
     add_limits_options(*cmd, args->limits);
     add_plan_options(*cmd, args->plan);
+    add_controller_options(*cmd, args->controller);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
     cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");

@@ -1,6 +1,15 @@
 #include "limits_options.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include <fmt/core.h>
+
 #include "input.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/io/gcode.hpp"
+#include "tpsmooth/io/machine_ini.hpp"
 
 namespace tpsmooth::cli {
 
@@ -29,6 +38,45 @@ void add_plan_options(CLI::App& cmd, feed::PlanOptions& options) {
         ->check(finite_number)
         ->check(at_least(0.0, "mm"))
         ->capture_default_str();
+}
+
+feed::Machine ControllerOptions::machine(const feed::FeedLimits& limits) const {
+    feed::Machine m;
+    const bool ini = !machine_file.empty();
+    if (ini) m = io::read_machine_ini_file(machine_file);
+    if (!ini || (feed != nullptr && feed->count() > 0)) {
+        m.max_velocity = limits.feed;
+        if (!ini) m.axis_velocity.setConstant(limits.feed);
+    }
+    if (!ini || (accel != nullptr && accel->count() > 0)) {
+        m.max_acceleration = limits.accel;
+        if (!ini) m.axis_acceleration.setConstant(limits.accel);
+        m.axis_acceleration = m.axis_acceleration.cwiseMin(limits.accel);
+    }
+    feed::validate(m);
+    return m;
+}
+
+void add_controller_options(CLI::App& cmd, ControllerOptions& options) {
+    cmd.add_option("--planner", options.planner,
+                   "Whose machining time: linuxcnc (a model of LinuxCNC 2.9's planner; the default for G-code) or "
+                   "scurve (the paper's jerk-limited planner; the default for other inputs)")
+        ->check(CLI::IsMember({"linuxcnc", "scurve"}));
+    cmd.add_option("--machine", options.machine_file,
+                   "LinuxCNC INI file whose [TRAJ], [AXIS_X|Y|Z] and [EMCMOT] limits the linuxcnc planner uses "
+                   "(--feed and --accel override them)")
+        ->check(CLI::ExistingFile);
+    options.feed = cmd.get_option_no_throw("--feed");
+    options.accel = cmd.get_option_no_throw("--accel");
+}
+
+std::vector<feed::Move> program_moves(const std::string& path, io::ReadOptions read) {
+    std::vector<feed::Move> moves;
+    read.on_move = [&moves](const feed::Move& m) { moves.push_back(m); };
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
+    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
+    return moves;
 }
 
 }  // namespace tpsmooth::cli

@@ -88,6 +88,7 @@ struct Piece {
     Vec3 end;
     std::optional<BSpline> spline;  // arcs and G5/G5.1/G5.2 pieces
     bool arc = false;               // G2/G3: `spline` is within tol::arc_to_cubic of the arc
+    std::optional<Arc> arc_geometry;  // G2/G3: the arc itself
 };
 
 // Turning angle in degrees from direction a to direction b; 180 when either
@@ -204,6 +205,14 @@ DrawnTurns drawn_turns(const Piece& piece, double break_angle_deg) {
     return out;
 }
 
+feed::Move motion(feed::MoveKind kind, const Vec3& start, const Vec3& end) {
+    feed::Move m;
+    m.kind = kind;
+    m.start = start;
+    m.end = end;
+    return m;
+}
+
 // Moves the first and last control point onto `start` and `end` exactly and
 // the others by the blend of both corrections: a spiral G2/G3 (radii differ
 // within LinuxCNC's tolerance) ends where it was programmed.
@@ -240,6 +249,10 @@ private:
         GcodeState state;
         std::size_t first_line = 0;
         std::size_t last_line = 0;
+        std::vector<feed::Move> moves;
+        std::vector<std::string> source;  // its input lines, while `copyable`
+        std::size_t source_through = 0;   // last line number in `source`
+        bool copyable = true;             // every line of it is its own, whole
     };
 
     [[noreturn]] void fail(int column, const std::string& message) const {
@@ -255,8 +268,13 @@ private:
             verbatim(text);
         }
     }
-    void close_run();
+    // `cut`: the run ends inside the line being read (a corner within it).
+    void close_run(bool cut = false);
     void add_piece(Piece piece, bool feed_word, std::size_t first_line);
+    // Tells options_.on_move (the path-control mode and line filled in) and
+    // keeps the move for the pass that the line's motion joins.
+    void move(feed::Move m);
+    void stop_events(const std::array<const Word*, 26>& w);
     void add_parts(std::vector<BSpline> parts, bool feed_word, std::size_t first_line);
     double scale() const { return inch_ ? mm_per_inch : 1.0; }
     Vec3 target(const std::array<const Word*, 26>& w) const;
@@ -301,6 +319,13 @@ private:
 
     Run run_;
     std::vector<std::string> pending_;
+    std::string_view text_;              // the line being read
+    bool line_whole_ = true;             // its words all go to one pass (none split off)
+    bool next_run_cut_ = false;          // the next run starts inside a line
+    std::optional<feed::Move> line_move_;  // the motion of the line being read
+    feed::PathMode path_mode_ = feed::PathMode::blend;
+    double blend_p_ = -1.0;  // G64 P and Q as written (program units); < 0: not given
+    double blend_q_ = -1.0;
     // Per-line scratch, kept to reuse its storage (no allocation per line).
     LexedLine line_;
     std::vector<std::pair<int, const Word*>> g_codes_;
@@ -331,7 +356,11 @@ void GcodeLineReader::Reader::finish() {
     close_run();
 }
 
-void GcodeLineReader::Reader::close_run() {
+void GcodeLineReader::Reader::close_run(bool cut) {
+    if (cut && run_.open && run_.last_line == static_cast<std::size_t>(line_number_)) {
+        run_.copyable = false;
+        next_run_cut_ = true;
+    }
     if (run_.open && !run_.pieces.empty()) {
         std::vector<BSpline> parts;
         std::vector<BSpline> programmed;  // same parts, G1 runs as polylines
@@ -365,6 +394,8 @@ void GcodeLineReader::Reader::close_run() {
         pass.source_line = run_.first_line;
         pass.source_line_end = run_.last_line;
         pass.gcode = run_.state;
+        pass.moves = std::move(run_.moves);
+        if (run_.copyable) pass.source_lines = std::move(run_.source);
         emit_(GcodeItem{std::move(pass)});
     }
     run_ = Run{};
@@ -540,7 +571,43 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
         fail(column, std::string(e.what()).substr(std::string_view("error: ").size()));
     }
     piece.arc = true;
+    piece.arc_geometry = arc;
     return piece;
+}
+
+void GcodeLineReader::Reader::move(feed::Move m) {
+    m.mode = path_mode_;
+    const double p = std::max(blend_p_, 0.0);
+    m.p = p * scale();
+    m.q = (blend_q_ >= 0.0 ? blend_q_ : p) * scale();  // RS274NGC: Q defaults to P
+    if (m.kind != feed::MoveKind::rapid && feed_) m.feed = *feed_ * scale() / 60.0;
+    m.line = static_cast<std::size_t>(line_number_);
+    if (options_.on_move) options_.on_move(m);
+    line_move_ = std::move(m);
+}
+
+// What makes LinuxCNC's task wait for the motion queue to run empty
+// (measured on its planner: G4, M3 and M8 between G1 moves each add a stop).
+void GcodeLineReader::Reader::stop_events(const std::array<const Word*, 26>& w) {
+    if (!options_.on_move) return;
+    bool stop = false;
+    for (const Word& x : line_.words) {
+        if (x.letter != 'M') continue;
+        const int c = code_times_ten(x.value);
+        stop = stop || c == 0 || c == 10 || c == 30 || c == 40 || c == 50 || c == 60 || c == 70 || c == 80 ||
+               c == 90 || c == 600;
+    }
+    if (g_word(40)) {
+        const Word* p = w[static_cast<std::size_t>('P' - 'A')];
+        feed::Move m = motion(feed::MoveKind::dwell, pos_, pos_);
+        m.seconds = p ? p->value : 0.0;
+        m.line = static_cast<std::size_t>(line_number_);
+        options_.on_move(m);
+    } else if (stop) {
+        feed::Move m = motion(feed::MoveKind::stop, pos_, pos_);
+        m.line = static_cast<std::size_t>(line_number_);
+        options_.on_move(m);
+    }
 }
 
 // Spline pieces cut at corners found inside them: a pass ends between two,
@@ -548,12 +615,13 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
 void GcodeLineReader::Reader::add_parts(std::vector<BSpline> parts, bool feed_word, std::size_t first_line) {
     bool first = true;
     for (BSpline& part : parts) {
-        if (!first) close_run();
+        if (!first) close_run(true);
         first = false;
         // Built whole (designated initializers run in order: the ends are
         // read before the spline moves): assigning into an empty optional
         // drew GCC 12's -Wmaybe-uninitialized in the sanitizer build.
-        Piece piece{.is_line = false, .start = part.front(), .end = part.back(), .spline = std::move(part)};
+        Piece piece{.is_line = false, .start = part.front(), .end = part.back(), .spline = std::move(part),
+                    .arc = false, .arc_geometry = std::nullopt};
         add_piece(std::move(piece), feed_word, first_line);
     }
 }
@@ -574,10 +642,15 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         return;
     }
     if (run_.open && !run_.pieces.empty() && run_.last_direction && turns.start) {
-        if (turning_angle_deg(*run_.last_direction, *turns.start) > options_.break_angle_deg) close_run();
+        if (turning_angle_deg(*run_.last_direction, *turns.start) > options_.break_angle_deg) close_run(true);
     }
     if (!run_.open) {
         run_.open = true;
+        run_.copyable = !next_run_cut_;
+        next_run_cut_ = false;
+        run_.state.path_mode = path_mode_;
+        run_.state.blend_p = blend_p_;
+        run_.state.blend_q = blend_q_;
         run_.first_line = first_line;
         run_.state.inch = inch_;
         run_.state.incremental = incremental_;
@@ -586,7 +659,19 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         run_.state.feed_word_in_pass = feed_word;
         run_.state.start_position = piece.start;
     }
-    pending_.clear();  // comments and zero-length moves inside a pass belong to it
+    // Comments and zero-length moves inside a pass belong to it.
+    if (!line_whole_ || in_nurbs_ || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
+    if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
+        for (std::string& held : pending_) run_.source.push_back(std::move(held));
+        run_.source.emplace_back(text_);
+        run_.source_through = static_cast<std::size_t>(line_number_);
+    }
+    if (!run_.copyable) run_.source.clear();
+    pending_.clear();
+    if (line_move_) {
+        run_.moves.push_back(std::move(*line_move_));
+        line_move_.reset();
+    }
     if (options_.max_pass_moves > 0 && run_.pieces.size() >= options_.max_pass_moves) {
         fail(1, fmt::format("pass starting at line {} has more than {} moves, expected at most {} moves per pass "
                             "(the memory bound: split the pass, or raise --max-memory)",
@@ -635,6 +720,9 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     }
     detail::lex_line(text, file_, line_number_, line_);
     const LexedLine& line = line_;
+    text_ = text;
+    line_whole_ = true;
+    line_move_.reset();
     if (line.percent) {
         close_run();
         verbatim(text);
@@ -750,6 +838,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     }
 
     check_word_uses(w, m66, motion_code);
+    stop_events(w);
 
     // Modal state of the line (RS274NGC runs it before the motion).
     const std::optional<double> feed_before = feed_;
@@ -770,6 +859,13 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             case 901: arc_absolute_ = true; break;
             case 911: arc_absolute_ = false; break;
             case 170: case 180: case 190: plane_ = c; break;
+            case 610: path_mode_ = feed::PathMode::exact_stop; break;
+            case 611: path_mode_ = feed::PathMode::exact_path; break;
+            case 640:
+                path_mode_ = feed::PathMode::blend;
+                blend_p_ = word('P') ? word('P')->value : -1.0;
+                blend_q_ = word('Q') ? word('Q')->value : -1.0;
+                break;
             default: break;
         }
         state_changed = true;
@@ -868,6 +964,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
     const auto begin_pass_line = [&] {
         if (!pure) {
+            line_whole_ = false;
             close_run();
             const std::string rest = rest_of_line(text, line, removed);
             if (!rest.empty()) verbatim(rest);
@@ -943,6 +1040,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         motion_ = mode_none;
         g5_mirror_.reset();
         pos_ = block.back();
+        feed::Move m = motion(feed::MoveKind::spline, block.front(), block.back());
+        m.control_points = nurbs_points_;
+        m.degree = nurbs_order_ - 1;
+        move(std::move(m));
         add_parts(cut_at_corners(block, options_.break_angle_deg), nurbs_feed_word_,
                   static_cast<std::size_t>(nurbs_line_));
         run_.state.motion_after = mode_none;
@@ -960,7 +1061,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
     };
     motion_ = mode;
+    const bool start_known = unknown_since_ == std::array<int, 3>{0, 0, 0};
     if (mode == mode_rapid || verbatim_move) {
+        // A G53 move goes to machine coordinates: where that is is not known here.
+        if (start_known && !has_g(530)) {
+            move(motion(mode == mode_rapid ? feed::MoveKind::rapid : feed::MoveKind::line, start, end));
+        }
         update_known();
         g5_mirror_.reset();
         if (mode == mode_cubic && word('P') && word('Q')) g5_mirror_ = Vec3(-word('P')->value * s, -word('Q')->value * s, 0);
@@ -974,6 +1080,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     const bool xy_moves = std::hypot(end.x() - start.x(), end.y() - start.y()) >= tol::same_point;
     const bool z_moves = std::abs(end.z() - start.z()) >= tol::same_point;
     if (mode == mode_line && !xy_moves) {
+        if (start_known && z_moves) move(motion(feed::MoveKind::line, start, end));
         update_known();
         g5_mirror_.reset();
         pos_ = end;
@@ -1032,6 +1139,21 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         piece.is_line = false;
         piece.spline = from_bezier(std::span<const Bezier>(&bezier, 1), 3);
+    }
+    if (piece.is_line) {
+        move(motion(feed::MoveKind::line, start, end));
+    } else if (piece.arc_geometry) {
+        const Arc& a = *piece.arc_geometry;
+        feed::Move m = motion(feed::MoveKind::arc, start, end);
+        m.center = Vec3(a.center.x(), a.center.y(), start.z());
+        m.axis = a.sweep > 0 ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ());
+        m.sweep = std::abs(a.sweep);
+        move(std::move(m));
+    } else {
+        feed::Move m = motion(feed::MoveKind::spline, start, end);
+        m.control_points = piece.spline->control_points();
+        m.degree = piece.spline->degree();
+        move(std::move(m));
     }
     update_known();
     g5_mirror_ = mirror;

@@ -4,9 +4,11 @@
 // temporary file in the target folder and rename it when complete.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "tpsmooth/feed/move.hpp"
 #include "tpsmooth/io/program.hpp"
 
 namespace tpsmooth::io {
@@ -22,18 +24,26 @@ struct ReadOptions {
     // G-code: a pass with more moves is an error (0: no limit); the bound
     // that keeps one pass's smoothing within a memory budget.
     std::size_t max_pass_moves = 0;
+    // G-code: called with every motion, dwell and planner stop of the program,
+    // in program order, as the controller receives them (feed/linuxcnc.hpp).
+    std::function<void(const feed::Move&)> on_move = {};
 };
 
 // How G-code is written.
 enum class GcodeStyle {
-    automatic,  // G5 for XY passes (cubic; other degrees G5.2), G1 for 3-D passes
+    automatic,  // the form LinuxCNC 2.9's planner runs fastest (measured): G1 polylines
     g1,         // G1 polylines everywhere
+    g5,         // G5 for XY passes (cubic; other degrees G5.2), G1 for 3-D passes
     g5_2,       // G5.2 NURBS blocks for XY passes
 };
 
 struct WriteOptions {
     GcodeStyle gcode_style = GcodeStyle::automatic;
     double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline, >= min_chord
+    // mm: a rewritten pass is wrapped in `G64 P<blend> Q0` (the controller
+    // blends its joints within it and merges none of its moves), the
+    // program's own path-control mode restored after it; 0: not wrapped.
+    double blend = 0.0;
 };
 
 // The finest chord a G1 polyline is written to (mm): 1 nm, the scale below

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/feed/move.hpp"
 
 namespace tpsmooth::io {
 
@@ -23,6 +24,11 @@ struct GcodeState {
     std::optional<double> feed;  // F in force, in program units per minute
     Vec3 start_position = Vec3::Zero();  // absolute position before the pass, mm
     bool feed_word_in_pass = false;  // the pass's first move carried an F word
+    // Path-control mode in force (G64 P Q in program units; p, q < 0: not
+    // given), restored after a rewritten pass that changes it.
+    feed::PathMode path_mode = feed::PathMode::blend;
+    double blend_p = -1.0;
+    double blend_q = -1.0;
 };
 
 // One maximal run of feed moves, held exactly (G5, or within documented
@@ -42,6 +48,13 @@ struct Pass {
     // Proven bound of the distance from `programmed` (or `path`) to the
     // programmed geometry itself: arcs held as cubics (tol::arc_to_cubic), mm.
     double programmed_error = 0.0;
+    // The pass's moves as the controller receives them (feed/linuxcnc.hpp).
+    std::vector<feed::Move> moves;
+    // The pass's own input lines, comments inside it included, when every
+    // one of them belongs to it alone (empty otherwise): what a pass kept as
+    // it was is written back as.
+    std::vector<std::string> source_lines;
+    bool write_source = false;  // write source_lines instead of `path`
 };
 
 // A line outside the passes (header, comments, tool changes, rapids, ...),

@@ -1,0 +1,413 @@
+#include "tpsmooth/feed/linuxcnc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "tpsmooth/bspline/bspline.hpp"
+#include "tpsmooth/curvature/curvature.hpp"
+#include "tpsmooth/error.hpp"
+
+namespace tpsmooth::feed {
+namespace {
+
+// LinuxCNC 2.9's constants (tp/blendmath.h, tp/tp_types.h, the INI defaults).
+constexpr double normal_ratio = 0.8660254037844386;  // BLEND_ACC_RATIO_NORMAL: sqrt(1 - 0.5^2)
+constexpr double tangential_ratio = 0.5;             // BLEND_ACC_RATIO_TANGENTIAL
+constexpr double kink_ratio = 0.1;                   // ARC_BLEND_KINK_RATIO
+constexpr double min_segment_cycles = 1.02;          // TP_MIN_SEGMENT_CYCLES
+constexpr double blend_gap_cycles = 4.0;             // ARC_BLEND_GAP_CYCLES
+constexpr std::size_t max_merged_points = 100;       // canon's naive-CAM chain
+constexpr int biarcs_per_control_point = 4;          // canon's NURBS_FEED
+constexpr double reversal_rad = 2.0 * std::numbers::pi / 180.0;
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+// A segment of the planner's queue.
+struct Segment {
+    double length = 0.0;
+    Vec3 t0 = Vec3::UnitX(), t1 = Vec3::UnitX();  // unit tangents at the start and the end
+    double radius = infinity;                     // arcs and blends
+    bool circular = false;
+    bool rapid = false;
+    double target = 0.0;  // requested speed, capped by the machine along the segment
+    double acc = 0.0;     // the axes' acceleration along the segment
+    PathMode mode = PathMode::blend;
+    double p = 0.0;
+    double nominal = 0.0;  // length before blends trimmed it
+    // The joint after this segment: its speed cap (0: a stop); set while queuing.
+    double joint_cap = 0.0;
+    double acc_reduce = 0.0;  // kink reduction of the acceleration (LinuxCNC's kink_accel_reduce)
+    bool parabolic = false;   // a parabolic blend at either end halves the acceleration
+};
+
+// Speed (or acceleration) of the axes along a direction: the largest s with
+// |d_i| s <= limit_i for every axis.
+double along(const Vec3& d, const Vec3& limit) {
+    double worst = 0.0;
+    const double n = d.norm();
+    if (!(n > 0.0)) return limit.minCoeff();
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(d[i]) / n / limit[i]);
+    return worst > 0.0 ? 1.0 / worst : limit.minCoeff();
+}
+
+// The in-plane axes' smallest limit for an arc about `axis`.
+double in_plane(const Vec3& axis, const Vec3& limit) {
+    double m = infinity;
+    for (int i = 0; i < 3; ++i)
+        if (std::abs(axis[i]) < 1.0 - 1e-9) m = std::min(m, limit[i]);
+    return std::isfinite(m) ? m : limit.minCoeff();
+}
+
+class Queue {
+public:
+    Queue(const Machine& m) : m_(m) {}
+
+    void line(const Vec3& a, const Vec3& b, const Move& mv, bool rapid) {
+        const Vec3 d = b - a;
+        const double len = d.norm();
+        if (len < 1e-9) return;
+        Segment s;
+        s.length = s.nominal = len;
+        s.t0 = s.t1 = d / len;
+        s.rapid = rapid;
+        const double vmax = std::min(along(d, m_.axis_velocity), m_.max_velocity);
+        s.target = rapid ? vmax : std::min(mv.feed, vmax);
+        s.acc = std::min(along(d, m_.axis_acceleration), m_.max_acceleration);
+        add(s, mv);
+    }
+
+    // An arc (or helix) of radius r from a (tangent ta) to b (tangent tb).
+    void arc(double length, const Vec3& ta, const Vec3& tb, double r, const Vec3& axis, const Move& mv) {
+        if (length < 1e-9) return;
+        Segment s;
+        s.length = s.nominal = length;
+        s.t0 = ta.normalized();
+        s.t1 = tb.normalized();
+        s.radius = r;
+        s.circular = true;
+        const double a = std::min(in_plane(axis, m_.axis_acceleration), m_.max_acceleration);
+        const double vmax = std::min({in_plane(axis, m_.axis_velocity), m_.max_velocity, std::sqrt(a * normal_ratio * r)});
+        s.target = std::min(mv.feed, vmax);
+        s.acc = a;
+        add(s, mv);
+    }
+
+    // The queue runs empty: a G64 segment ends on its parabolic term
+    // condition, which halves its acceleration (measured: a 100 mm line takes
+    // 1.050 s in G64, 1.025 s in G61, at 100 mm/s and 4000 mm/s^2).
+    void stop() {
+        if (!q_.empty() && !stopped_) {
+            q_.back().joint_cap = 0.0;
+            if (q_.back().mode == PathMode::blend) q_.back().parabolic = true;
+        }
+        stopped_ = true;
+    }
+
+    std::vector<Segment> take() {
+        stop();
+        return std::move(q_);
+    }
+
+private:
+    void add(Segment s, const Move& mv) {
+        s.mode = mv.mode;
+        s.p = mv.p;
+        if (!q_.empty() && !stopped_) join(q_.back(), s);
+        stopped_ = false;
+        q_.push_back(s);
+        if (blend_) {
+            // The blend arc goes between the trimmed previous segment and `s`.
+            Segment arc = *blend_;
+            blend_.reset();
+            q_.insert(q_.end() - 1, arc);
+        }
+    }
+
+    // Decides the joint between the queue's last segment `p` and `c`
+    // (tpSetupTangent, tpCheckBlendArcType, tpChooseBestBlend).
+    void join(Segment& p, Segment& c) {
+        p.joint_cap = 0.0;
+        if (p.rapid != c.rapid || p.mode == PathMode::exact_path) return;
+        const double cos_turn = std::clamp(p.t1.dot(c.t0), -1.0, 1.0);
+        if ((p.t1 + c.t0).squaredNorm() < reversal_rad * reversal_rad) return;
+        const double v = std::min(p.target, c.target);
+        const Vec3 a_axes = m_.axis_acceleration;
+        const double a_inst = v / m_.servo_period + c.acc;
+        const Vec3 diff = a_inst * (c.t0 - p.t1);
+        double step = 0.0;
+        for (int i = 0; i < 3; ++i) step = std::max(step, std::abs(diff[i]) / a_axes[i]);
+        if (p.circular || c.circular) step /= tangential_ratio;
+        if (step < kink_ratio) {
+            p.joint_cap = v;
+            p.acc_reduce = std::max(p.acc_reduce, step);
+            c.acc_reduce = std::max(c.acc_reduce, step);
+            return;
+        }
+        const double kink_vel = v * kink_ratio / step;
+        p.acc_reduce = std::max(p.acc_reduce, kink_ratio);
+        c.acc_reduce = std::max(c.acc_reduce, kink_ratio);
+        if (p.mode == PathMode::exact_stop) return;
+
+        // Tangent blend arc (blendmath.c, blendComputeParameters).
+        const double theta = std::acos(-cos_turn) / 2.0;  // half the angle between the segments
+        const double phi = std::numbers::pi - 2.0 * theta;
+        const double a_max = std::min(p.acc, c.acc);
+        const double a_n = normal_ratio * a_max;
+        std::optional<Segment> arc;
+        const double tol_p = p.p > 0 ? p.p : 0.25 * p.nominal;
+        const double tol_c = c.p > 0 ? c.p : 0.25 * c.nominal;
+        const double tol = std::min({tol_p, tol_c, 0.25 * p.nominal, 0.25 * c.nominal});
+        const double l1 = p.circular ? 2.0 / 3.0 * p.length : std::min(p.length, 0.5 * p.nominal);
+        const double l2 = c.circular ? c.length / 3.0 : 0.5 * c.length;
+        const bool arc_arc_sharp = p.circular && c.circular && theta < std::numbers::pi / 12.0;
+        if (theta > 1e-6 && std::numbers::pi / 2.0 - theta > 1e-6 && !arc_arc_sharp) {
+            const double h = tol / (1.0 - std::sin(theta));
+            const double d_geom = std::min({l1, l2, std::cos(theta) * h});
+            const double r_geom = std::tan(theta) * d_geom;
+            const double v_goal = std::max(p.target, c.target);
+            const double v_plan = std::min(std::sqrt(a_n * r_geom), v_goal);
+            const double a_p = 0.5 * a_max;
+            const double t = std::min(std::sqrt(2.0 * a_p * d_geom), v_plan) / a_p;
+            const double r_blend = std::min(t * v_plan / phi, r_geom);
+            const double r_plan = std::max(v_plan * v_plan / a_n, r_blend);
+            const double d_plan = r_plan / std::tan(theta);
+            const double s_arc = r_plan * phi;
+            if (r_plan >= 1e-12 && s_arc >= 1e-6 && d_plan <= l1 * (1 + 1e-9) && d_plan <= l2 * (1 + 1e-9)) {
+                Segment b;
+                b.length = b.nominal = s_arc;
+                b.t0 = p.t1;
+                b.t1 = c.t0;
+                b.radius = r_plan;
+                b.circular = true;
+                b.target = v_plan;
+                b.acc = a_max;
+                b.mode = c.mode;
+                b.p = c.p;
+                b.joint_cap = infinity;  // tangent to c
+                arc = b;
+                arc->length = s_arc;
+                arc->nominal = d_plan;  // reused below: the length each side gives up
+            }
+        }
+        // Parabolic blend (tpComputeBlendVelocity), judged at half its speed.
+        double parabolic = infinity;
+        for (const Segment* s : {&p, &c}) {
+            const double a = 0.5 * s->acc;
+            const double l = 0.5 * s->length;
+            const double vi = std::min(std::sqrt(a * l), s->target);
+            const double t = std::min(l / vi, vi / a);
+            parabolic = std::min(parabolic, std::min(vi, t * a));
+        }
+        if (c.p > 0 || p.p > 0) {
+            const double tol_pb = std::min(p.p > 0 ? p.p : infinity, c.p > 0 ? c.p : infinity);
+            parabolic = std::min(parabolic, 2.0 * std::sqrt(0.5 * a_max * tol_pb / std::max(std::cos(theta), 1e-9)));
+        }
+        const double parabolic_vel = 0.5 * parabolic;
+        const double arc_vel = arc ? arc->target : 0.0;
+        if (arc && arc_vel >= kink_vel && arc_vel >= parabolic_vel) {
+            const double d = arc->nominal;
+            arc->nominal = arc->length;
+            p.length -= d;
+            c.length -= d;
+            p.joint_cap = infinity;
+            // A previous line left shorter than a few servo cycles at the blend's
+            // speed is absorbed into the arc (blendCheckConsume).
+            if (!p.circular && p.length / std::max(arc_vel, 1e-9) < blend_gap_cycles * m_.servo_period &&
+                q_.size() >= 2 && q_[q_.size() - 2].joint_cap > 0.0) {
+                arc->length += p.length;
+                arc->nominal = arc->length;
+                p.length = 0.0;
+            }
+            blend_ = *arc;
+            return;
+        }
+        if (kink_vel >= parabolic_vel) {
+            p.joint_cap = kink_vel;
+            return;
+        }
+        p.joint_cap = parabolic_vel;
+        p.parabolic = true;
+        c.parabolic = true;
+    }
+
+    const Machine& m_;
+    std::vector<Segment> q_;
+    std::optional<Segment> blend_;
+    bool stopped_ = true;
+};
+
+// The time of a segment of length L from v0 to v1, accelerating at a up to vmax.
+double trapezoid_time(double L, double v0, double v1, double vmax, double a) {
+    if (!(L > 0.0)) return 0.0;
+    const double peak_sq = a * L + 0.5 * (v0 * v0 + v1 * v1);
+    if (peak_sq <= vmax * vmax) {
+        const double peak = std::sqrt(peak_sq);
+        return (2.0 * peak - v0 - v1) / a;
+    }
+    const double ramps = (2.0 * vmax * vmax - v0 * v0 - v1 * v1) / (2.0 * a);
+    return (vmax - v0) / a + (vmax - v1) / a + (L - ramps) / vmax;
+}
+
+void queue_spline(Queue& q, const Move& mv) {
+    const std::size_t n = mv.control_points.size();
+    const std::size_t order = static_cast<std::size_t>(mv.degree) + 1;
+    if (n < order) return;
+    std::vector<double> knots;
+    for (std::size_t i = 0; i < n + order; ++i)
+        knots.push_back(i < order ? 0.0 : i < n ? static_cast<double>(i - order + 1) : static_cast<double>(n - order + 1));
+    const BSpline s(mv.degree, std::move(knots), mv.control_points, 3);
+    const std::size_t steps = n * biarcs_per_control_point;
+    const double t0 = s.t_min(), t1 = s.t_max();
+    // Each step becomes a biarc: two arcs, each with the curve's radius at its middle.
+    for (std::size_t k = 0; k < 2 * steps; ++k) {
+        const double a = t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(2 * steps);
+        const double b = t0 + (t1 - t0) * static_cast<double>(k + 1) / static_cast<double>(2 * steps);
+        const double length = (s.eval(b) - s.eval(a)).norm();
+        const double kappa = curvature(s, 0.5 * (a + b));
+        const Vec3 ta = s.derivative_at(a, 1), tb = s.derivative_at(b, 1);
+        if (ta.norm() < 1e-12 || tb.norm() < 1e-12) continue;
+        q.arc(length, ta, tb, kappa > 1e-12 ? 1.0 / kappa : 1e12, Vec3::UnitZ(), mv);
+    }
+}
+
+void queue_arc(Queue& q, const Move& mv) {
+    const Vec3 n = mv.axis.normalized();
+    const Vec3 rel = mv.start - mv.center;
+    const Vec3 radial = rel - rel.dot(n) * n;
+    const double r = radial.norm();
+    if (!(r > 0.0)) return;
+    const Vec3 u0 = radial / r;
+    const double sweep = mv.sweep;
+    const double h = (mv.end - mv.start).dot(n);
+    const Vec3 u1 = std::cos(sweep) * u0 + std::sin(sweep) * n.cross(u0);
+    const double planar = r * sweep;
+    const Vec3 ta = planar * n.cross(u0) + h * n;
+    const Vec3 tb = planar * n.cross(u1) + h * n;
+    const double length = std::hypot(planar, h);
+    const double pitch = sweep > 0 ? h / sweep : 0.0;
+    q.arc(length, ta, tb, (r * r + pitch * pitch) / r, n, mv);
+}
+
+// Canon's naive-CAM detector: a run of G1 moves in G64 with Q > 0 goes to
+// the planner as one line while every point of it lies within Q of it.
+class LineMerger {
+public:
+    explicit LineMerger(Queue& q) : q_(q) {}
+    void add(const Move& mv) {
+        if (mv.mode != PathMode::blend || !(mv.q > 0.0)) {
+            flush();
+            q_.line(mv.start, mv.end, mv, false);
+            return;
+        }
+        if (!points_.empty() && (mv.feed != move_.feed || mv.q != move_.q || points_.size() > max_merged_points ||
+                                 !linkable(mv.end, mv.q) || (mv.start - points_.back()).norm() > 1e-9))
+            flush();
+        if (points_.empty()) points_.push_back(mv.start);
+        points_.push_back(mv.end);
+        move_ = mv;
+    }
+    void flush() {
+        if (points_.size() >= 2) q_.line(points_.front(), points_.back(), move_, false);
+        points_.clear();
+    }
+
+private:
+    bool linkable(const Vec3& end, double tol) const {
+        const Vec3 a = points_.front();
+        const Vec3 d = end - a;
+        const double len = d.norm();
+        for (std::size_t k = 1; k < points_.size(); ++k) {
+            const Vec3 w = points_[k] - a;
+            const double dist = len > 0 ? (w - w.dot(d) / (len * len) * d).norm() : w.norm();
+            if (dist > tol) return false;
+        }
+        return true;
+    }
+    Queue& q_;
+    std::vector<Vec3> points_;
+    Move move_;
+};
+
+}  // namespace
+
+void validate(const Machine& m) {
+    const auto ok = [](double v) { return v > 0.0 && std::isfinite(v); };
+    if (!ok(m.max_velocity) || !ok(m.max_acceleration) || !ok(m.servo_period) || m.lookahead < 1 ||
+        !ok(m.axis_velocity.minCoeff()) || !ok(m.axis_acceleration.minCoeff()) ||
+        !std::isfinite(m.axis_velocity.maxCoeff()) || !std::isfinite(m.axis_acceleration.maxCoeff()))
+        throw Error("error: machine limits must be positive and finite (velocities, accelerations, servo period)");
+}
+
+ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine) {
+    validate(machine);
+    ControllerTime result;
+    Queue queue(machine);
+    LineMerger merger(queue);
+    for (const Move& mv : moves) {
+        if (mv.kind != MoveKind::line) merger.flush();
+        switch (mv.kind) {
+            case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
+            case MoveKind::line: merger.add(mv); break;
+            case MoveKind::arc: queue_arc(queue, mv); break;
+            case MoveKind::spline: queue_spline(queue, mv); break;
+            case MoveKind::dwell: queue.stop(); result.dwell += mv.seconds; break;
+            case MoveKind::stop: queue.stop(); break;
+        }
+    }
+    merger.flush();
+    std::vector<Segment> segs = queue.take();
+    std::erase_if(segs, [](const Segment& s) { return !(s.length > 1e-12); });
+    const std::size_t n = segs.size();
+    result.segments = n;
+    if (n == 0) return result;
+
+    // Speed and acceleration caps of each segment as the planner finalizes it.
+    std::vector<double> vmax(n), acc(n), joint(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        Segment& s = segs[k];
+        double v = std::min(s.target, s.length / (min_segment_cycles * machine.servo_period));
+        double a = s.acc * (1.0 - s.acc_reduce);
+        if (s.parabolic) a *= 0.5;
+        if (s.circular) {
+            const double an_cut = normal_ratio * a;
+            if (v * v / s.radius > an_cut) {
+                v = std::sqrt(an_cut * s.radius);
+                a *= tangential_ratio;
+            } else {
+                const double ratio = v * v / s.radius / a;
+                a *= std::sqrt(std::max(0.0, 1.0 - ratio * ratio));
+                a = std::max(a, tangential_ratio * s.acc * (1.0 - s.acc_reduce));
+            }
+        }
+        vmax[k] = v;
+        acc[k] = a;
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        joint[k] = k + 1 < n ? std::min({segs[k].joint_cap, vmax[k], vmax[k + 1]}) : 0.0;
+
+    // Backward: stop by the program's end, every stop, and within the look-ahead window.
+    std::vector<double> reach(n + 1, 0.0);  // sum of 2 a L up to each segment
+    for (std::size_t k = 0; k < n; ++k) reach[k + 1] = reach[k] + 2.0 * acc[k] * segs[k].length;
+    const auto depth = static_cast<std::size_t>(machine.lookahead);
+    for (std::size_t k = n - 1; k-- > 0;) {
+        const double next = std::sqrt(joint[k + 1] * joint[k + 1] + 2.0 * acc[k + 1] * segs[k + 1].length);
+        const std::size_t last = std::min(n, k + 1 + depth);
+        joint[k] = std::min({joint[k], next, std::sqrt(reach[last] - reach[k + 1])});
+    }
+    // Forward: what the machine can reach, and the time of each segment.
+    double v0 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        double v1 = std::min(joint[k], std::sqrt(v0 * v0 + 2.0 * acc[k] * segs[k].length));
+        joint[k] = v1;
+        result.motion += trapezoid_time(segs[k].length, v0, v1, std::max({vmax[k], v0, v1}), acc[k]);
+        v0 = v1;
+    }
+    return result;
+}
+
+}  // namespace tpsmooth::feed

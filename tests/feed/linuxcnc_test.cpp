@@ -1,0 +1,188 @@
+// The LinuxCNC 2.9 planner model against closed forms (trapezoidal motion,
+// the segment-per-servo-period cap, the arc's centripetal limit) and against
+// times LinuxCNC's own planner measured (tools/linuxcnc's simulator, 400 mm/s,
+// 4000 mm/s^2 on every axis, 1 ms servo period).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/feed/linuxcnc.hpp"
+
+using namespace tpsmooth;
+using namespace tpsmooth::feed;
+
+namespace {
+
+Move line(const Vec3& a, const Vec3& b, double feed_mm_s, PathMode mode = PathMode::blend, double p = 0, double q = 0) {
+    Move m;
+    m.kind = MoveKind::line;
+    m.start = a;
+    m.end = b;
+    m.feed = feed_mm_s;
+    m.mode = mode;
+    m.p = p;
+    m.q = q;
+    return m;
+}
+
+Move stop() {
+    Move m;
+    m.kind = MoveKind::stop;
+    return m;
+}
+
+// A polyline through `points` at one feed.
+std::vector<Move> polyline(const std::vector<Vec3>& points, double feed, PathMode mode = PathMode::blend,
+                           double p = 0, double q = 0) {
+    std::vector<Move> moves;
+    for (std::size_t k = 1; k < points.size(); ++k) moves.push_back(line(points[k - 1], points[k], feed, mode, p, q));
+    return moves;
+}
+
+// Rest to rest on a line, trapezoidal: accelerating at a1, braking at a2.
+double trapezoid(double L, double v, double a1, double a2) { return L / v + v / (2 * a1) + v / (2 * a2); }
+
+}  // namespace
+
+TEST(LinuxcncModel, ExactStopLineIsTheTrapezoid) {
+    // G61: the full acceleration both ways; LinuxCNC measured 1.025 s.
+    const std::vector<Move> moves{line({0, 0, 0}, {100, 0, 0}, 100.0, PathMode::exact_stop)};
+    EXPECT_NEAR(linuxcnc_time(moves, {}).motion, trapezoid(100, 100, 4000, 4000), 1e-12);
+    EXPECT_NEAR(linuxcnc_time(moves, {}).motion, 1.025, 0.001);
+}
+
+TEST(LinuxcncModel, BlendModeEndsOnHalfAcceleration) {
+    // G64: the last segment keeps its parabolic term condition, which halves
+    // its acceleration; LinuxCNC measured 1.050 s for one line, 1.038 s when
+    // it is cut in two collinear halves (the first then accelerates at A).
+    const std::vector<Move> one{line({0, 0, 0}, {100, 0, 0}, 100.0)};
+    EXPECT_NEAR(linuxcnc_time(one, {}).motion, trapezoid(100, 100, 2000, 2000), 1e-12);
+    const auto two = polyline({{0, 0, 0}, {50, 0, 0}, {100, 0, 0}}, 100.0);
+    EXPECT_NEAR(linuxcnc_time(two, {}).motion, trapezoid(100, 100, 4000, 2000), 1e-12);
+    EXPECT_NEAR(linuxcnc_time(two, {}).motion, 1.038, 0.001);
+}
+
+TEST(LinuxcncModel, StopsBetweenMovesMakeEachRestToRest) {
+    // M8 between ten 10 mm moves: LinuxCNC measured 1.500 s (1.050 s without).
+    std::vector<Move> moves;
+    for (int i = 0; i < 10; ++i) {
+        moves.push_back(line({10.0 * i, 0, 0}, {10.0 * (i + 1), 0, 0}, 100.0, PathMode::blend, 0.01, 0.01));
+        moves.push_back(stop());
+    }
+    EXPECT_NEAR(linuxcnc_time(moves, {}).motion, 10 * trapezoid(10, 100, 2000, 2000), 1e-12);
+    moves.erase(std::remove_if(moves.begin(), moves.end(), [](const Move& m) { return m.kind == MoveKind::stop; }),
+                moves.end());
+    // G64 P0.01 (Q = P) merges the collinear moves into one line.
+    const ControllerTime merged = linuxcnc_time(moves, {});
+    EXPECT_EQ(merged.segments, 1u);
+    EXPECT_NEAR(merged.motion, trapezoid(100, 100, 2000, 2000), 1e-12);
+}
+
+TEST(LinuxcncModel, DwellsAreCountedApart) {
+    std::vector<Move> moves{line({0, 0, 0}, {10, 0, 0}, 100.0)};
+    Move dwell;
+    dwell.kind = MoveKind::dwell;
+    dwell.seconds = 0.25;
+    moves.push_back(dwell);
+    moves.push_back(line({10, 0, 0}, {20, 0, 0}, 100.0));
+    const ControllerTime t = linuxcnc_time(moves, {});
+    EXPECT_NEAR(t.motion, 2 * trapezoid(10, 100, 2000, 2000), 1e-12);
+    EXPECT_DOUBLE_EQ(t.dwell, 0.25);
+    EXPECT_NEAR(t.total(), t.motion + 0.25, 1e-15);
+}
+
+TEST(LinuxcncModel, ShortSegmentsAreCappedAtOnePerServoPeriod) {
+    // 1000 collinear 0.05 mm moves (G61: tangent joints run through, no
+    // merging): each at most 0.05 mm / (1.02 ms), whatever the feed.
+    std::vector<Vec3> pts;
+    for (int i = 0; i <= 1000; ++i) pts.emplace_back(0.05 * i, 0, 0);
+    const ControllerTime t = linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), {});
+    const double v = 0.05 / (1.02 * 0.001);
+    EXPECT_EQ(t.segments, 1000u);
+    EXPECT_NEAR(t.motion, trapezoid(50, v, 4000, 4000), 1e-9);
+}
+
+TEST(LinuxcncModel, LookAheadWindowLimitsTheSpeed) {
+    // 0.5 mm moves, a window of 5 segments: the machine must be able to stop
+    // within 2.5 mm, so it cruises at sqrt(2 A 2.5 mm) = 141.4 mm/s.
+    std::vector<Vec3> pts;
+    for (int i = 0; i <= 400; ++i) pts.emplace_back(0.5 * i, 0, 0);
+    Machine m;
+    m.lookahead = 5;
+    const double t = linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), m).motion;
+    const double cruise = std::sqrt(2 * 4000 * 2.5);
+    EXPECT_NEAR(t, 200 / cruise, 0.02 * 200 / cruise);
+    m.lookahead = 50;  // 25 mm: 447 mm/s, the feed binds
+    EXPECT_NEAR(linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), m).motion, trapezoid(200, 400, 4000, 4000),
+                1e-9);
+}
+
+TEST(LinuxcncModel, ArcRunsAtItsCentripetalLimit) {
+    // A full circle of radius 10 mm in G61 at F 400 mm/s: sqrt(0.866 A r) =
+    // 186.1 mm/s, reached and left at half the acceleration (the arc's
+    // tangential share).
+    Move arc;
+    arc.kind = MoveKind::arc;
+    arc.start = {10, 0, 0};
+    arc.end = {10, 0, 0};
+    arc.center = {0, 0, 0};
+    arc.axis = Vec3::UnitZ();
+    arc.sweep = 2 * std::numbers::pi;
+    arc.feed = 400.0;
+    arc.mode = PathMode::exact_stop;
+    const double v = std::sqrt(std::sqrt(3.0) / 2 * 4000 * 10);
+    const std::vector<Move> moves{arc};
+    EXPECT_NEAR(linuxcnc_time(moves, {}).motion, trapezoid(2 * std::numbers::pi * 10, v, 2000, 2000), 1e-9);
+}
+
+TEST(LinuxcncModel, G5IsThirtyTwoSegments) {
+    // A straight G5 of 3.2 mm: 32 biarc pieces of 0.1 mm, each capped at
+    // 0.1 mm / 1.02 ms = 98 mm/s; arcs this flat keep the whole acceleration.
+    Move g5;
+    g5.kind = MoveKind::spline;
+    g5.start = {0, 0, 0};
+    g5.end = {3.2, 0, 0};
+    g5.control_points = {{0, 0, 0}, {3.2 / 3, 0, 0}, {6.4 / 3, 0, 0}, {3.2, 0, 0}};
+    g5.degree = 3;
+    g5.feed = 400.0;
+    g5.mode = PathMode::exact_stop;
+    const std::vector<Move> moves{g5};
+    const ControllerTime t = linuxcnc_time(moves, {});
+    EXPECT_EQ(t.segments, 32u);
+    const double v = 0.1 / 1.02e-3;
+    EXPECT_NEAR(t.motion, trapezoid(3.2, v, 4000, 4000), 1e-9);
+}
+
+TEST(LinuxcncModel, CornersAgreeWithLinuxcnc) {
+    // Measured on LinuxCNC 2.9: a 50 mm square in G64 P0.01 at 100 mm/s,
+    // 2.122 s; a 1.15-degree kink between 50 mm moves at 400 mm/s, 0.533 s.
+    const auto square = polyline({{0, 0, 0}, {50, 0, 0}, {50, 50, 0}, {0, 50, 0}, {0, 0, 0}}, 100.0,
+                                 PathMode::blend, 0.01, 0.01);
+    EXPECT_NEAR(linuxcnc_time(square, {}).motion, 2.122, 0.02 * 2.122);
+    const auto kink = polyline({{0, 0, 0}, {50, 0, 0}, {100, 1, 0}, {150, 0, 0}}, 400.0, PathMode::blend, 0.01, 0.01);
+    EXPECT_NEAR(linuxcnc_time(kink, {}).motion, 0.533, 0.02 * 0.533);
+}
+
+TEST(LinuxcncModel, PerAxisLimitsBindDiagonals) {
+    // X and Y at 100 mm/s each: a 45-degree move may go 141.4 mm/s, capped by
+    // the path's own 120 mm/s limit.
+    Machine m;
+    m.axis_velocity = {100, 100, 100};
+    m.max_velocity = 120;
+    const std::vector<Move> diag{line({0, 0, 0}, {100, 100, 0}, 1000.0, PathMode::exact_stop)};
+    const double L = 100 * std::sqrt(2.0);
+    // The axes would allow 4000 sqrt(2) mm/s^2 along it; [TRAJ]'s 4000 binds.
+    EXPECT_NEAR(linuxcnc_time(diag, m).motion, trapezoid(L, 120, 4000, 4000), 1e-9);
+    const std::vector<Move> along_x{line({0, 0, 0}, {100, 0, 0}, 1000.0, PathMode::exact_stop)};
+    EXPECT_NEAR(linuxcnc_time(along_x, m).motion, trapezoid(100, 100, 4000, 4000), 1e-9);
+}
+
+TEST(LinuxcncModel, RejectsBadLimits) {
+    Machine m;
+    m.servo_period = 0;
+    EXPECT_THROW(linuxcnc_time(std::vector<Move>{}, m), Error);
+}
