@@ -2,6 +2,7 @@
 // curvature, machining time and average feedrate per pass (issue 4).
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -54,8 +55,11 @@ int run_analyze(const AnalyzeArgs& args) {
         throw Error("error: --planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
     const feed::Machine machine = controller ? args.controller.machine(args.limits) : feed::Machine{};
     InputOptions input = args.input;
-    std::vector<feed::Move> moves;
-    if (controller) input.read.on_move = [&moves](const feed::Move& m) { moves.push_back(m); };
+    std::optional<feed::LinuxcncTimer> timer;
+    if (controller) {
+        timer.emplace(machine);
+        input.read.on_move = [&timer](const feed::Move& m) { timer->add(m); };
+    }
     const io::Program program = load(args.file, input);
     std::vector<PassFigures> figures;
     for (const io::Pass& pass : program.passes) {
@@ -69,7 +73,7 @@ int run_analyze(const AnalyzeArgs& args) {
                            r.vlim_min_s, static_cast<std::size_t>(args.precision) * s.span_count() + 1,
                            interpolation});
     }
-    const feed::ControllerTime whole = controller ? feed::linuxcnc_time(moves, machine) : feed::ControllerTime{};
+    const feed::ControllerTime whole = timer ? timer->finish() : feed::ControllerTime{};
     // The whole program: sums, the largest curvature, the mean over every
     // curvature sample of every pass, and the slowest point.
     PassFigures total{0, 0, 0, 0, 0, figures.empty() ? 0.0 : figures[0].vlim_min, 0, 0, 0};

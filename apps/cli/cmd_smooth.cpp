@@ -33,7 +33,9 @@
 #include "output.hpp"
 #include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/feed/linuxcnc.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
+#include "tpsmooth/io/detail/g1_drawing.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/report/html.hpp"
 #include "tpsmooth/smooth/optimal.hpp"
@@ -56,6 +58,8 @@ struct SmoothArgs {
     bool free_ends = false;
     bool json = false;
     analysis::MetricsOptions metrics;
+    ControllerOptions controller;
+    std::optional<feed::Machine> machine;  // set when the linuxcnc planner judges the passes
     std::string report;   // --report FILE.html
     std::string svg_dir;  // --svg DIR
 };
@@ -74,7 +78,15 @@ struct PassReport {
     analysis::PathMetrics after;
     double cpu_seconds = 0.0;  // wall time of this pass's smoothing on its thread
     std::optional<smooth::PassOutcome> program;  // G-code input: deviation from the programmed path
+    bool copy_source = false;  // kept: its own input lines go out as they came in
 };
+
+// The figures of a path with the controller model's time in place of the S-curve planner's.
+analysis::PathMetrics with_controller_time(analysis::PathMetrics m, double time) {
+    m.time = time;
+    m.feedrate_avg = time > 0.0 ? m.length / time : 0.0;
+    return m;
+}
 
 // "[#####     ] 12/40 passes, 3.1/s, 9 s left" on one terminal line.
 class Progress {
@@ -157,7 +169,8 @@ void print_pass(std::size_t index, std::size_t count, double tolerance, const Pa
         const smooth::PassOutcome& o = *r.program;
         fmt::print("{}deviation from the programmed path {:.6g} mm (certified; interpolation alone {:.6g} mm){}\n",
                    std::string(name.size(), ' '), o.deviation_programmed, o.interpolation_deviation,
-                   o.allowance > 0 ? fmt::format(", {:.6g} mm of R kept for chord and arc errors", o.allowance) : "");
+                   o.allowance > 0 ? fmt::format(", {:.6g} mm of R kept for the G1 chord, the controller's blending "
+                                                 "and arc errors", o.allowance) : "");
         if (!o.note.empty()) fmt::print("{}{}\n", std::string(name.size(), ' '), o.note);
     }
 }
@@ -175,13 +188,16 @@ PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::P
             throw smooth::PassUnsupported(index, msg);
         }
     }();
+    analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
+    // A pass kept claims no change of time.
+    analysis::PathMetrics after = outcome.unchanged ? before : analysis::measure(outcome.result.path, args.metrics);
+    if (popts.controller) {
+        before = with_controller_time(before, outcome.time_programmed);
+        after = with_controller_time(after, outcome.time_written);
+    }
+    const bool copy_source = outcome.copy_source;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
-    // A pass kept as programmed claims no change of time (its polyline's
-    // corners are the controller's blending business, not ours).
-    PassReport r{outcome.result, before,
-                 outcome.unchanged ? before : analysis::measure(outcome.result.path, args.metrics), seconds,
-                 std::nullopt};
+    PassReport r{outcome.result, before, after, seconds, std::nullopt, copy_source && gcode_in};
     if (gcode_in) r.program = std::move(outcome);
     return r;
 }
@@ -257,6 +273,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         PassReport& r = **report;
                         if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
                         pass->path = r.result.path;
+                        pass->write_source = r.copy_source;
                         writer.pass(*pass);
                         // Written (and collected for the report): only its figures are
                         // kept (a two-point placeholder path).
@@ -300,9 +317,24 @@ int run_smooth(SmoothArgs& args) {
     popts.smooth = args.options;
     popts.jobs = args.jobs;
     const bool gcode_out = io::format_for(args.out, args.output.format) == io::Format::gcode;
+    const double R = args.options.tolerance;
     if (gcode_out) {
-        popts.chord = args.output.write.chord;
-        popts.chord_everywhere = args.output.write.gcode_style == io::GcodeStyle::g1;
+        io::WriteOptions& w = args.output.write;
+        // A tenth of R for the G1 drawing and a tenth for the controller's
+        // blending of its joints: longer segments run faster on LinuxCNC
+        // (a noisy contour at R = 0.05: 2.33 s at 0.001 mm each, 2.22 s at 0.004).
+        if (!args.output.chord_given()) w.chord = std::max(io::min_chord, R / 10.0);
+        popts.chord = w.chord;
+        popts.chord_everywhere = w.gcode_style == io::GcodeStyle::g1 || w.gcode_style == io::GcodeStyle::automatic;
+        if (gcode_in) w.blend = popts.blend = std::max(io::min_chord, R / 10.0);
+    }
+    const bool controller = args.controller.linuxcnc(gcode_in);
+    if (controller && !gcode_in)
+        throw Error("error: --planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
+    if (controller) args.machine = args.controller.machine(args.metrics.limits);
+    if (gcode_in && gcode_out) {
+        popts.controller = args.machine;
+        popts.style = args.output.write.gcode_style;
     }
     report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
                               args.options.precision, {}, {}, {}};
@@ -331,6 +363,7 @@ int run_smooth(SmoothArgs& args) {
             if (!args.report.empty() || !args.svg_dir.empty())
                 add_visual(collector, i, program.passes[i], *slots[i], args.options.tolerance);
             program.passes[i].path = slots[i]->result.path;
+            program.passes[i].write_source = slots[i]->copy_source;
             reports.push_back(std::move(*slots[i]));
         }
         save(args.out, program, args.output);
@@ -338,10 +371,24 @@ int run_smooth(SmoothArgs& args) {
     if (!args.report.empty()) report::write_html(args.report, visual);
     if (!args.svg_dir.empty()) report::write_svgs(args.svg_dir, visual);
 
-    const double R = args.options.tolerance;
+    // The whole program, rapids and the moves outside passes included, as the controller runs it.
+    std::optional<std::pair<feed::ControllerTime, feed::ControllerTime>> program_times;
+    if (args.machine && gcode_out) {
+        io::ReadOptions read = args.input.read;
+        read.max_pass_moves = 0;
+        program_times.emplace(program_time(args.in, read, *args.machine), program_time(args.out, read, *args.machine));
+    }
+    const auto program_json = [&] {
+        const auto& [b, a] = *program_times;
+        return nlohmann::json{{"before", b.motion}, {"after", a.motion}, {"dwell", b.dwell},
+                              {"segments_before", b.segments}, {"segments_after", a.segments}};
+    };
     if (args.json) {
         if (reports.size() == 1) {
-            std::cout << report_json(args.method, R, reports.front()).dump(2) << '\n';
+            nlohmann::json out = report_json(args.method, R, reports.front());
+            out["planner"] = args.machine ? "linuxcnc" : "scurve";
+            if (program_times) out["program_time"] = program_json();
+            std::cout << out.dump(2) << '\n';
             return 0;
         }
         nlohmann::json passes = nlohmann::json::array();
@@ -358,7 +405,8 @@ int run_smooth(SmoothArgs& args) {
             dev_p = std::max(dev_p, r.program ? r.program->deviation_programmed : r.result.deviation_certified);
             cpu += r.cpu_seconds;
         }
-        const nlohmann::json out{{"method", args.method},
+        nlohmann::json out{{"method", args.method},
+                                 {"planner", args.machine ? "linuxcnc" : "scurve"},
                                  {"tolerance", R},
                                  {"iterations", iterations},
                                  {"deviation_sampled", dev_s},
@@ -368,6 +416,7 @@ int run_smooth(SmoothArgs& args) {
                                  {"before", metrics_json(analysis::total(before))},
                                  {"after", metrics_json(analysis::total(after))},
                                  {"passes", passes}};
+        if (program_times) out["program_time"] = program_json();
         std::cout << out.dump(2) << '\n';
         return 0;
     }
@@ -384,6 +433,11 @@ int run_smooth(SmoothArgs& args) {
         const auto a = analysis::total(after);
         fmt::print("total: time {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %)\n", b.time, a.time, b.time - a.time,
                    pct_drop(b.time, a.time));
+    }
+    if (program_times) {
+        const auto& [b, a] = *program_times;
+        fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %)\n",
+                   b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion));
     }
     return 0;
 }
@@ -443,6 +497,7 @@ void register_smooth(CLI::App& app, Action& action) {
     add_output_options(*cmd, args->output);
     add_limits_options(*cmd, args->metrics.limits);
     add_plan_options(*cmd, args->metrics.plan);
+    add_controller_options(*cmd, args->controller);
     cmd->callback([args, &action] { action = [args] { return run_smooth(*args); }; });
 }
 

@@ -70,13 +70,13 @@ void add_controller_options(CLI::App& cmd, ControllerOptions& options) {
     options.accel = cmd.get_option_no_throw("--accel");
 }
 
-std::vector<feed::Move> program_moves(const std::string& path, io::ReadOptions read) {
-    std::vector<feed::Move> moves;
-    read.on_move = [&moves](const feed::Move& m) { moves.push_back(m); };
+feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine) {
+    feed::LinuxcncTimer timer(machine);
+    read.on_move = [&timer](const feed::Move& m) { timer.add(m); };
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
     io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
-    return moves;
+    return timer.finish();
 }
 
 }  // namespace tpsmooth::cli

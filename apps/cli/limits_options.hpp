@@ -36,7 +36,7 @@ struct ControllerOptions {
 // Call after add_limits_options (it looks up --feed and --accel).
 void add_controller_options(CLI::App& cmd, ControllerOptions& options);
 
-// Every move of a G-code file as the controller receives it.
-std::vector<feed::Move> program_moves(const std::string& path, io::ReadOptions read);
+// The model's time of a whole G-code file (streamed: only the planner's segments are held).
+feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine);
 
 }  // namespace tpsmooth::cli

@@ -13,16 +13,20 @@ namespace tpsmooth::cli {
 void add_output_options(CLI::App& cmd, OutputOptions& options) {
     cmd.add_option("--to", options.format, "Output format, overriding the extension: json, csv, gcode, dxf")
         ->check(format_name_check);
-    const std::map<std::string, io::GcodeStyle> styles{
-        {"auto", io::GcodeStyle::automatic}, {"g1", io::GcodeStyle::g1}, {"g5.2", io::GcodeStyle::g5_2}};
+    const std::map<std::string, io::GcodeStyle> styles{{"auto", io::GcodeStyle::automatic},
+                                                        {"g1", io::GcodeStyle::g1},
+                                                        {"g5", io::GcodeStyle::g5},
+                                                        {"g5.2", io::GcodeStyle::g5_2}};
     cmd.add_option("--gcode-style", options.write.gcode_style,
-                   "G-code motion: auto (G5 for XY passes, G1 for 3-D), g1, g5.2")
+                   "G-code motion: auto (the form LinuxCNC runs fastest: G1), g1, g5 (G5 for XY passes, G1 for "
+                   "3-D), g5.2 (NURBS blocks for XY passes)")
         ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case));
     cmd.add_option("--chord", options.write.chord,
                    fmt::format("Largest distance of a G1 polyline from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)
         ->check(at_least(io::min_chord, "mm, 1 nm: the finest chord"))
         ->capture_default_str();
+    options.chord_option = cmd.get_option_no_throw("--chord");
     cmd.add_flag("--in-place", options.in_place, "Allow the output to replace the input file");
 }
 

@@ -14,6 +14,8 @@ struct OutputOptions {
     std::optional<std::string> format;  // --to: overrides the extension
     io::WriteOptions write;
     bool in_place = false;
+    const CLI::Option* chord_option = nullptr;  // --chord, to tell whether it was given
+    bool chord_given() const { return chord_option != nullptr && chord_option->count() > 0; }
 };
 
 void add_output_options(CLI::App& cmd, OutputOptions& options);

@@ -65,7 +65,7 @@ double in_plane(const Vec3& axis, const Vec3& limit) {
 
 class Queue {
 public:
-    Queue(const Machine& m) : m_(m) {}
+    explicit Queue(const Machine& m) : m_(m) {}
 
     void line(const Vec3& a, const Vec3& b, const Move& mv, bool rapid) {
         const Vec3 d = b - a;
@@ -343,24 +343,47 @@ void validate(const Machine& m) {
         throw Error("error: machine limits must be positive and finite (velocities, accelerations, servo period)");
 }
 
-ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine) {
+struct LinuxcncTimer::State {
+    explicit State(const Machine& m) : machine(m), queue(machine), merger(queue) {}
+    Machine machine;
+    Queue queue;
+    LineMerger merger;
+    double dwell = 0.0;
+};
+
+LinuxcncTimer::LinuxcncTimer(const Machine& machine) {
     validate(machine);
-    ControllerTime result;
-    Queue queue(machine);
-    LineMerger merger(queue);
-    for (const Move& mv : moves) {
-        if (mv.kind != MoveKind::line) merger.flush();
-        switch (mv.kind) {
-            case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
-            case MoveKind::line: merger.add(mv); break;
-            case MoveKind::arc: queue_arc(queue, mv); break;
-            case MoveKind::spline: queue_spline(queue, mv); break;
-            case MoveKind::dwell: queue.stop(); result.dwell += mv.seconds; break;
-            case MoveKind::stop: queue.stop(); break;
-        }
+    state_ = std::make_unique<State>(machine);
+}
+
+LinuxcncTimer::~LinuxcncTimer() = default;
+
+void LinuxcncTimer::add(const Move& mv) {
+    Queue& queue = state_->queue;
+    LineMerger& merger = state_->merger;
+    if (mv.kind != MoveKind::line) merger.flush();
+    switch (mv.kind) {
+        case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
+        case MoveKind::line: merger.add(mv); break;
+        case MoveKind::arc: queue_arc(queue, mv); break;
+        case MoveKind::spline: queue_spline(queue, mv); break;
+        case MoveKind::dwell: queue.stop(); state_->dwell += mv.seconds; break;
+        case MoveKind::stop: queue.stop(); break;
     }
-    merger.flush();
-    std::vector<Segment> segs = queue.take();
+}
+
+ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine) {
+    LinuxcncTimer timer(machine);
+    for (const Move& m : moves) timer.add(m);
+    return timer.finish();
+}
+
+ControllerTime LinuxcncTimer::finish() {
+    const Machine& machine = state_->machine;
+    ControllerTime result;
+    result.dwell = state_->dwell;
+    state_->merger.flush();
+    std::vector<Segment> segs = state_->queue.take();
     std::erase_if(segs, [](const Segment& s) { return !(s.length > 1e-12); });
     const std::size_t n = segs.size();
     result.segments = n;

@@ -19,17 +19,36 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 // is an edge of both (the last nonzero one of the first, the first of the
 // second: the spline's tangent is continuous there), so the corner
 // between their chords is at most half the bound on each side.
-bool straight_enough(const Bezier& b) {
+bool straight_enough(const Bezier& b, double deg = 0.5 * polyline_corner_deg) {
     const Vec3 chord = b.points.back() - b.points.front();
     const double cn = chord.norm();
     if (!(cn > 0)) return false;  // a closed loop: halved until its pieces have a chord
-    const double cos_half = std::cos(0.5 * polyline_corner_deg * std::numbers::pi / 180.0);
+    const double cos_half = std::cos(deg * std::numbers::pi / 180.0);
     for (std::size_t k = 1; k < b.points.size(); ++k) {
         const Vec3 e = b.points[k] - b.points[k - 1];
         const double en = e.norm();
         if (en > 0 && e.dot(chord) < cos_half * en * cn) return false;
     }
     return true;
+}
+
+void halve(const Bezier& b, double chord, const std::function<void(const Bezier&)>& piece, int depth);
+
+// The pieces at an end of a segment: straight within `deg` of their chord
+// (so of the end tangent, the polygon's first or last edge) as well.
+void halve_end(const Bezier& b, double chord, double start_deg, double end_deg,
+               const std::function<void(const Bezier&)>& piece, int depth) {
+    double extent = 0.0;
+    for (const Vec3& q : b.points) extent = std::max(extent, (q - b.points.front()).norm());
+    const bool ends_ok = extent < min_polyline_piece || depth >= 40 ||
+                         ((start_deg <= 0 || straight_enough(b, start_deg)) && (end_deg <= 0 || straight_enough(b, end_deg)));
+    if (ends_ok) {
+        halve(b, chord, piece, depth);
+        return;
+    }
+    const auto halves = b.split(0.5);
+    halve_end(halves.first, chord, start_deg, 0.0, piece, depth + 1);
+    halve_end(halves.second, chord, 0.0, end_deg, piece, depth + 1);
 }
 
 void halve(const Bezier& b, double chord, const std::function<void(const Bezier&)>& piece, int depth) {
@@ -55,6 +74,29 @@ void halve(const Bezier& b, double chord, const std::function<void(const Bezier&
 
 void g1_pieces(const Bezier& b, double chord, const std::function<void(const Bezier&)>& piece) {
     halve(b, chord, piece, 0);
+}
+
+void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
+               const std::function<void(const Bezier&)>& piece) {
+    halve_end(b, chord, start_deg, end_deg, piece, 0);
+}
+
+void g1_polyline(const BSpline& path, double chord, const std::function<void(const Bezier&)>& piece) {
+    const std::vector<Bezier> segments = path.to_bezier();
+    const double limit = ReadOptions{}.break_angle_deg;
+    // Degrees of the corner's margin each side may use (0: the usual rule).
+    const auto margin = [&](const Bezier& a, const Bezier& b) {
+        const Vec3 u = polygon_direction(a.points, false), v = polygon_direction(b.points, true);
+        if (!(u.norm() > 0 && v.norm() > 0)) return 0.0;
+        const double turn = std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        if (turn <= limit - polyline_corner_deg || turn >= limit) return 0.0;
+        return std::max(0.25 * (limit - turn), 1e-3);
+    };
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+        const double start = k > 0 ? margin(segments[k - 1], segments[k]) : 0.0;
+        const double end = k + 1 < segments.size() ? margin(segments[k], segments[k + 1]) : 0.0;
+        g1_pieces(segments[k], chord, start, end, piece);
+    }
 }
 
 }  // namespace tpsmooth::io::detail

@@ -253,6 +253,7 @@ private:
         std::vector<std::string> source;  // its input lines, while `copyable`
         std::size_t source_through = 0;   // last line number in `source`
         bool copyable = true;             // every line of it is its own, whole
+        std::optional<std::string> lead_in;
     };
 
     [[noreturn]] void fail(int column, const std::string& message) const {
@@ -321,6 +322,7 @@ private:
     std::vector<std::string> pending_;
     std::string_view text_;              // the line being read
     bool line_whole_ = true;             // its words all go to one pass (none split off)
+    std::optional<std::string> lead_in_; // what the next run's first line keeps of itself
     bool next_run_cut_ = false;          // the next run starts inside a line
     std::optional<feed::Move> line_move_;  // the motion of the line being read
     feed::PathMode path_mode_ = feed::PathMode::blend;
@@ -395,6 +397,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         pass.source_line_end = run_.last_line;
         pass.gcode = run_.state;
         pass.moves = std::move(run_.moves);
+        pass.lead_in = std::move(run_.lead_in);
         if (run_.copyable) pass.source_lines = std::move(run_.source);
         emit_(GcodeItem{std::move(pass)});
     }
@@ -646,6 +649,8 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     if (!run_.open) {
         run_.open = true;
+        run_.lead_in = std::move(lead_in_);
+        lead_in_.reset();
         run_.copyable = !next_run_cut_;
         next_run_cut_ = false;
         run_.state.path_mode = path_mode_;
@@ -660,7 +665,8 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         run_.state.start_position = piece.start;
     }
     // Comments and zero-length moves inside a pass belong to it.
-    if (!line_whole_ || in_nurbs_ || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
+    const bool opening_line = run_.pieces.empty();  // a split line can only open a run
+    if ((!line_whole_ && !opening_line) || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
         for (std::string& held : pending_) run_.source.push_back(std::move(held));
         run_.source.emplace_back(text_);
@@ -962,12 +968,19 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     }
     const bool feed_word = word('F') != nullptr;
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
-    const auto begin_pass_line = [&] {
+    // The words of a pass's first line that the pass does not take (M8 on
+    // `G1 X1 F100 M8`) go out before the pass when it is rewritten: held as
+    // its lead-in, so that a pass copied as it was keeps its line whole.
+    const auto begin_pass_line = [&](bool lead_in) {
         if (!pure) {
             line_whole_ = false;
             close_run();
-            const std::string rest = rest_of_line(text, line, removed);
-            if (!rest.empty()) verbatim(rest);
+            std::string rest = rest_of_line(text, line, removed);
+            if (lead_in) {
+                lead_in_ = std::move(rest);
+            } else if (!rest.empty()) {
+                verbatim(rest);
+            }
         }
     };
 
@@ -978,7 +991,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         if (!in_nurbs_) {
             require_feed(column);
             require_known_start(column);
-            begin_pass_line();
+            begin_pass_line(false);
             in_nurbs_ = true;
             nurbs_line_ = line_number_;
             nurbs_column_ = column;
@@ -1171,7 +1184,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             return;
         }
     }
-    begin_pass_line();
+    begin_pass_line(true);
     add_piece(std::move(piece), feed_word, static_cast<std::size_t>(line_number_));
     run_.state.motion_after = motion_;
     ended_ = program_end;

@@ -13,14 +13,18 @@
 // - A pass that follows another with only lines our reader absorbs between
 //   them (blank lines, plain comments) is preceded by detail::pass_break_line,
 //   so that it reads back as a pass of its own (see gcode_lexer.hpp).
-// - XY passes (BSpline::is_planar()), style automatic: degree 1 as G1 (exact),
+// - Style automatic: G1 polylines (below), the form LinuxCNC 2.9's planner
+//   runs fastest: it cuts every G5 into 32 arcs and runs about one segment
+//   per servo period (a smoothed contour of 0.3 mm G5 spans ran 6.5x slower
+//   than the original G1 program; its G1 drawing ran faster than it).
+// - XY passes (BSpline::is_planar()), style g5: degree 1 as G1 (exact),
 //   degree 2 as one G5.1 per Bezier segment, degree 3 as one G5 per Bezier
 //   segment (explicit I J P Q each time: exact), degree >= 4 as G5.2 NURBS
 //   blocks. Style g5_2: G5.2 blocks for degree >= 2. A G5.2 block is the whole
 //   spline when its knots are uniform (LinuxCNC builds uniform clamped knots),
 //   else one block per Bezier segment (a Bezier is a NURBS with knots 0 and 1):
 //   both exact.
-// - 3-D passes, or style g1: G1 polylines; each Bezier segment is halved
+// - 3-D passes, or style g1 or automatic: G1 polylines; each Bezier segment is halved
 //   until the control points of every piece lie within `chord` of the
 //   piece's chord, so by the convex hull property the whole spline is within
 //   `chord` of the polyline, and until every edge of the piece's control
@@ -32,6 +36,13 @@
 // - Numbers: fixed point, trailing zeros trimmed, 10 decimals in mm and 12
 //   in inches (round trips keep the geometry to about 1e-10 mm); F with up to
 //   6 decimals.
+// - WriteOptions::blend > 0: a rewritten pass is preceded by `G64 P<blend>
+//   Q0` (in the pass's units), so that the controller's corner blending stays
+//   within the allowance counted inside R and no moves are merged; the
+//   program's own path-control mode is written back before the next line
+//   that is not such a pass (or `G64`, LinuxCNC's default, when the program
+//   set none).
+// - A pass with write_source is its own input lines, as they were.
 // - Programs without items (JSON, CSV, DXF): header `G21 G90 G17 G94`,
 //   default feed F1000 (mm/min, a conservative milling feed; the file holds
 //   none), each pass reached by G0 (with a retract to 5 mm above the highest
@@ -73,7 +84,8 @@ public:
     // The motion of a pass; returns the motion mode the output is left in.
     int write(const BSpline& path, std::optional<double> feed) {
         feed_ = feed;
-        const bool planar = path.is_planar() && options_.gcode_style != GcodeStyle::g1;
+        const bool curves = options_.gcode_style == GcodeStyle::g5 || options_.gcode_style == GcodeStyle::g5_2;
+        const bool planar = path.is_planar() && curves;
         if (!planar) return write_polyline(path);
         const int degree = path.degree();
         if (degree == 1) {
@@ -111,10 +123,19 @@ private:
             throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
                                     options_.chord, min_chord));
         }
-        for (const Bezier& b : path.to_bezier()) {
-            detail::g1_pieces(b, options_.chord,
-                              [&](const Bezier& piece) { line(fmt::format("G1 {}", xyz(piece.points.back()))); });
-        }
+        // Z only where it changes (after the first move): a pass at one depth
+        // reads as the plane it is.
+        std::optional<std::string> z;
+        detail::g1_polyline(path, options_.chord, [&](const Bezier& piece) {
+            const Vec3& p = piece.points.back();
+            std::string pz = num(p.z());
+            if (z == pz) {
+                line(fmt::format("G1 {}", xy(p)));
+            } else {
+                line(fmt::format("G1 {} Z{}", xy(p), pz));
+                z = std::move(pz);
+            }
+        });
         return 10;
     }
 
@@ -230,6 +251,28 @@ void write_paths(std::ostream& out, const Program& program, const WriteOptions& 
 
 GcodeItemWriter::GcodeItemWriter(std::ostream& out, const WriteOptions& options) : out_(out), options_(options) {}
 
+namespace {
+
+std::string path_mode_words(const GcodeState& state) {
+    switch (state.path_mode) {
+        case feed::PathMode::exact_stop: return "G61";
+        case feed::PathMode::exact_path: return "G61.1";
+        case feed::PathMode::blend: break;
+    }
+    std::string words = "G64";
+    if (state.blend_p >= 0) words += " P" + detail::format_number(state.blend_p, 10);
+    if (state.blend_q >= 0) words += " Q" + detail::format_number(state.blend_q, 10);
+    return words;
+}
+
+}  // namespace
+
+void GcodeItemWriter::restore_path_mode() {
+    if (path_mode_restore_) out_ << *path_mode_restore_ << '\n';
+    path_mode_restore_.reset();
+    path_mode_set_.reset();
+}
+
 void GcodeItemWriter::settle(bool modal_needed) {
     if (restore_ && modal_needed) out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
     restore_.reset();
@@ -238,6 +281,7 @@ void GcodeItemWriter::settle(bool modal_needed) {
 }
 
 void GcodeItemWriter::verbatim(const std::string& text) {
+    restore_path_mode();
     if (after_pass_) {
         try {
             after_pass_ = detail::is_absorbed(detail::lex_line(text, "", 0));
@@ -257,10 +301,33 @@ void GcodeItemWriter::verbatim(const std::string& text) {
 }
 
 void GcodeItemWriter::pass(const Pass& pass) {
+    if (pass.lead_in && !pass.lead_in->empty() && !(pass.write_source && !pass.source_lines.empty()))
+        verbatim(*pass.lead_in);
     settle(false);
+    if (pass.write_source && !pass.source_lines.empty()) {
+        restore_path_mode();
+        if (after_pass_) out_ << detail::pass_break_line << '\n';
+        for (const std::string& line : pass.source_lines) out_ << line << '\n';
+        after_pass_ = true;
+        return;
+    }
     if (after_pass_) out_ << detail::pass_break_line << '\n';
     const GcodeState& state = pass.gcode;
-    PassWriter writer(out_, state.inch, options_);
+    // A pass kept as it was but without lines of its own to copy: its moves
+    // exactly (G1 runs, G5 for the cubics of arcs and splines), not redrawn.
+    WriteOptions exact = options_;
+    if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
+    PassWriter writer(out_, state.inch, pass.write_source ? exact : options_);
+    if (options_.blend > 0.0 && !pass.write_source) {
+        const std::string words =
+            "G64 P" + detail::format_number(state.inch ? options_.blend / mm_per_inch : options_.blend, 10) + " Q0";
+        if (path_mode_set_ != words) {
+            path_mode_restore_.reset();
+            out_ << words << '\n';
+            path_mode_set_ = words;
+        }
+        path_mode_restore_ = path_mode_words(state);
+    }
     if (state.incremental) out_ << "G90\n";
     // A G1 pass read in the G18/G19 plane may be written as G5, which is G17 only.
     if (state.plane != 170) out_ << "G17\n";
@@ -282,7 +349,41 @@ void GcodeItemWriter::pass(const Pass& pass) {
 
 void GcodeItemWriter::finish() {
     settle(false);
+    restore_path_mode();
     if (!out_) throw Error("error: writing G-code failed, expected a writable stream");
+}
+
+std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options) {
+    std::vector<feed::Move> moves;
+    feed::Move base;
+    base.feed = pass.gcode.feed ? *pass.gcode.feed * (pass.gcode.inch ? mm_per_inch : 1.0) / 60.0 : 0.0;
+    base.mode = feed::PathMode::blend;
+    base.p = options.blend;
+    base.q = 0.0;
+    const bool curves = (options.gcode_style == GcodeStyle::g5 || options.gcode_style == GcodeStyle::g5_2) &&
+                        path.is_planar() && path.degree() > 1;
+    if (curves) {
+        for (const Bezier& b : path.to_bezier()) {
+            feed::Move m = base;
+            m.kind = feed::MoveKind::spline;
+            m.start = b.points.front();
+            m.end = b.points.back();
+            m.control_points = b.points;
+            m.degree = path.degree();
+            moves.push_back(std::move(m));
+        }
+        return moves;
+    }
+    Vec3 at = path.front();
+    detail::g1_polyline(path, options.chord, [&](const Bezier& piece) {
+        feed::Move m = base;
+        m.kind = feed::MoveKind::line;
+        m.start = at;
+        m.end = piece.points.back();
+        at = m.end;
+        moves.push_back(std::move(m));
+    });
+    return moves;
 }
 
 void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options) {

@@ -286,6 +286,19 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     std::vector<char> fixed(n, 0);
     if (o.fix_ends) fixed.front() = fixed.back() = 1;
     if (o.fix_tangents && n >= 2) fixed[1] = fixed[n - 2] = 1;
+    if (o.fix_joints) {
+        // A knot of multiplicity p at positions j..j+p-1 puts control point
+        // j-1 on the curve; j-2 and j set the tangents on either side.
+        const auto& t = basis.knots();
+        for (std::size_t j = p + 1; j < n;) {
+            std::size_t m = 1;
+            while (j + m < n && t[j + m] == t[j]) ++m;
+            if (m >= p && j >= 2) {
+                for (std::size_t k = j - 2; k <= j && k < n; ++k) fixed[k] = 1;
+            }
+            j += m;
+        }
+    }
     if (std::all_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; })) {
         res.note = "every control point is fixed: nothing to optimize";
         return res;

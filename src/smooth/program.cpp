@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/io/gcode.hpp"
 
 namespace tpsmooth::smooth {
 
@@ -167,21 +168,30 @@ SmoothResult kept(const BSpline& path, const std::string& note) {
 
 }  // namespace
 
-PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
+namespace {
+
+PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) {
     const double R = options.smooth.tolerance;
     if (!(R > 0.0) || !std::isfinite(R))
         throw Error(fmt::format("error: tolerance {}, expected a positive finite number of mm", R));
     SmoothOptions o = options.smooth;
     if (!o.fix_ends) o.fix_ends = true;  // joints between passes stay where they were
     if (!o.curvature_rounds) o.curvature_rounds = 0;  // throughput: the energy stage alone
+    o.fix_joints = true;  // where one move meets the next: corners stay corners, tangent joints tangent
 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
-    const double allowance = (as_polyline ? options.chord : 0.0) + pass.programmed_error;
+    const double allowance = (as_polyline ? options.chord : 0.0) + options.blend + pass.programmed_error;
     const double budget = R - allowance;
     const double interp = pass.programmed ? deviation_bound(pass.path, *pass.programmed).certified : 0.0;
     auto outcome = [&](SmoothResult r, double used, double dev, bool unchanged, std::string note) {
-        return PassOutcome{std::move(r), interp, dev + pass.programmed_error, allowance, used, unchanged,
-                           std::move(note)};
+        PassOutcome o{std::move(r)};
+        o.interpolation_deviation = interp;
+        o.deviation_programmed = dev + pass.programmed_error;
+        o.allowance = allowance;
+        o.tolerance_used = used;
+        o.unchanged = unchanged;
+        o.note = std::move(note);
+        return o;
     };
     // Kept means the moves as programmed: a G1 run goes back to its polyline
     // (written as exact G1 / straight G5), not to the interpolating cubic,
@@ -190,7 +200,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
         return outcome(kept(pass.programmed ? *pass.programmed : pass.path, why), 0.0, 0.0, true, why);
     };
     if (budget <= 0.0) {
-        return keep(fmt::format("chord and arc errors ({:.6g} mm) leave no tolerance of R = {} mm: pass kept as programmed",
+        return keep(fmt::format("chord, blending and arc errors ({:.6g} mm) leave no tolerance of R = {} mm: pass kept as programmed",
                                 allowance, R));
     }
     // Certified distance of a smoothed path from the programmed one: directly
@@ -222,6 +232,32 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
                                reduced, interp));
 }
 
+}  // namespace
+
+PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
+    PassOutcome o = smooth_in_band(pass, options);
+    o.copy_source = o.unchanged;
+    if (!options.controller) return o;
+    const feed::Machine& machine = *options.controller;
+    o.time_programmed = feed::linuxcnc_time(pass.moves, machine).motion;
+    o.time_written = o.time_programmed;
+    if (o.unchanged) return o;
+    const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend};
+    const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
+    if (smoothed < o.time_programmed) {
+        o.time_written = smoothed;
+        return o;
+    }
+    o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed)", smoothed,
+                         o.time_programmed);
+    o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
+    o.unchanged = true;
+    o.copy_source = true;
+    o.deviation_programmed = 0.0;
+    o.tolerance_used = 0.0;
+    return o;
+}
+
 std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptions& options) {
     const std::size_t n = program.passes.size();
     std::vector<std::optional<PassOutcome>> slots(n);
@@ -244,6 +280,7 @@ std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptio
     outcomes.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
         program.passes[i].path = slots[i]->result.path;
+        program.passes[i].write_source = slots[i]->copy_source;
         outcomes.push_back(std::move(*slots[i]));
     }
     return outcomes;

@@ -39,6 +39,7 @@ SmoothResult smooth_path(const BSpline& input, Method method, const SmoothOption
     p.fix_ends = o.fix_ends.value_or(true);
     p.refine = o.refine;
     p.fix_tangents = o.fix_tangents;
+    p.fix_joints = o.fix_joints;
     if (o.curvature_rounds) p.curvature_rounds = *o.curvature_rounds;
     p.curvature_round_steps = o.curvature_round_steps;
     return smooth_optimal(input, p);

@@ -28,7 +28,7 @@ namespace {
 std::string stream_round_trip(const std::string& text, std::size_t chunk, Program& program) {
     std::istringstream in(text);
     std::ostringstream out;
-    GcodeItemWriter writer(out, {});
+    GcodeItemWriter writer(out, {.gcode_style = GcodeStyle::g5});
     std::size_t last_bytes = 0;
     read_gcode(
         in, "t.ngc", {},
@@ -55,7 +55,7 @@ std::string stream_round_trip(const std::string& text, std::size_t chunk, Progra
 
 std::string whole(const Program& p) {
     std::ostringstream out;
-    write_gcode(out, p);
+    write_gcode(out, p, {.gcode_style = GcodeStyle::g5});
     return out.str();
 }
 

@@ -28,7 +28,9 @@ namespace {
 
 Program read(const std::string& text, const ReadOptions& options = {}) { return read_gcode(text, "t.ngc", options); }
 
-std::string write(const Program& p, const WriteOptions& options = {}) {
+// The writer's G5 form by default: these tests are about it (the default
+// style, G1, has tests of its own).
+std::string write(const Program& p, const WriteOptions& options = {.gcode_style = GcodeStyle::g5}) {
     std::ostringstream out;
     write_gcode(out, p, options);
     return out.str();
@@ -40,7 +42,11 @@ std::vector<std::string> verbatim_lines(const Program& p) {
         if (const auto* v = std::get_if<VerbatimLine>(&item)) {
             out.push_back(v->text);
         } else {
-            out.push_back("<pass " + std::to_string(std::get<PassRef>(item).index) + ">");
+            // A pass's lead-in (its first line's other words) goes out before it.
+            const std::size_t index = std::get<PassRef>(item).index;
+            const auto& lead_in = p.passes[index].lead_in;
+            if (lead_in && !lead_in->empty()) out.push_back(*lead_in);
+            out.push_back("<pass " + std::to_string(index) + ">");
         }
     }
     return out;

@@ -77,7 +77,7 @@ TEST(Rs274, BundledExamplesAndTheirRewritesAreAccepted) {
         const std::string text = tpsmooth::test::slurp(file);
         check_accepted(text, file + " (as bundled)");
         const Program p = read_gcode(text, file);
-        for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+        for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5, GcodeStyle::g5_2}) {
             check_accepted(written(p, WriteOptions{.gcode_style = style}),
                            file + " style " + std::to_string(static_cast<int>(style)));
         }
@@ -89,7 +89,7 @@ TEST(Rs274, PlanarPassesBecomeOneNurbsFeedPerSegment) {
     const Program p = read_gcode(tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/01_contour_2d.ngc"),
                                  "01_contour_2d.ngc");
     ASSERT_EQ(p.passes.size(), 1u);
-    const Rs274Result r = run_rs274(written(p));
+    const Rs274Result r = run_rs274(written(p, WriteOptions{.gcode_style = GcodeStyle::g5}));
     ASSERT_EQ(r.status, 0) << r.err;
     std::size_t nurbs = 0;
     for (const Move& m : r.moves) nurbs += m.kind == "NURBS_FEED" && m.points == 4;

@@ -29,7 +29,13 @@ using test::bundled_programs;
 using test::programmed_points;
 
 
-std::string written(const io::Program& p, const io::WriteOptions& o = {}) {
+constexpr double R = 0.05;  // mm: the examples' noise is +-0.02 mm, fillets 1 mm
+
+// G1 drawn within R/10, as `smooth` draws it by default (its G64 P
+// blending around rewritten passes has tests of its own).
+const io::WriteOptions default_writing{.gcode_style = io::GcodeStyle::automatic, .chord = R / 10, .blend = 0.0};
+
+std::string written(const io::Program& p, const io::WriteOptions& o = default_writing) {
     std::ostringstream out;
     io::write_gcode(out, p, o);
     return out.str();
@@ -38,7 +44,11 @@ std::string written(const io::Program& p, const io::WriteOptions& o = {}) {
 std::vector<std::string> verbatim_lines(const io::Program& p) {
     std::vector<std::string> out;
     for (const auto& item : p.items) {
-        if (const auto* v = std::get_if<io::VerbatimLine>(&item)) out.push_back(v->text);
+        if (const auto* v = std::get_if<io::VerbatimLine>(&item)) {
+            out.push_back(v->text);
+        } else if (const auto& lead_in = p.passes[std::get<io::PassRef>(item).index].lead_in; lead_in && !lead_in->empty()) {
+            out.push_back(*lead_in);  // a pass's first line's other words go out before it
+        }
     }
     return out;
 }
@@ -70,11 +80,12 @@ smooth::ProgramOptions options(double R, int jobs = 2) {
     smooth::ProgramOptions o;
     o.smooth.tolerance = R;
     o.jobs = jobs;
-    o.chord = io::WriteOptions{}.chord;
+    o.chord = default_writing.chord;
+    o.blend = default_writing.blend;
+    o.chord_everywhere = true;  // the default style writes G1
     return o;
 }
 
-constexpr double R = 0.05;  // mm: the examples' noise is +-0.02 mm, fillets 1 mm
 // Numbers are written with 10 decimals and read back: 1e-9 mm covers rounding.
 constexpr double written_rounding = 1e-9;
 

@@ -30,7 +30,10 @@ std::string smoothed_whole(const std::string& file, double R, const io::WriteOpt
     o.smooth.tolerance = R;
     o.jobs = 1;
     o.chord = w.chord;
-    o.chord_everywhere = w.gcode_style == io::GcodeStyle::g1;
+    o.chord_everywhere = w.gcode_style == io::GcodeStyle::g1 || w.gcode_style == io::GcodeStyle::automatic;
+    o.blend = w.blend;
+    o.style = w.gcode_style;
+    o.controller = feed::Machine{};  // the CLI's default judge: LinuxCNC at --feed 400 --accel 4000
     smooth::smooth_program(p, o);
     std::ostringstream out;
     io::write_gcode(out, p, w);
@@ -53,6 +56,7 @@ TEST(ProgramStream, CliWritesWhatTheWholeProgramFunctionsWrite) {
             ASSERT_EQ(r.status, 0) << r.err;
             io::WriteOptions w;
             if (std::string(style) == "g5.2") w.gcode_style = io::GcodeStyle::g5_2;
+            w.chord = w.blend = 0.05 / 10;  // the CLI's defaults: R/10 each
             EXPECT_EQ(test::slurp(out), smoothed_whole(file, 0.05, w));
         }
     }

@@ -170,10 +170,10 @@ TEST(PropertyRoundTrip, CsvKeepsTheSplineItRead) {
 }
 
 TEST(PropertyRoundTrip, GcodeG5StylesKeepEverySegment) {
-    CaseCounter cases("gcode round trip, styles auto and g5.2");
+    CaseCounter cases("gcode round trip, styles g5 and g5.2");
     std::mt19937 rng(4);
     const int n = cases_for(planned::gcode_round_trip / 3);
-    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g5_2}) {
+    for (const GcodeStyle style : {GcodeStyle::g5, GcodeStyle::g5_2}) {
         for (int k = 0; k < n; ++k) {
             // XY passes; G5.2 needs degree >= 2 (a degree-1 pass is G1 in every style).
             const Program p = random_program(rng, style == GcodeStyle::g5_2 ? 2 : 1, 7, 2);

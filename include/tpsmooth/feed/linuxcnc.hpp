@@ -21,6 +21,7 @@
 // at half the parabolic blend speed), the servo period's rounding per
 // segment, spindle-synchronised motion and feed override.
 
+#include <memory>
 #include <span>
 
 #include "tpsmooth/feed/move.hpp"
@@ -45,6 +46,24 @@ struct ControllerTime {
     double dwell = 0.0;   // s of G4 dwells
     std::size_t segments = 0;  // planner segments (after merging, biarcs and blends)
     double total() const { return motion + dwell; }
+};
+
+// The moves of a program one at a time, in order (a program need not be
+// held whole: only the planner's segments are kept).
+class LinuxcncTimer {
+public:
+    explicit LinuxcncTimer(const Machine& machine);  // throws Error for bad limits
+    ~LinuxcncTimer();
+    LinuxcncTimer(const LinuxcncTimer&) = delete;
+    LinuxcncTimer& operator=(const LinuxcncTimer&) = delete;
+
+    void add(const Move& move);
+    // The time of every move added; the timer is spent after it.
+    ControllerTime finish();
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
 };
 
 ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine);

@@ -54,6 +54,11 @@ void read_gcode(std::istream& in, const std::string& file_name, const ReadOption
                 const std::function<void(GcodeItem&&)>& emit,
                 const std::function<void(std::size_t)>& bytes_read = {}, std::size_t chunk_bytes = 1 << 20);
 
+// The moves the writer gives the controller for `path` written as `pass`
+// (its feed and units, options' style, chord and blend), for the controller
+// time model (feed/linuxcnc.hpp).
+std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options);
+
 // Writes a whole program (verbatim lines in place, passes as motion).
 void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options = {});
 
@@ -70,11 +75,14 @@ public:
 
 private:
     void settle(bool modal_needed);
+    void restore_path_mode();
     std::ostream& out_;
     WriteOptions options_;
     std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
     std::vector<std::string> held_;   // lines after the pass, not yet decided
     bool after_pass_ = false;         // only absorbed lines since the last pass
+    std::optional<std::string> path_mode_set_;      // the G64 P Q0 written for the passes, in force
+    std::optional<std::string> path_mode_restore_;  // the program's own mode, to write back
 };
 
 }  // namespace tpsmooth::io

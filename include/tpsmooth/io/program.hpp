@@ -55,6 +55,10 @@ struct Pass {
     // it was is written back as.
     std::vector<std::string> source_lines;
     bool write_source = false;  // write source_lines instead of `path`
+    // What the first input line holds besides the pass's own words (`M8` of
+    // `G1 X1 F100 M8`): a line of its own before the pass when it is rewritten;
+    // inside source_lines otherwise.
+    std::optional<std::string> lead_in;
 };
 
 // A line outside the passes (header, comments, tool changes, rapids, ...),

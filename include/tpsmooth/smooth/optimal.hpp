@@ -51,6 +51,7 @@ struct OptimalOptions {
     double tolerance = 0.0;       // R (mm), > 0
     int refine = 0;               // extra knots per span (uniform in the span)
     bool fix_tangents = false;    // keep the first and last legs (end tangents)
+    bool fix_joints = false;      // keep each C0 joint (interior knot of multiplicity >= degree) and both its legs
     bool fix_ends = true;         // keep the first and last control points
     int max_iterations = 1000;    // solver iterations (Newton steps or ADMM iterations) per solve, at most
     double accuracy = 0.01;       // stopping rule, relative (see optimal.cpp)

@@ -7,11 +7,14 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/feed/linuxcnc.hpp"
+#include "tpsmooth/io/format.hpp"
 #include "tpsmooth/io/program.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
 
@@ -25,6 +28,15 @@ struct ProgramOptions {
     // passes always, planar ones too when `chord_everywhere` (--gcode-style g1).
     double chord = 0.0;
     bool chord_everywhere = false;
+    // The controller's corner blending (G64 P) the writer allows around a
+    // rewritten pass (io::WriteOptions::blend), mm: it counts against R too.
+    double blend = 0.0;
+    // The controller that judges (G-code output): a pass is replaced only
+    // when this model of its planner runs the written moves (`style`, `chord`,
+    // `blend`) faster than the pass as programmed; otherwise it keeps its own
+    // lines (io::Pass::write_source). std::nullopt: every pass in the band is replaced.
+    std::optional<feed::Machine> controller;
+    io::GcodeStyle style = io::GcodeStyle::automatic;
     int jobs = 0;  // threads; 0: std::thread::hardware_concurrency()
     // Called after each pass (done, total), from any thread, one call at a time.
     std::function<void(std::size_t, std::size_t)> progress;
@@ -36,10 +48,13 @@ struct PassOutcome {
     // Certified bound of the distance from the new path to the programmed
     // path, mm (includes pass.programmed_error; excludes the writer's chord).
     double deviation_programmed = 0.0;
-    double allowance = 0.0;       // chord + programmed_error spent before smoothing, mm
+    double allowance = 0.0;       // chord + blend + programmed_error spent before smoothing, mm
     double tolerance_used = 0.0;  // R handed to the smoother, mm (0 when unchanged)
-    bool unchanged = false;       // no tolerance left: the pass keeps its programmed moves
-    std::string note;             // why the tolerance was reduced or the pass kept
+    bool unchanged = false;       // kept: no tolerance left, or not faster on the controller
+    bool copy_source = false;     // unchanged: write the pass's own input lines
+    double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
+    double time_written = 0.0;     // ... of what is written, s
+    std::string note = {};        // why the tolerance was reduced or the pass kept
 };
 
 // A pass the method cannot take; pass() is its index in Program::passes.

@@ -25,6 +25,10 @@ struct SmoothOptions {
     std::optional<bool> fix_ends;  // default: paper moves them (eq. 3.4), optimal keeps them
     int refine = 0;              // optimal: extra knots per span
     bool fix_tangents = false;   // optimal: keep the end tangents
+    // Optimal: keep every joint of full knot multiplicity (where one G-code
+    // move meets the next: a corner, or a tangent joint) with both of its
+    // legs, so corners keep their place and angle and tangent joints stay tangent.
+    bool fix_joints = false;
     // Optimal: rounds of the curvature stage after the energy solve. Unset:
     // the optimal method's own default for one path; whole programs
     // (smooth/program.hpp) default to 0, the energy stage alone, which

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "tpsmooth/bspline/bezier.hpp"
+#include "tpsmooth/bspline/bspline.hpp"
 #include "tpsmooth/io/format.hpp"
 
 namespace tpsmooth::io::detail {
@@ -30,5 +31,17 @@ inline constexpr double min_polyline_piece = min_chord;
 // (convex hull property) and its corners are at most polyline_corner_deg
 // except inside pieces under min_polyline_piece.
 void g1_pieces(const Bezier& b, double chord, const std::function<void(const Bezier&)>& piece);
+
+// The same with the piece at each end of `b` also halved until its chord is
+// within start_deg (end_deg) of the end's tangent.
+void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
+               const std::function<void(const Bezier&)>& piece);
+
+// How the writer draws a whole spline: g1_pieces of each Bezier segment,
+// and where two segments meet at a corner the reader's default break angle
+// would see differently once drawn (over break - polyline_corner_deg), the
+// pieces beside it within half the corner's margin to the break angle of
+// their tangents, so the drawing turns there as the spline does.
+void g1_polyline(const BSpline& path, double chord, const std::function<void(const Bezier&)>& piece);
 
 }  // namespace tpsmooth::io::detail
