@@ -3,6 +3,7 @@
 #   make test   same set-up, then every test through ctest, then each fuzz target briefly
 # Also: make build, make bench (Google Benchmark, not part of the tests),
 #   make test-sanitize (the whole suite under AddressSanitizer + UBSan),
+#   make controller-bench (LinuxCNC's planner times tpsmooth's output),
 #   make fuzz (each libFuzzer target for FUZZ_SECONDS), make occt-compare
 #   (OpenCASCADE point fitting against the optimal method), make clean.
 
@@ -15,14 +16,15 @@ TPSMOOTH  := $(BUILD_DIR)/bin/tpsmooth
 BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev \
                   libcli11-dev libdxflib-dev libgtest-dev libgmock-dev libbenchmark-dev
 # Debian packages only the tests need: LinuxCNC's rs274 interpreter judges our
-# G-code; headless Chromium renders the HTML report. Installed without
-# recommends, which would pull a real-time kernel.
+# G-code and its simulator (shared/tools/linuxcnc, with numpy and scipy for
+# the as-run deviation) times it; headless Chromium renders the HTML report.
+# Installed without recommends, which would pull a real-time kernel.
 # Also clang and its libFuzzer / sanitizer runtimes for the fuzz targets
 # (with libstdc++, so the Debian fmt and dxflib link as they are).
 FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
-TEST_PACKAGES := linuxcnc-uspace chromium $(FUZZ_PACKAGES)
+TEST_PACKAGES := linuxcnc-uspace python3-numpy python3-scipy chromium $(FUZZ_PACKAGES)
 
-.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench occt-compare clean
+.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench controller-bench occt-compare clean
 
 all: build
 
@@ -92,6 +94,14 @@ fuzz: fuzz-build
 bench: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench
 	$(BUILD_DIR)/bin/tpsmooth_bench
+
+# LinuxCNC's own planner (shared/tools/linuxcnc, real time: about an hour)
+# runs every bundled program and the corpus programs that machine in under
+# 60 s, before and after smoothing at R = 0.01 and 0.05 mm, beside the
+# G64 P Q peers; the table goes to build/controller-bench.md.
+CONTROLLER_BENCH_ARGS ?=
+controller-bench: deps-test build
+	python3 bench/controller/controller_bench.py --output $(BUILD_DIR)/controller-bench.md $(CONTROLLER_BENCH_ARGS)
 
 # OpenCASCADE's GeomAPI_PointsToBSpline against the optimal method on the five
 # cases (bench/occt_compare.cpp): only this target needs OpenCASCADE.

@@ -303,6 +303,7 @@ private:
     int plane_ = 170;
     int motion_ = mode_none;
     std::optional<double> feed_;
+    double feed_mm_ = 0.0;    // the same rate in mm/min, as the controller runs it
     int feed_line_ = 0;       // where feed_ was programmed
     int feed_zeroed_by_ = -1;  // G94 or G95 (times ten) when that set feed_ to 0, -1 when an F word did
     Vec3 pos_ = Vec3::Zero();
@@ -583,7 +584,7 @@ void GcodeLineReader::Reader::move(feed::Move m) {
     const double p = std::max(blend_p_, 0.0);
     m.p = p * scale();
     m.q = (blend_q_ >= 0.0 ? blend_q_ : p) * scale();  // RS274NGC: Q defaults to P
-    if (m.kind != feed::MoveKind::rapid && feed_) m.feed = *feed_ * scale() / 60.0;
+    if (m.kind != feed::MoveKind::rapid) m.feed = feed_mm_ / 60.0;
     m.line = static_cast<std::size_t>(line_number_);
     if (options_.on_move) options_.on_move(m);
     line_move_ = std::move(m);
@@ -848,6 +849,9 @@ void GcodeLineReader::Reader::process(std::string_view text) {
 
     // Modal state of the line (RS274NGC runs it before the motion).
     const std::optional<double> feed_before = feed_;
+    // RS274NGC sets the feed rate before the units: `G20 F6` is 6 mm/min
+    // (LinuxCNC ran it at 0.1 mm/s), and a later G20/G21 keeps the rate.
+    const double feed_scale = scale();
     bool state_changed = false;
     for (const auto& [c, g] : g_codes) {
         switch (c) {
@@ -858,6 +862,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             case 900: incremental_ = false; break;
             case 940: case 950:  // RS274NGC zeroes the rate on every G94/G95; an F on the line comes after
                 feed_ = 0.0;
+                feed_mm_ = 0.0;
                 feed_line_ = line_number_;
                 feed_zeroed_by_ = c;
                 break;
@@ -876,7 +881,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         state_changed = true;
     }
-    if (const Word* f = word('F')) feed_ = f->value, feed_line_ = line_number_, feed_zeroed_by_ = -1;
+    if (const Word* f = word('F')) {
+        feed_ = f->value, feed_line_ = line_number_, feed_zeroed_by_ = -1;
+        feed_mm_ = f->value * feed_scale;
+    }
     if (motion_code == mode_cancel) motion_ = mode_none;
 
     const bool axis_words = word('X') || word('Y') || word('Z');

@@ -356,7 +356,7 @@ void GcodeItemWriter::finish() {
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options) {
     std::vector<feed::Move> moves;
     feed::Move base;
-    base.feed = pass.gcode.feed ? *pass.gcode.feed * (pass.gcode.inch ? mm_per_inch : 1.0) / 60.0 : 0.0;
+    base.feed = pass.moves.empty() ? 0.0 : pass.moves.front().feed;  // as the controller runs the pass
     base.mode = feed::PathMode::blend;
     base.p = options.blend;
     base.q = 0.0;

@@ -80,6 +80,10 @@ feed::Machine read_machine_ini(std::string_view text, const std::string& file_na
         }
     }
     feed::Machine m;
+    const auto traj_velocity = number_of("TRAJ/MAX_LINEAR_VELOCITY");
+    const auto traj_acceleration = number_of("TRAJ/MAX_LINEAR_ACCELERATION");
+    const auto servo = number_of("EMCMOT/SERVO_PERIOD");
+    const auto depth = number_of("TRAJ/ARC_BLEND_OPTIMIZATION_DEPTH");
     const char axes[3] = {'X', 'Y', 'Z'};
     for (int i = 0; i < 3; ++i) {
         const std::string axis = fmt::format("AXIS_{}/", axes[i]);
@@ -97,11 +101,10 @@ feed::Machine read_machine_ini(std::string_view text, const std::string& file_na
         m.axis_acceleration[i] = *aj * unit;
     }
     // Without a [TRAJ] limit the axes alone bound the path.
-    m.max_velocity = number_of("TRAJ/MAX_LINEAR_VELOCITY").value_or(m.axis_velocity.maxCoeff() / unit) * unit;
-    m.max_acceleration =
-        number_of("TRAJ/MAX_LINEAR_ACCELERATION").value_or(m.axis_acceleration.maxCoeff() / unit) * unit;
-    m.servo_period = number_of("EMCMOT/SERVO_PERIOD").value_or(1e6) * 1e-9;
-    if (const auto depth = number_of("TRAJ/ARC_BLEND_OPTIMIZATION_DEPTH")) m.lookahead = static_cast<int>(*depth);
+    m.max_velocity = traj_velocity.value_or(m.axis_velocity.maxCoeff() / unit) * unit;
+    m.max_acceleration = traj_acceleration.value_or(m.axis_acceleration.maxCoeff() / unit) * unit;
+    m.servo_period = servo.value_or(1e6) * 1e-9;
+    if (depth) m.lookahead = static_cast<int>(*depth);
     return m;
 }
 
