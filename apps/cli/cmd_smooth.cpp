@@ -274,6 +274,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
                         pass->path = r.result.path;
                         pass->write_source = r.copy_source;
+                        pass->source_blend = r.program ? r.program->source_blend : std::nullopt;
                         writer.pass(*pass);
                         // Written (and collected for the report): only its figures are
                         // kept (a two-point placeholder path).
@@ -364,6 +365,7 @@ int run_smooth(SmoothArgs& args) {
                 add_visual(collector, i, program.passes[i], *slots[i], args.options.tolerance);
             program.passes[i].path = slots[i]->result.path;
             program.passes[i].write_source = slots[i]->copy_source;
+            program.passes[i].source_blend = slots[i]->program ? slots[i]->program->source_blend : std::nullopt;
             reports.push_back(std::move(*slots[i]));
         }
         save(args.out, program, args.output);

@@ -42,7 +42,8 @@
 //   program's own path-control mode is written back before the next line
 //   that is not such a pass (or `G64`, LinuxCNC's default, when the program
 //   set none).
-// - A pass with write_source is its own input lines, as they were.
+// - A pass with write_source is its own input lines, as they were (wrapped in
+//   `G64 P<source_blend> Q0` when set).
 // - Programs without items (JSON, CSV, DXF): header `G21 G90 G17 G94`,
 //   default feed F1000 (mm/min, a conservative milling feed; the file holds
 //   none), each pass reached by G0 (with a retract to 5 mm above the highest
@@ -267,6 +268,16 @@ std::string path_mode_words(const GcodeState& state) {
 
 }  // namespace
 
+void GcodeItemWriter::use_blend(double mm, const GcodeState& state) {
+    const std::string words = "G64 P" + detail::format_number(state.inch ? mm / mm_per_inch : mm, 10) + " Q0";
+    if (path_mode_set_ != words) {
+        path_mode_restore_.reset();
+        out_ << words << '\n';
+        path_mode_set_ = words;
+    }
+    path_mode_restore_ = path_mode_words(state);
+}
+
 void GcodeItemWriter::restore_path_mode() {
     if (path_mode_restore_) out_ << *path_mode_restore_ << '\n';
     path_mode_restore_.reset();
@@ -305,8 +316,12 @@ void GcodeItemWriter::pass(const Pass& pass) {
         verbatim(*pass.lead_in);
     settle(false);
     if (pass.write_source && !pass.source_lines.empty()) {
-        restore_path_mode();
         if (after_pass_) out_ << detail::pass_break_line << '\n';
+        if (pass.source_blend) {
+            use_blend(*pass.source_blend, pass.gcode);
+        } else {
+            restore_path_mode();
+        }
         for (const std::string& line : pass.source_lines) out_ << line << '\n';
         after_pass_ = true;
         return;
@@ -318,15 +333,12 @@ void GcodeItemWriter::pass(const Pass& pass) {
     WriteOptions exact = options_;
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
     PassWriter writer(out_, state.inch, pass.write_source ? exact : options_);
-    if (options_.blend > 0.0 && !pass.write_source) {
-        const std::string words =
-            "G64 P" + detail::format_number(state.inch ? options_.blend / mm_per_inch : options_.blend, 10) + " Q0";
-        if (path_mode_set_ != words) {
-            path_mode_restore_.reset();
-            out_ << words << '\n';
-            path_mode_set_ = words;
-        }
-        path_mode_restore_ = path_mode_words(state);
+    if (pass.write_source && pass.source_blend) {
+        use_blend(*pass.source_blend, state);
+    } else if (options_.blend > 0.0 && !pass.write_source) {
+        use_blend(options_.blend, state);
+    } else {
+        restore_path_mode();
     }
     if (state.incremental) out_ << "G90\n";
     // A G1 pass read in the G18/G19 plane may be written as G5, which is G17 only.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -232,6 +233,17 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
                                reduced, interp));
 }
 
+// How far LinuxCNC's blending in the pass's own path-control mode may take
+// the tool off the programmed path, mm: G64 P p Q q blends corners within p
+// and merges moves within q (measured: a noisy contour at G64 P0.05 Q0.05
+// ran 0.057 mm off); plain G64 has no bound; G61 and G61.1 none.
+double own_blending(const io::GcodeState& s) {
+    if (s.path_mode != feed::PathMode::blend) return 0.0;
+    if (!(s.blend_p > 0.0)) return std::numeric_limits<double>::infinity();
+    const double q = s.blend_q >= 0.0 ? s.blend_q : s.blend_p;
+    return (s.blend_p + q) * (s.inch ? 25.4 : 1.0);
+}
+
 }  // namespace
 
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
@@ -239,17 +251,27 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.copy_source = o.unchanged;
     if (!options.controller) return o;
     const feed::Machine& machine = *options.controller;
-    o.time_programmed = feed::linuxcnc_time(pass.moves, machine).motion;
+    // The pass as programmed, run within the band: in its own mode when that
+    // stays inside R, else in G64 P<R> Q0 (what a kept pass is then written with).
+    const double R = options.smooth.tolerance;
+    std::vector<feed::Move> programmed = pass.moves;
+    if (own_blending(pass.gcode) > R) {
+        o.source_blend = R;
+        for (feed::Move& m : programmed) m.mode = feed::PathMode::blend, m.p = R, m.q = 0.0;
+    }
+    o.time_programmed = feed::linuxcnc_time(programmed, machine).motion;
     o.time_written = o.time_programmed;
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend};
     const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
-    if (smoothed < o.time_programmed) {
+    // Faster by more than the model's rounding of equal geometry (a rewrite
+    // that saves under 0.01 % is not worth its lines).
+    if (smoothed < o.time_programmed * (1.0 - 1e-4)) {
         o.time_written = smoothed;
         return o;
     }
-    o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed)", smoothed,
-                         o.time_programmed);
+    o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
+                         o.time_programmed, o.source_blend ? fmt::format(" within G64 P{} Q0", R) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
     o.unchanged = true;
     o.copy_source = true;
@@ -281,6 +303,7 @@ std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptio
     for (std::size_t i = 0; i < n; ++i) {
         program.passes[i].path = slots[i]->result.path;
         program.passes[i].write_source = slots[i]->copy_source;
+        program.passes[i].source_blend = slots[i]->source_blend;
         outcomes.push_back(std::move(*slots[i]));
     }
     return outcomes;

@@ -1,0 +1,100 @@
+// The controller judges each pass (smooth/program.hpp with a controller):
+// a pass is replaced only when the LinuxCNC model runs what is written
+// faster; a kept pass is its own lines, byte for byte, run within the band.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "support/run_cli.hpp"
+#include "tpsmooth/io/gcode.hpp"
+#include "tpsmooth/smooth/program.hpp"
+
+using namespace tpsmooth;
+
+namespace {
+
+constexpr double R = 0.05;
+
+struct Judged {
+    std::string text;
+    std::vector<smooth::PassOutcome> outcomes;
+};
+
+// What `smooth -R 0.05` does with a program, through the library.
+Judged judged(const std::string& program) {
+    io::Program p = io::read_gcode(program, "t.ngc");
+    smooth::ProgramOptions o;
+    o.smooth.tolerance = R;
+    o.jobs = 1;
+    o.chord = o.blend = R / 10;
+    o.chord_everywhere = true;
+    o.controller = feed::Machine{};
+    Judged j;
+    j.outcomes = smooth::smooth_program(p, o);
+    std::ostringstream out;
+    io::write_gcode(out, p, {.gcode_style = io::GcodeStyle::automatic, .chord = R / 10, .blend = R / 10});
+    j.text = out.str();
+    return j;
+}
+
+// A line of 0.5 mm steps along X, with ripples of `ripple` mm in Y.
+std::string wave(const std::string& mode, const std::string& feed, const std::string& ripple = "0.02") {
+    std::string s = "G21 G90 G17\n" + mode + "\nG0 X0 Y0 Z0\nG1 X0 Y0 F" + feed + "\n(ripples)\n";
+    for (int i = 1; i <= 200; ++i) s += "X" + std::to_string(0.5 * i) + " Y" + (i % 2 ? ripple : "0") + "\n";
+    return s + "G0 Z5\nM2\n";
+}
+
+}  // namespace
+
+TEST(ControllerJudge, PassNotFasterKeepsItsOwnLinesByteForByte) {
+    // A straight run has nothing to smooth; in G61 its collinear joints run
+    // through, and its end brakes at the full acceleration (G64's parabolic
+    // end would halve it): the rewrite is slower.
+    const std::string in = wave("G61", "6000", "0");
+    const Judged j = judged(in);
+    ASSERT_EQ(j.outcomes.size(), 1u);
+    EXPECT_TRUE(j.outcomes[0].unchanged);
+    EXPECT_TRUE(j.outcomes[0].copy_source);
+    EXPECT_NE(j.outcomes[0].note.find("kept: not faster on LinuxCNC"), std::string::npos) << j.outcomes[0].note;
+    EXPECT_FALSE(j.outcomes[0].source_blend);  // G61 runs the path exactly
+    EXPECT_EQ(j.text, in);
+}
+
+TEST(ControllerJudge, KeptPassRunsWithinTheBandWhenItsOwnModeWouldNot) {
+    // Plain G64 blends without bound: the kept lines run in G64 P<R> Q0,
+    // the program's mode written back after them.
+    const std::string in = wave("G64", "6000", "0");
+    const Judged j = judged(in);
+    ASSERT_EQ(j.outcomes.size(), 1u);
+    ASSERT_TRUE(j.outcomes[0].copy_source);
+    ASSERT_TRUE(j.outcomes[0].source_blend);
+    EXPECT_DOUBLE_EQ(*j.outcomes[0].source_blend, R);
+    std::string expected = std::regex_replace(in, std::regex("\\(ripples\\)\n"), "(ripples)\nG64 P0.05 Q0\n");
+    expected = std::regex_replace(expected, std::regex("G0 Z5\n"), "G64\nG0 Z5\n");
+    EXPECT_EQ(j.text, expected);
+}
+
+TEST(ControllerJudge, FasterPassIsReplacedInsideItsBlendingWrap) {
+    // At 24 m/min the ripples set the time: the smoothed G1 drawing runs faster.
+    const std::string in = wave("G64 P0.01", "24000");
+    const Judged j = judged(in);
+    ASSERT_EQ(j.outcomes.size(), 1u);
+    const smooth::PassOutcome& o = j.outcomes[0];
+    EXPECT_FALSE(o.unchanged);
+    EXPECT_LT(o.time_written, o.time_programmed);
+    EXPECT_LE(o.deviation_programmed + o.allowance, R + 1e-12);
+    const auto wrap = j.text.find("G64 P0.005 Q0\n");
+    const auto restore = j.text.find("G64 P0.01\nG0 Z5\n");
+    ASSERT_NE(wrap, std::string::npos) << j.text;
+    ASSERT_NE(restore, std::string::npos) << j.text;
+    EXPECT_LT(wrap, restore);
+    // The prediction is the model's time of the file as written.
+    std::vector<feed::Move> moves;
+    io::ReadOptions read;
+    read.on_move = [&](const feed::Move& m) { moves.push_back(m); };
+    const io::Program back = io::read_gcode(j.text, "out.ngc", read);
+    ASSERT_EQ(back.passes.size(), 1u);
+    EXPECT_NEAR(feed::linuxcnc_time(back.passes[0].moves, {}).motion, o.time_written, 1e-3 * o.time_written);
+}
