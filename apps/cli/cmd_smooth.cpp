@@ -336,6 +336,7 @@ int run_smooth(SmoothArgs& args) {
     if (gcode_in && gcode_out) {
         popts.controller = args.machine;
         popts.style = args.output.write.gcode_style;
+        if (args.machine) args.output.write.servo_period = popts.servo_period = args.machine->servo_period;
     }
     report::ReportData visual{"smooth", args.in, args.method, args.metrics.limits, args.metrics.plan,
                               args.options.precision, {}, {}, {}};

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 namespace tpsmooth::io::detail {
 namespace {
@@ -81,21 +83,55 @@ void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
     halve_end(b, chord, start_deg, end_deg, piece, 0);
 }
 
-void g1_polyline(const BSpline& path, double chord, const std::function<void(const Bezier&)>& piece) {
+void g1_polyline(const BSpline& path, double chord, double min_move, const std::function<void(const Vec3&)>& vertex) {
     const std::vector<Bezier> segments = path.to_bezier();
     const double limit = ReadOptions{}.break_angle_deg;
+    const auto turn_deg = [](const Vec3& u, const Vec3& v) {
+        if (!(u.norm() > 0 && v.norm() > 0)) return 180.0;
+        return std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+    };
     // Degrees of the corner's margin each side may use (0: the usual rule).
     const auto margin = [&](const Bezier& a, const Bezier& b) {
-        const Vec3 u = polygon_direction(a.points, false), v = polygon_direction(b.points, true);
-        if (!(u.norm() > 0 && v.norm() > 0)) return 0.0;
-        const double turn = std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        const double turn = turn_deg(polygon_direction(a.points, false), polygon_direction(b.points, true));
         if (turn <= limit - polyline_corner_deg || turn >= limit) return 0.0;
         return std::max(0.25 * (limit - turn), 1e-3);
     };
+    std::vector<Vec3> fine{path.front()};
     for (std::size_t k = 0; k < segments.size(); ++k) {
         const double start = k > 0 ? margin(segments[k - 1], segments[k]) : 0.0;
         const double end = k + 1 < segments.size() ? margin(segments[k], segments[k + 1]) : 0.0;
-        g1_pieces(segments[k], chord, start, end, piece);
+        g1_pieces(segments[k], 0.5 * chord, start, end, [&](const Bezier& b) { fine.push_back(b.points.back()); });
+    }
+    // Vertices that stay: real corners of the fine drawing and their neighbours.
+    const std::size_t n = fine.size();
+    std::vector<char> keep(n, 0);
+    keep.front() = keep.back() = 1;
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+        if (turn_deg(fine[k] - fine[k - 1], fine[k + 1] - fine[k]) > polyline_corner_deg) {
+            keep[k - 1] = keep[k] = keep[k + 1] = 1;
+        }
+    }
+    const auto within = [&](std::size_t a, std::size_t c) {
+        const Vec3 d = fine[c] - fine[a];
+        const double len2 = d.squaredNorm();
+        if (!(len2 > 0)) return false;
+        for (std::size_t k = a + 1; k < c; ++k) {
+            const double t = std::clamp((fine[k] - fine[a]).dot(d) / len2, 0.0, 1.0);
+            if ((fine[k] - (fine[a] + t * d)).norm() > 0.5 * chord) return false;
+        }
+        return true;
+    };
+    constexpr std::size_t max_merged = 64;  // bounds the work per move
+    std::optional<Vec3> last_direction;
+    for (std::size_t a = 0; a + 1 < n;) {
+        std::size_t b = a + 1;
+        while (!keep[b] && b + 1 < n && b + 1 - a <= max_merged && (fine[b] - fine[a]).norm() < min_move &&
+               within(a, b + 1) &&
+               (!last_direction || turn_deg(*last_direction, fine[b + 1] - fine[a]) <= polyline_corner_deg))
+            ++b;
+        vertex(fine[b]);
+        last_direction = fine[b] - fine[a];
+        a = b;
     }
 }
 

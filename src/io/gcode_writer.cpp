@@ -72,9 +72,19 @@ constexpr double start_gap = 1e-6;        // mm: a pass not starting at the curr
 constexpr int mode_none = -1;
 
 
+}  // namespace
+
+double min_g1_move(const Pass& pass, const WriteOptions& options) {
+    const double feed = pass.moves.empty() ? 0.0 : pass.moves.front().feed;  // mm/s
+    return 1.05 * options.servo_period * feed;
+}
+
+namespace {
+
 class PassWriter {
 public:
-    PassWriter(std::ostream& out, bool inch, const WriteOptions& options) : out_(out), inch_(inch), options_(options) {}
+    PassWriter(std::ostream& out, bool inch, const WriteOptions& options, double min_move = 0.0)
+        : out_(out), inch_(inch), options_(options), min_move_(min_move) {}
 
     std::string num(double mm) const {
         return detail::format_number(inch_ ? mm / mm_per_inch : mm, inch_ ? 12 : 10);
@@ -127,8 +137,7 @@ private:
         // Z only where it changes (after the first move): a pass at one depth
         // reads as the plane it is.
         std::optional<std::string> z;
-        detail::g1_polyline(path, options_.chord, [&](const Bezier& piece) {
-            const Vec3& p = piece.points.back();
+        detail::g1_polyline(path, options_.chord, min_move_, [&](const Vec3& p) {
             std::string pz = num(p.z());
             if (z == pz) {
                 line(fmt::format("G1 {}", xy(p)));
@@ -171,6 +180,7 @@ private:
     std::ostream& out_;
     bool inch_;
     const WriteOptions& options_;
+    double min_move_;
     std::optional<double> feed_;
 };
 
@@ -332,7 +342,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     // exactly (G1 runs, G5 for the cubics of arcs and splines), not redrawn.
     WriteOptions exact = options_;
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
-    PassWriter writer(out_, state.inch, pass.write_source ? exact : options_);
+    PassWriter writer(out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
         use_blend(*pass.source_blend, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
@@ -387,11 +397,11 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
         return moves;
     }
     Vec3 at = path.front();
-    detail::g1_polyline(path, options.chord, [&](const Bezier& piece) {
+    detail::g1_polyline(path, options.chord, min_g1_move(pass, options), [&](const Vec3& p) {
         feed::Move m = base;
         m.kind = feed::MoveKind::line;
         m.start = at;
-        m.end = piece.points.back();
+        m.end = p;
         at = m.end;
         moves.push_back(std::move(m));
     });

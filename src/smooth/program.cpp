@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/io/gcode.hpp"
 
 namespace tpsmooth::smooth {
@@ -183,7 +184,36 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
     const double allowance = (as_polyline ? options.chord : 0.0) + options.blend + pass.programmed_error;
     const double budget = R - allowance;
-    const double interp = pass.programmed ? deviation_bound(pass.path, *pass.programmed).certified : 0.0;
+    // A G1 run is smoothed from the cubic through its points. Where that
+    // cubic strays from the polyline (long legs, sharp turns: 0.01 mm on a
+    // noisy contour of 0.5 mm steps) it starts from the cubic through the
+    // points with every leg cut into 2, 4 or 8 equal parts: the same polyline
+    // on the same chord-length parameters, a cubic closer to it.
+    BSpline start = pass.path;
+    std::optional<BSpline> programmed = pass.programmed;
+    double interp = programmed ? deviation_bound(start, *programmed).certified : 0.0;
+    if (programmed && programmed->degree() == 1 && budget > 0.0 && interp > 0.5 * budget) {
+        const std::vector<Vec3>& points = programmed->control_points();
+        for (const int parts : {2, 4, 8}) {
+            std::vector<Vec3> dense{points.front()};
+            dense.reserve(points.size() * static_cast<std::size_t>(parts));
+            for (std::size_t k = 1; k < points.size(); ++k)
+                for (int j = 1; j <= parts; ++j)
+                    dense.push_back(points[k - 1] + (points[k] - points[k - 1]) * (static_cast<double>(j) / parts));
+            // On the programmed polyline's own parameter range (the chord
+            // lengths of the parts add up to the leg's within rounding).
+            const double t0 = programmed->t_min(), t1 = programmed->t_max();
+            BSpline cubic = interpolate_cubic(dense, start.dimension()).reparameterized(t0, t1);
+            BSpline poly = polyline(dense, start.dimension()).reparameterized(t0, t1);
+            const double d = deviation_bound(cubic, poly).certified;
+            if (d < interp) {
+                start = std::move(cubic);
+                programmed = std::move(poly);
+                interp = d;
+            }
+            if (interp <= 0.5 * budget) break;
+        }
+    }
     auto outcome = [&](SmoothResult r, double used, double dev, bool unchanged, std::string note) {
         PassOutcome o{std::move(r)};
         o.interpolation_deviation = interp;
@@ -208,14 +238,14 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     // (common basis, same parameters), and through the interpolant (triangle
     // inequality); the smaller bound is still a proof.
     auto certify = [&](const SmoothResult& r) {
-        if (!pass.programmed) return r.deviation_certified;
-        const double direct = deviation_bound(r.path, *pass.programmed).certified;
+        if (!programmed) return r.deviation_certified;
+        const double direct = deviation_bound(r.path, *programmed).certified;
         const double via = r.reverted ? interp : r.deviation_certified + interp;
         return std::min(direct, via);
     };
 
     o.tolerance = budget;
-    SmoothResult first = smooth_path(pass.path, options.method, o);
+    SmoothResult first = smooth_path(start, options.method, o);
     const double dev = certify(first);
     if (dev <= budget) return outcome(std::move(first), budget, dev, false, "");
     const double reduced = budget - interp;
@@ -225,7 +255,7 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
                                 interp, R));
     }
     o.tolerance = reduced;
-    SmoothResult second = smooth_path(pass.path, options.method, o);
+    SmoothResult second = smooth_path(start, options.method, o);
     const double dev2 = certify(second);
     return outcome(std::move(second), reduced, dev2, false,
                    fmt::format("tolerance reduced to {:.6g} mm by the interpolation's deviation {:.6g} mm from "
@@ -262,7 +292,8 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.time_programmed = feed::linuxcnc_time(programmed, machine).motion;
     o.time_written = o.time_programmed;
     if (o.unchanged) return o;
-    const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend};
+    const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend,
+                             .servo_period = options.servo_period};
     const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).

@@ -3,11 +3,13 @@
 // faster; a kept pass is its own lines, byte for byte, run within the band.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include "support/run_cli.hpp"
+#include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/smooth/program.hpp"
 
@@ -41,9 +43,11 @@ Judged judged(const std::string& program) {
 
 // A line of 0.5 mm steps along X, with ripples of `ripple` mm in Y.
 std::string wave(const std::string& mode, const std::string& feed, const std::string& ripple = "0.02") {
-    std::string s = "G21 G90 G17\n" + mode + "\nG0 X0 Y0 Z0\nG1 X0 Y0 F" + feed + "\n(ripples)\n";
-    for (int i = 1; i <= 200; ++i) s += "X" + std::to_string(0.5 * i) + " Y" + (i % 2 ? ripple : "0") + "\n";
-    return s + "G0 Z5\nM2\n";
+    std::ostringstream s;
+    s << "G21 G90 G17\n" << mode << "\nG0 X0 Y0 Z0\nG1 X0 Y0 F" << feed << "\n(ripples)\n";
+    for (int i = 1; i <= 200; ++i) s << "X" << std::to_string(0.5 * i) << " Y" << (i % 2 ? ripple : "0") << "\n";
+    s << "G0 Z5\nM2\n";
+    return s.str();
 }
 
 }  // namespace
@@ -97,4 +101,37 @@ TEST(ControllerJudge, FasterPassIsReplacedInsideItsBlendingWrap) {
     const io::Program back = io::read_gcode(j.text, "out.ngc", read);
     ASSERT_EQ(back.passes.size(), 1u);
     EXPECT_NEAR(feed::linuxcnc_time(back.passes[0].moves, {}).motion, o.time_written, 1e-3 * o.time_written);
+}
+
+TEST(ControllerJudge, LongG1LegsAreSmoothedFromACubicCloseToThem) {
+    // 10 mm legs turning 11 degrees: the cubic through the six points strays
+    // 0.278 mm from them, more than R; through the legs cut in parts it does not.
+    const std::string in = "G21 G90 G64 P0.01\nG0 X0 Y0 Z0\nG1 X10 Y0 F600\nX20 Y1\nX30 Y0\nX40 Y1\nX50 Y0\nM2\n";
+    io::Program p = io::read_gcode(in, "legs.ngc");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline programmed = *p.passes[0].programmed;
+    EXPECT_GT(deviation_bound(p.passes[0].path, programmed).certified, R);
+    smooth::ProgramOptions o;
+    o.smooth.tolerance = R;
+    o.chord = o.blend = R / 10;
+    o.chord_everywhere = true;
+    const smooth::PassOutcome out = smooth::smooth_pass(p.passes[0], o);
+    EXPECT_FALSE(out.unchanged) << out.note;
+    EXPECT_LE(out.interpolation_deviation, 0.5 * (R - o.chord - o.blend));
+    EXPECT_LE(out.deviation_programmed, R - o.chord - o.blend + 1e-12);
+    // A second method: samples of the result against the polyline as read.
+    double worst = 0.0;
+    const BSpline& r = out.result.path;
+    for (int k = 0; k <= 4000; ++k) {
+        const Vec3 q = r.eval(r.t_min() + (r.t_max() - r.t_min()) * k / 4000.0);
+        double best = 1e300;
+        const auto& v = programmed.control_points();
+        for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+            const Vec3 d = v[i + 1] - v[i];
+            const double t = std::clamp((q - v[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+            best = std::min(best, (q - (v[i] + t * d)).norm());
+        }
+        worst = std::max(worst, best);
+    }
+    EXPECT_LE(worst, out.deviation_programmed + 1e-9);
 }

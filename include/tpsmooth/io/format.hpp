@@ -44,6 +44,11 @@ struct WriteOptions {
     // blends its joints within it and merges none of its moves), the
     // program's own path-control mode restored after it; 0: not wrapped.
     double blend = 0.0;
+    // s: G1 moves of a rewritten pass are merged (within the chord) until
+    // each is long enough for the controller to run at the pass's feed in
+    // 1.05 servo periods (LinuxCNC caps a move at its length / 1.02 periods);
+    // 0: one or more moves per Bezier segment, none merged.
+    double servo_period = 0.0;
 };
 
 // The finest chord a G1 polyline is written to (mm): 1 nm, the scale below

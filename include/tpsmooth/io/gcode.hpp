@@ -59,6 +59,9 @@ void read_gcode(std::istream& in, const std::string& file_name, const ReadOption
 // time model (feed/linuxcnc.hpp).
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options);
 
+// The length up to which the writer merges the G1 moves of `pass` (WriteOptions::servo_period), mm.
+double min_g1_move(const Pass& pass, const WriteOptions& options);
+
 // Writes a whole program (verbatim lines in place, passes as motion).
 void write_gcode(std::ostream& out, const Program& program, const WriteOptions& options = {});
 

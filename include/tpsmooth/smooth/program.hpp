@@ -37,6 +37,7 @@ struct ProgramOptions {
     // lines (io::Pass::write_source). std::nullopt: every pass in the band is replaced.
     std::optional<feed::Machine> controller;
     io::GcodeStyle style = io::GcodeStyle::automatic;
+    double servo_period = 0.0;  // io::WriteOptions::servo_period of the writer
     int jobs = 0;  // threads; 0: std::thread::hardware_concurrency()
     // Called after each pass (done, total), from any thread, one call at a time.
     std::function<void(std::size_t, std::size_t)> progress;

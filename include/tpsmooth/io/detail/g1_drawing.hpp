@@ -37,11 +37,20 @@ void g1_pieces(const Bezier& b, double chord, const std::function<void(const Bez
 void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
                const std::function<void(const Bezier&)>& piece);
 
-// How the writer draws a whole spline: g1_pieces of each Bezier segment,
-// and where two segments meet at a corner the reader's default break angle
-// would see differently once drawn (over break - polyline_corner_deg), the
-// pieces beside it within half the corner's margin to the break angle of
-// their tangents, so the drawing turns there as the spline does.
-void g1_polyline(const BSpline& path, double chord, const std::function<void(const Bezier&)>& piece);
+// How the writer draws a whole spline as G1 moves, each vertex after the
+// first: g1_pieces of each Bezier segment within chord / 2 (where two
+// segments meet at a corner that the reader's default break angle would see
+// differently once drawn, over break - polyline_corner_deg, the pieces
+// beside it follow the tangents within a quarter of the corner's margin),
+// then runs of those moves merged into one while every vertex between lies
+// within chord / 2 of it and it turns at most polyline_corner_deg from the
+// move before: the spline is within `chord` of the drawing (each point of
+// it within chord / 2 of the fine polyline, which is within chord / 2 of the
+// merged one). A move is merged only while it is shorter than `min_move`
+// (mm; the length a controller needs to run it at the feed in one servo
+// period: longer ones gain nothing there and turn more at each vertex).
+// Real corners of the fine drawing (over polyline_corner_deg) and the moves
+// beside them are kept.
+void g1_polyline(const BSpline& path, double chord, double min_move, const std::function<void(const Vec3&)>& vertex);
 
 }  // namespace tpsmooth::io::detail

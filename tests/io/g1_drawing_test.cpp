@@ -1,0 +1,84 @@
+// The writer's G1 drawing of a spline (io/detail/g1_drawing): within the
+// chord of the spline by a second method (dense sampling against the
+// polyline), moves merged up to the controller's servo length, gentle turns.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "tpsmooth/bspline/interpolate.hpp"
+#include "tpsmooth/io/detail/g1_drawing.hpp"
+
+using namespace tpsmooth;
+
+namespace {
+
+// A wavy arc: 200 points on a radius-20 mm quarter circle with 0.01 mm ripples.
+BSpline wavy() {
+    std::vector<Vec3> pts;
+    for (int i = 0; i <= 200; ++i) {
+        const double a = 0.5 * std::numbers::pi * i / 200.0;
+        const double r = 20.0 + (i % 2 ? 0.01 : 0.0);
+        pts.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
+    }
+    return interpolate_cubic(pts, 2);
+}
+
+std::vector<Vec3> drawing(const BSpline& s, double chord, double min_move) {
+    std::vector<Vec3> poly{s.front()};
+    io::detail::g1_polyline(s, chord, min_move, [&](const Vec3& p) { poly.push_back(p); });
+    return poly;
+}
+
+double distance_to_polyline(const Vec3& q, const std::vector<Vec3>& poly) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
+        const Vec3 d = poly[i + 1] - poly[i];
+        const double t = std::clamp((q - poly[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (q - (poly[i] + t * d)).norm());
+    }
+    return best;
+}
+
+double turn_deg(const Vec3& u, const Vec3& v) {
+    return std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+}  // namespace
+
+TEST(G1Drawing, MergedDrawingStaysWithinTheChord) {
+    const BSpline s = wavy();
+    for (const double chord : {0.001, 0.005, 0.02}) {
+        SCOPED_TRACE(chord);
+        const auto poly = drawing(s, chord, 1e9);
+        double worst = 0.0;
+        for (int k = 0; k <= 20000; ++k) {
+            const double t = s.t_min() + (s.t_max() - s.t_min()) * k / 20000.0;
+            worst = std::max(worst, distance_to_polyline(s.eval(t), poly));
+        }
+        EXPECT_LE(worst, chord);
+        EXPECT_GT(worst, 0.05 * chord);  // the chord is used, not wasted
+        EXPECT_EQ((poly.back() - s.back()).norm(), 0.0);
+    }
+}
+
+TEST(G1Drawing, MovesAreMergedUpToTheServoLengthAndTurnGently) {
+    const BSpline s = wavy();
+    const auto fine = drawing(s, 0.005, 0.0);
+    const double min_move = 0.42;  // 400 mm/s for 1.05 ms
+    const auto merged = drawing(s, 0.005, min_move);
+    EXPECT_LT(merged.size(), fine.size());
+    for (std::size_t k = 1; k + 1 < merged.size(); ++k) {
+        EXPECT_LE(turn_deg(merged[k] - merged[k - 1], merged[k + 1] - merged[k]), io::detail::polyline_corner_deg + 1e-9);
+        // A move stops growing once it reaches min_move (the last one may be short).
+        const double len = (merged[k] - merged[k - 1]).norm();
+        EXPECT_LT(len, 2.0 * min_move + 0.5) << k;
+    }
+    // Without a length to reach, nothing is merged.
+    std::size_t pieces = 0;
+    for (const Bezier& b : s.to_bezier())
+        io::detail::g1_pieces(b, 0.0025, 0.0, 0.0, [&](const Bezier&) { ++pieces; });
+    EXPECT_EQ(fine.size(), pieces + 1);
+}
