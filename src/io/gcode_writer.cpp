@@ -60,6 +60,7 @@
 #include "tpsmooth/io/detail/g1_drawing.hpp"
 #include "tpsmooth/io/detail/gcode_lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
+#include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {
 namespace {
@@ -104,8 +105,18 @@ public:
             return 10;
         }
         if (options_.gcode_style == GcodeStyle::g5_2 || degree >= 4) return write_nurbs(path);
+        int mode = degree == 3 ? 50 : 51;
         for (const Bezier& b : path.to_bezier()) {
             const auto& p = b.points;
+            // LinuxCNC 2.9 runs a straight G5 off the path: its biarcs of
+            // collinear control points are not the line (measured: a G5 from
+            // X70 Y5 to X60 Y10 ran on to X-339 Y207). A straight piece is a G1.
+            if (straight(b)) {
+                line(fmt::format("G1 {}", xy(p.back())));
+                mode = 10;
+                continue;
+            }
+            mode = degree == 3 ? 50 : 51;
             if (degree == 3) {
                 const Vec3 ij = p[1] - p[0];
                 const Vec3 pq = p[2] - p[3];
@@ -116,10 +127,23 @@ public:
                 line(fmt::format("G5.1 {} I{} J{}", xy(p[2]), num(ij.x()), num(ij.y())));
             }
         }
-        return degree == 3 ? 50 : 51;
+        return mode;
     }
 
 private:
+    // Every control point within tol::same_point of the chord: the piece is
+    // the line between its ends (as a G1 part of a pass is).
+    static bool straight(const Bezier& b) {
+        const Vec3 a = b.points.front(), d = b.points.back() - a;
+        const double len2 = d.squaredNorm();
+        if (!(len2 > 0)) return false;
+        for (const Vec3& q : b.points) {
+            const double t = (q - a).dot(d) / len2;
+            if (t < -1e-12 || t > 1.0 + 1e-12 || (q - (a + t * d)).norm() > tol::same_point) return false;
+        }
+        return true;
+    }
+
     void line(const std::string& text) {
         out_ << text;
         if (feed_) {

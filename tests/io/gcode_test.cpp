@@ -820,3 +820,18 @@ TEST(Gcode, PassBreakLineEndsAPassAndIsDropped) {
     // Any other comment there is absorbed by the pass.
     EXPECT_EQ(read("G21 G90 G17\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\n(tpsmooth: pass)\nX20 Y0\nM2\n").passes.size(), 1u);
 }
+
+// LinuxCNC 2.9 runs a straight G5 (collinear control points) off the path:
+// measured, a G5 from X70 Y5 to X60 Y10 ran on past X-60 Y70 and never
+// ended. A straight piece of a pass (a G1 move inside a G5 pass) is
+// written as G1 in the G5 style.
+TEST(GcodeWriter, StraightPiecesOfASplinePassAreG1) {
+    const Program p = read("G21 G90 G17\nG0 X0 Y0 Z0\nG5 X10 Y0 I3 J-1 P-3 Q-1 F600\nG1 X20 Y0\n"
+                           "G5 X30 Y2 I3 J0 P-3 Q0\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g5});
+    EXPECT_NE(out.find("\nG1 X20 Y0\nG5 X30 Y2 "), std::string::npos) << out;
+    const Program back = read(out);
+    ASSERT_EQ(back.passes.size(), 1u);
+    EXPECT_LT(max_control_point_difference(p.passes[0].path, back.passes[0].path), 1e-9);
+}

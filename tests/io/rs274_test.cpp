@@ -93,7 +93,17 @@ TEST(Rs274, PlanarPassesBecomeOneNurbsFeedPerSegment) {
     ASSERT_EQ(r.status, 0) << r.err;
     std::size_t nurbs = 0;
     for (const Move& m : r.moves) nurbs += m.kind == "NURBS_FEED" && m.points == 4;
-    EXPECT_EQ(nurbs, p.passes[0].path.span_count());
+    // Straight segments (a two-point G1 run between the arcs) are G1: LinuxCNC
+    // runs a straight G5 off the path.
+    std::size_t straight = 0;
+    for (const tpsmooth::Bezier& b : p.passes[0].path.to_bezier()) {
+        const Vec3 d = (b.points.back() - b.points.front()).normalized();
+        bool line = true;
+        for (const Vec3& q : b.points) line = line && ((q - b.points.front()) - (q - b.points.front()).dot(d) * d).norm() < 1e-9;
+        straight += line ? 1 : 0;
+    }
+    EXPECT_GE(straight, 1u);
+    EXPECT_EQ(nurbs + straight, p.passes[0].path.span_count());
     // The retract after the pass starts where the pass ends: rs274's
     // position after the last G5 is the spline's end (4 decimals).
     const auto after = std::find_if(r.moves.begin(), r.moves.end(), [](const Move& m) { return m.kind == "NURBS_FEED"; });
