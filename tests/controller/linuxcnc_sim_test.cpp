@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -64,8 +63,12 @@ TEST(LinuxcncSimulator, SmoothedContourRunsFasterWithinTheBandAndAsPredicted) {
     const fs::path in = dir / "contour.ngc", out = dir / "smoothed.ngc";
     {
         // At F24000 the path, not the feed, sets the time.
-        const std::string text = slurp(fs::path(TPSMOOTH_SOURCE_DIR) / "examples/programs/04_noisy_contour_2d.ngc");
-        std::ofstream(in) << std::regex_replace(text, std::regex("F1800"), "F24000");
+        std::string text = slurp(fs::path(TPSMOOTH_SOURCE_DIR) / "examples/programs/04_noisy_contour_2d.ngc");
+        const auto f = text.find("F1800");
+        ASSERT_NE(f, std::string::npos);
+        text.replace(f, 5, "F24000");
+        ASSERT_EQ(text.find("F1800"), std::string::npos);
+        std::ofstream(in) << text;
     }
     constexpr double R = 0.05;
     const auto r = run_cli("smooth '" + in.string() + "' -o '" + out.string() + "' -R 0.05 --json");

@@ -55,14 +55,18 @@ std::vector<std::string> verbatim_lines(const Program& p) {
 using tpsmooth::test::distance_to;
 
 // The points of a written program's `G1 X Y Z` lines, after `start`.
+// (Z only where it changes: an axis not written keeps its value.)
 std::vector<Vec3> g1_points(const std::string& out, const Vec3& start) {
     std::vector<Vec3> pts{start};
     std::istringstream lines(out);
     std::string line;
     while (std::getline(lines, line)) {
         if (line.rfind("G1 X", 0) != 0) continue;
-        const auto lexed = tpsmooth::io::detail::lex_line(line, "", 0);
-        pts.emplace_back(lexed.words[1].value, lexed.words[2].value, lexed.words[3].value);
+        Vec3 q = pts.back();
+        for (const auto& w : tpsmooth::io::detail::lex_line(line, "", 0).words) {
+            if (w.letter >= 'X' && w.letter <= 'Z') q[w.letter - 'X'] = w.value;
+        }
+        pts.push_back(q);
     }
     return pts;
 }

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -75,8 +74,9 @@ TEST(ControllerJudge, KeptPassRunsWithinTheBandWhenItsOwnModeWouldNot) {
     ASSERT_TRUE(j.outcomes[0].copy_source);
     ASSERT_TRUE(j.outcomes[0].source_blend);
     EXPECT_DOUBLE_EQ(*j.outcomes[0].source_blend, R);
-    std::string expected = std::regex_replace(in, std::regex("\\(ripples\\)\n"), "(ripples)\nG64 P0.05 Q0\n");
-    expected = std::regex_replace(expected, std::regex("G0 Z5\n"), "G64\nG0 Z5\n");
+    std::string expected = in;
+    expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.05 Q0\n");
+    expected.insert(expected.find("G0 Z5\n"), "G64\n");
     EXPECT_EQ(j.text, expected);
 }
 
