@@ -43,7 +43,7 @@
 //   that is not such a pass (or `G64`, LinuxCNC's default, when the program
 //   set none).
 // - A pass with write_source is its own input lines, as they were (wrapped in
-//   `G64 P<source_blend> Q0` when set).
+//   `G64 P<source_blend> Q<source_blend>` when set).
 // - Programs without items (JSON, CSV, DXF): header `G21 G90 G17 G94`,
 //   default feed F1000 (mm/min, a conservative milling feed; the file holds
 //   none), each pass reached by G0 (with a retract to 5 mm above the highest
@@ -302,8 +302,9 @@ std::string path_mode_words(const GcodeState& state) {
 
 }  // namespace
 
-void GcodeItemWriter::use_blend(double mm, const GcodeState& state) {
-    const std::string words = "G64 P" + detail::format_number(state.inch ? mm / mm_per_inch : mm, 10) + " Q0";
+void GcodeItemWriter::use_blend(double p, double q, const GcodeState& state) {
+    const auto num = [&](double mm) { return detail::format_number(state.inch ? mm / mm_per_inch : mm, 10); };
+    const std::string words = "G64 P" + num(p) + " Q" + num(q);
     if (path_mode_set_ != words) {
         path_mode_restore_.reset();
         out_ << words << '\n';
@@ -352,7 +353,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.write_source && !pass.source_lines.empty()) {
         if (after_pass_) out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
-            use_blend(*pass.source_blend, pass.gcode);
+            use_blend(*pass.source_blend, *pass.source_blend, pass.gcode);
         } else {
             restore_path_mode();
         }
@@ -368,9 +369,9 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
     PassWriter writer(out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
-        use_blend(*pass.source_blend, state);
+        use_blend(*pass.source_blend, *pass.source_blend, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
-        use_blend(options_.blend, state);
+        use_blend(options_.blend, 0.0, state);
     } else {
         restore_path_mode();
     }

@@ -263,15 +263,16 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
                                reduced, interp));
 }
 
-// How far LinuxCNC's blending in the pass's own path-control mode may take
-// the tool off the programmed path, mm: G64 P p Q q blends corners within p
-// and merges moves within q (measured: a noisy contour at G64 P0.05 Q0.05
-// ran 0.057 mm off); plain G64 has no bound; G61 and G61.1 none.
+// The blending the program asks of LinuxCNC for the pass, mm: G64 P p Q q
+// blends corners within p and merges moves within q, the larger taken as
+// the user's own tolerance (measured as run: P0.01 Q0.01 0.0098 mm on a
+// pcb2gcode program, 0.0104 mm on a noisy contour; P0.05 Q0.05 0.057 mm);
+// plain G64 has no bound; G61 and G61.1 none.
 double own_blending(const io::GcodeState& s) {
     if (s.path_mode != feed::PathMode::blend) return 0.0;
     if (!(s.blend_p > 0.0)) return std::numeric_limits<double>::infinity();
     const double q = s.blend_q >= 0.0 ? s.blend_q : s.blend_p;
-    return (s.blend_p + q) * (s.inch ? 25.4 : 1.0);
+    return std::max(s.blend_p, q) * (s.inch ? 25.4 : 1.0);
 }
 
 }  // namespace
@@ -282,12 +283,13 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (!options.controller) return o;
     const feed::Machine& machine = *options.controller;
     // The pass as programmed, run within the band: in its own mode when that
-    // stays inside R, else in G64 P<R> Q0 (what a kept pass is then written with).
+    // stays inside R, else in G64 P<R/2> Q<R/2> (corners blended and moves
+    // merged within R together: what a kept pass is then written with).
     const double R = options.smooth.tolerance;
     std::vector<feed::Move> programmed = pass.moves;
     if (own_blending(pass.gcode) > R) {
-        o.source_blend = R;
-        for (feed::Move& m : programmed) m.mode = feed::PathMode::blend, m.p = R, m.q = 0.0;
+        o.source_blend = 0.5 * R;
+        for (feed::Move& m : programmed) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
     }
     o.time_programmed = feed::linuxcnc_time(programmed, machine).motion;
     o.time_written = o.time_programmed;
@@ -302,7 +304,8 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
         return o;
     }
     o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
-                         o.time_programmed, o.source_blend ? fmt::format(" within G64 P{} Q0", R) : "");
+                         o.time_programmed,
+                         o.source_blend ? fmt::format(" within G64 P{0} Q{0}", *o.source_blend) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
     o.unchanged = true;
     o.copy_source = true;

@@ -66,16 +66,16 @@ TEST(ControllerJudge, PassNotFasterKeepsItsOwnLinesByteForByte) {
 }
 
 TEST(ControllerJudge, KeptPassRunsWithinTheBandWhenItsOwnModeWouldNot) {
-    // Plain G64 blends without bound: the kept lines run in G64 P<R> Q0,
+    // Plain G64 blends without bound: the kept lines run in G64 P<R/2> Q<R/2>,
     // the program's mode written back after them.
-    const std::string in = wave("G64", "6000", "0");
+    const std::string in = wave("G64", "60", "0");  // at 1 mm/s nothing to gain
     const Judged j = judged(in);
     ASSERT_EQ(j.outcomes.size(), 1u);
     ASSERT_TRUE(j.outcomes[0].copy_source);
     ASSERT_TRUE(j.outcomes[0].source_blend);
-    EXPECT_DOUBLE_EQ(*j.outcomes[0].source_blend, R);
+    EXPECT_DOUBLE_EQ(*j.outcomes[0].source_blend, R / 2);
     std::string expected = in;
-    expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.05 Q0\n");
+    expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.025 Q0.025\n");
     expected.insert(expected.find("G0 Z5\n"), "G64\n");
     EXPECT_EQ(j.text, expected);
 }

@@ -63,7 +63,9 @@ TEST(ReportCli, SmoothOfAProgramWithManyPassesPlotsFiftyAndListsAll) {
     }
     prog << "M2\n";
     prog.close();
-    const std::string cmd = fmt::format("'{}' smooth '{}' -o '{}' -R 0.05 --report '{}' > '{}' 2>&1", TPSMOOTH_CLI,
+    // (timed by the paper's planner: at F600 LinuxCNC's would see no saving at all)
+    const std::string cmd = fmt::format("'{}' smooth '{}' -o '{}' -R 0.05 --planner scurve --report '{}' > '{}' 2>&1",
+                                        TPSMOOTH_CLI,
                                         (dir / "many.ngc").string(), (dir / "out.ngc").string(),
                                         (dir / "r.html").string(), (dir / "out.txt").string());
     ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir / "out.txt");

@@ -79,8 +79,8 @@ public:
 private:
     void settle(bool modal_needed);
     void restore_path_mode();
-    // `G64 P<mm> Q0` for the next pass (unless in force), the pass's own mode to write back after.
-    void use_blend(double mm, const GcodeState& state);
+    // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
+    void use_blend(double p, double q, const GcodeState& state);
     std::ostream& out_;
     WriteOptions options_;
     std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it

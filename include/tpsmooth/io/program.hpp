@@ -59,9 +59,9 @@ struct Pass {
     // `G1 X1 F100 M8`): a line of its own before the pass when it is rewritten;
     // inside source_lines otherwise.
     std::optional<std::string> lead_in;
-    // With write_source: the blend tolerance (mm) to run the copied lines
-    // with (G64 P Q0 around them), where the program's own mode would take
-    // them out of the band; std::nullopt: the program's own mode.
+    // With write_source: the blend and merge tolerance (mm) to run the
+    // copied lines with (G64 P Q around them), where the program's own mode
+    // would take them out of the band; std::nullopt: the program's own mode.
     std::optional<double> source_blend;
 };
 
