@@ -376,15 +376,40 @@ int run_smooth(SmoothArgs& args) {
 
     // The whole program, rapids and the moves outside passes included, as the controller runs it.
     std::optional<std::pair<feed::ControllerTime, feed::ControllerTime>> program_times;
+    bool kept_whole = false;
     if (args.machine && gcode_out) {
         io::ReadOptions read = args.input.read;
         read.max_pass_moves = 0;
         program_times.emplace(program_time(args.in, read, *args.machine), program_time(args.out, read, *args.machine));
+        // Never worse: passes judged one by one can still slow the whole (the
+        // joints to the moves around them blend tighter); where the program
+        // already ran within R, a program the model runs no faster is written
+        // back as it was, byte for byte.
+        bool own_modes = true;
+        for (const PassReport& r : reports) own_modes = own_modes && !(r.program && r.program->source_blend);
+        auto& [b, a] = *program_times;
+        if (own_modes && gcode_in && !(a.motion < b.motion * (1.0 - 1e-4))) {
+            io::write_file_atomically(args.out, [&](std::ostream& out) {
+                std::ifstream in(args.in, std::ios::binary);
+                if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
+                out << in.rdbuf();
+            });
+            a = b;
+            kept_whole = true;
+            for (PassReport& r : reports) {
+                r.after = r.before;
+                if (r.program) {
+                    r.program->unchanged = true;
+                    r.program->note = "kept: the whole program is not faster on LinuxCNC";
+                }
+            }
+        }
     }
     const auto program_json = [&] {
         const auto& [b, a] = *program_times;
         return nlohmann::json{{"before", b.motion}, {"after", a.motion}, {"dwell", b.dwell},
-                              {"segments_before", b.segments}, {"segments_after", a.segments}};
+                              {"segments_before", b.segments}, {"segments_after", a.segments},
+                              {"kept_whole", kept_whole}};
     };
     if (args.json) {
         if (reports.size() == 1) {
@@ -439,8 +464,9 @@ int run_smooth(SmoothArgs& args) {
     }
     if (program_times) {
         const auto& [b, a] = *program_times;
-        fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %)\n",
-                   b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion));
+        fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %){}\n",
+                   b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion),
+                   kept_whole ? "; not faster as a whole: written as it was" : "");
     }
     return 0;
 }

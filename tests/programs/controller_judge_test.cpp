@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -134,4 +135,17 @@ TEST(ControllerJudge, LongG1LegsAreSmoothedFromACubicCloseToThem) {
         worst = std::max(worst, best);
     }
     EXPECT_LE(worst, out.deviation_programmed + 1e-9);
+}
+
+TEST(ControllerJudge, ProgramNotFasterAsAWholeIsWrittenAsItWas) {
+    // 03_raster_3d at F1500 (feed-bound): its smoothed passes, each judged
+    // faster alone, made the whole program slower on LinuxCNC (8.304 s against
+    // 8.299 s measured, the model 8.303 against 8.298).
+    namespace fs = std::filesystem;
+    const fs::path dir = test::scratch_dir("judge-whole");
+    const std::string in = TPSMOOTH_SOURCE_DIR "/examples/programs/03_raster_3d.ngc";
+    const auto r = test::run_cli("smooth '" + in + "' -o '" + (dir / "out.ngc").string() + "' -R 0.05");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("not faster as a whole: written as it was"), std::string::npos) << r.out;
+    EXPECT_EQ(test::slurp(dir / "out.ngc"), test::slurp(in));
 }

@@ -34,6 +34,7 @@ std::string smoothed_whole(const std::string& file, double R, const io::WriteOpt
     o.blend = w.blend;
     o.style = w.gcode_style;
     o.controller = feed::Machine{};  // the CLI's default judge: LinuxCNC at --feed 400 --accel 4000
+    o.servo_period = w.servo_period;
     smooth::smooth_program(p, o);
     std::ostringstream out;
     io::write_gcode(out, p, w);
@@ -57,7 +58,14 @@ TEST(ProgramStream, CliWritesWhatTheWholeProgramFunctionsWrite) {
             io::WriteOptions w;
             if (std::string(style) == "g5.2") w.gcode_style = io::GcodeStyle::g5_2;
             w.chord = w.blend = 0.05 / 10;  // the CLI's defaults: R/10 each
-            EXPECT_EQ(test::slurp(out), smoothed_whole(file, 0.05, w));
+            w.servo_period = feed::Machine{}.servo_period;
+            // Or, where LinuxCNC's model runs the result no faster as a whole,
+            // the input itself, byte for byte.
+            if (r.out.find("not faster as a whole: written as it was") != std::string::npos) {
+                EXPECT_EQ(test::slurp(out), test::slurp(file));
+            } else {
+                EXPECT_EQ(test::slurp(out), smoothed_whole(file, 0.05, w));
+            }
         }
     }
 }
