@@ -15,11 +15,7 @@
 namespace tpsmooth::io {
 namespace {
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-    return s;
-}
+using detail::trim_blanks;
 
 struct Field {
     std::string_view text;
@@ -34,7 +30,7 @@ std::vector<Field> split_fields(std::string_view line) {
         const std::string_view raw = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
         std::size_t lead = 0;
         while (lead < raw.size() && (raw[lead] == ' ' || raw[lead] == '\t')) ++lead;
-        out.push_back({trim(raw), static_cast<int>(start + lead) + 1});
+        out.push_back({trim_blanks(raw), static_cast<int>(start + lead) + 1});
         if (comma == std::string_view::npos) break;
         start = comma + 1;
     }
@@ -58,7 +54,7 @@ Program read_csv(std::string_view text, const std::string& file) {
     std::size_t pos = 0;
     while (pos <= text.size()) {
         const std::size_t nl = text.find('\n', pos);
-        const std::string_view line = trim(text.substr(pos, nl == std::string_view::npos ? text.npos : nl - pos));
+        const std::string_view line = trim_blanks(text.substr(pos, nl == std::string_view::npos ? text.npos : nl - pos));
         ++line_no;
         pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
         if (!line.empty() && line.front() == '#') continue;

@@ -68,12 +68,7 @@ struct Scan {
     int entities_line = 1;          // line of the ENTITIES section (for "no path" errors)
 };
 
-std::string_view trim(std::string_view s) {
-    const auto not_space = [](char c) { return c != ' ' && c != '\t' && c != '\r'; };
-    while (!s.empty() && !not_space(s.front())) s.remove_prefix(1);
-    while (!s.empty() && !not_space(s.back())) s.remove_suffix(1);
-    return s;
-}
+using detail::trim_blanks;
 
 enum class ValueKind { text, real, integer };
 
@@ -102,7 +97,7 @@ std::optional<long long> parse_integer(std::string_view s) {
 // Splits the text into group code / value pairs and checks each value
 // against the type of its group code.
 std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
-    if (trim(text).find_first_not_of("\n") == std::string_view::npos)
+    if (trim_blanks(text).find_first_not_of("\n") == std::string_view::npos)
         fail(file, 1, "empty file, expected DXF group code / value pairs ending with 0 EOF");
     if (text.substr(0, 18) == "AutoCAD Binary DXF")
         fail(file, 1, "binary DXF, expected an ASCII DXF file");
@@ -114,7 +109,7 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
     groups.reserve(lines.size() / 2);
     for (std::size_t i = 0; i < lines.size(); i += 2) {
         const int line = static_cast<int>(i) + 1;
-        const std::string_view code_text = trim(lines[i]);
+        const std::string_view code_text = trim_blanks(lines[i]);
         const auto code = parse_integer(code_text);
         if (!code || *code < 0 || *code > 1071)
             fail(file, line,
@@ -126,7 +121,7 @@ std::vector<Group> scan_groups(const std::string& file, std::string_view text) {
                  fmt::format("truncated file: group code {} has no value line, expected a value after "
                              "every group code",
                              *code));
-        const Group g{static_cast<int>(*code), trim(lines[i + 1]), line};
+        const Group g{static_cast<int>(*code), trim_blanks(lines[i + 1]), line};
         // dxflib reads lines as C strings: a NUL would silently cut the value short.
         if (g.value.find('\0') != std::string_view::npos)
             fail(file, line + 1, fmt::format("NUL byte in the value of group code {}, expected a text DXF file", g.code));

@@ -14,11 +14,7 @@
 namespace tpsmooth::io {
 namespace {
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-    return s;
-}
+using detail::trim_blanks;
 
 struct Value {
     std::string text;
@@ -35,7 +31,7 @@ feed::Machine read_machine_ini(std::string_view text, const std::string& file_na
     int number = 0;
     detail::for_each_line(detail::without_bom(text), [&](std::string_view raw) {
         ++number;
-        const std::string_view line = trim(raw);
+        const std::string_view line = trim_blanks(raw);
         if (line.empty() || line.front() == '#' || line.front() == ';') return;
         const int indent = static_cast<int>(raw.find_first_not_of(" \t")) + 1;
         if (line.front() == '[') {
@@ -48,9 +44,9 @@ feed::Machine read_machine_ini(std::string_view text, const std::string& file_na
         const std::size_t eq = line.find('=');
         if (eq == std::string_view::npos)
             throw ParseError(file_name, number, indent, "line without '=', expected KEY = VALUE");
-        const std::string key = section + "/" + std::string(trim(line.substr(0, eq)));
-        const std::string_view value = trim(line.substr(eq + 1));
-        const int column = indent + static_cast<int>(eq + 1 + (line.substr(eq + 1).size() - trim(line.substr(eq + 1)).size()));
+        const std::string key = section + "/" + std::string(trim_blanks(line.substr(0, eq)));
+        const std::string_view value = trim_blanks(line.substr(eq + 1));
+        const int column = indent + static_cast<int>(value.data() - line.data());
         values.emplace(key, Value{std::string(value), number, column});
     });
 

@@ -20,6 +20,14 @@ TextPosition position_of(std::string_view text, std::size_t offset);
 // by optional space and ':'), or of the start when there is no such key.
 TextPosition json_key_position(std::string_view text, std::string_view key, std::size_t occurrence);
 
+// `s` without the blanks (spaces, tabs, carriage returns) at either end.
+inline std::string_view trim_blanks(std::string_view s) {
+    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+    while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+    while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+    return s;
+}
+
 // `text` without a leading UTF-8 byte order mark: Windows editors write one,
 // and it is not content (a CSV header, a G-code word, a DXF group code).
 inline std::string_view without_bom(std::string_view text) {
