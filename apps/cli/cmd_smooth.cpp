@@ -386,7 +386,7 @@ int run_smooth(SmoothArgs& args) {
         // already ran within R, a program the model runs no faster is written
         // back as it was, byte for byte.
         bool own_modes = true;
-        for (const PassReport& r : reports) own_modes = own_modes && !(r.program && r.program->source_blend);
+        for (const PassReport& r : reports) own_modes = own_modes && !(r.program && !r.program->own_mode_in_band);
         auto& [b, a] = *program_times;
         if (own_modes && gcode_in && !(a.motion < b.motion * (1.0 - 1e-4))) {
             io::write_file_atomically(args.out, [&](std::ostream& out) {

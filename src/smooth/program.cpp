@@ -283,28 +283,32 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (!options.controller) return o;
     const feed::Machine& machine = *options.controller;
     // The pass as programmed, run within the band: in its own mode when that
-    // stays inside R, else in G64 P<R/2> Q<R/2> (corners blended and moves
-    // merged within R together: what a kept pass is then written with).
+    // stays inside R (the time it is judged against), else in G64 P<R/2>
+    // Q<R/2> (corners blended and moves merged within R together). Kept, it
+    // is written in whichever of the two runs faster inside R.
     const double R = options.smooth.tolerance;
-    std::vector<feed::Move> programmed = pass.moves;
-    if (own_blending(pass.gcode) > R) {
-        o.source_blend = 0.5 * R;
-        for (feed::Move& m : programmed) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
-    }
-    o.time_programmed = feed::linuxcnc_time(programmed, machine).motion;
-    o.time_written = o.time_programmed;
+    const double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
+    std::vector<feed::Move> wrapped = pass.moves;
+    for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
+    const double t_wrapped = feed::linuxcnc_time(wrapped, machine).motion;
+    o.own_mode_in_band = own_blending(pass.gcode) <= R;
+    o.time_programmed = o.own_mode_in_band ? feed::linuxcnc_time(pass.moves, machine).motion : t_wrapped;
+    const bool wrap = !o.own_mode_in_band || t_wrapped < o.time_programmed * faster;
+    if (wrap) o.source_blend = 0.5 * R;
+    o.time_written = wrap ? t_wrapped : o.time_programmed;
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend,
                              .servo_period = options.servo_period};
     const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).
-    if (smoothed < o.time_programmed * (1.0 - 1e-4)) {
+    if (smoothed < o.time_written * faster) {
+        o.source_blend.reset();
         o.time_written = smoothed;
         return o;
     }
     o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
-                         o.time_programmed,
+                         o.time_written,
                          o.source_blend ? fmt::format(" within G64 P{0} Q{0}", *o.source_blend) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
     o.unchanged = true;

@@ -53,9 +53,11 @@ struct PassOutcome {
     double tolerance_used = 0.0;  // R handed to the smoother, mm (0 when unchanged)
     bool unchanged = false;       // kept: no tolerance left, or not faster on the controller
     bool copy_source = false;     // unchanged: write the pass's own input lines
-    // With copy_source and a controller: run them in G64 P<this> Q0 (mm),
-    // because the program's own blending would leave R (io::Pass::source_blend).
+    // With copy_source and a controller: run them in G64 P<this> Q<this>
+    // (mm), because the program's own blending would leave R or runs slower
+    // (io::Pass::source_blend).
     std::optional<double> source_blend = {};
+    bool own_mode_in_band = true;  // the program's own blending for the pass stays within R
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept
