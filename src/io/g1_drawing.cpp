@@ -96,11 +96,18 @@ void g1_polyline(const BSpline& path, double chord, double min_move, const std::
         if (turn <= limit - polyline_corner_deg || turn >= limit) return 0.0;
         return std::max(0.25 * (limit - turn), 1e-3);
     };
+    // Without merging, the pieces are drawn within the whole chord: the
+    // drawing the reader measures a G1 pass's corners on (gcode.cpp).
+    const double piece_chord = min_move > 0.0 ? 0.5 * chord : chord;
     std::vector<Vec3> fine{path.front()};
     for (std::size_t k = 0; k < segments.size(); ++k) {
         const double start = k > 0 ? margin(segments[k - 1], segments[k]) : 0.0;
         const double end = k + 1 < segments.size() ? margin(segments[k], segments[k + 1]) : 0.0;
-        g1_pieces(segments[k], 0.5 * chord, start, end, [&](const Bezier& b) { fine.push_back(b.points.back()); });
+        g1_pieces(segments[k], piece_chord, start, end, [&](const Bezier& b) { fine.push_back(b.points.back()); });
+    }
+    if (!(min_move > 0.0)) {
+        for (std::size_t k = 1; k < fine.size(); ++k) vertex(fine[k]);
+        return;
     }
     // Vertices that stay: real corners of the fine drawing and their neighbours.
     const std::size_t n = fine.size();

@@ -38,7 +38,8 @@ void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
                const std::function<void(const Bezier&)>& piece);
 
 // How the writer draws a whole spline as G1 moves, each vertex after the
-// first: g1_pieces of each Bezier segment within chord / 2 (where two
+// first: g1_pieces of each Bezier segment within chord / 2 (within chord, and
+// nothing merged, when min_move is 0; where two
 // segments meet at a corner that the reader's default break angle would see
 // differently once drawn, over break - polyline_corner_deg, the pieces
 // beside it follow the tangents within a quarter of the corner's margin),
