@@ -1,5 +1,5 @@
 // Feed planning throughput, in vlim (arc-length) samples per second, for
-// wiggly cubic paths of 10^3 .. 10^6 spans (issue 4, section 4).
+// wiggly cubic paths of 10^3 .. 10^6 spans.
 #include <benchmark/benchmark.h>
 
 #include <random>

@@ -1,4 +1,4 @@
-// What a user has today against tpsmooth (issue 5 section 3): OpenCASCADE's
+// What a user has today against tpsmooth: OpenCASCADE's
 // GeomAPI_PointsToBSpline fits the points of each of the five cases within
 // Tol3D = R, in its approximation mode and in its smoothing mode (weights of
 // length, curvature and torsion); tpsmooth's optimal method smooths the same

@@ -1,5 +1,5 @@
 // smooth_optimal on noisy synthetic paths of 10^3 .. 10^6 control points
-// (issue 5 section 4: linear growth, 10^6 under 10 s on one core).
+// (linear growth, 10^6 under 10 s on one core).
 #include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
@@ -30,7 +30,7 @@ void run_optimal(benchmark::State& state, int curvature_rounds) {
     state.counters["certified_mm"] = certified;
     // The result's bending energy: a faster solve must not stop higher.
     state.counters["energy"] = energy;
-    // Peak resident memory of the process so far (issue 5 asks for it): the
+    // Peak resident memory of the process so far: the
     // sizes run in increasing order, so it is this size's peak or an earlier,
     // smaller one's.
     rusage usage{};

@@ -1,4 +1,4 @@
-// Whole programs at scale (issue 6 section 4): a generated G1 finishing
+// Whole programs at scale: a generated G1 finishing
 // raster of 10^4 .. 10^6 lines: parsing (lines/s), smoothing every pass with
 // --jobs 1 and 2 (optimal method, band around the programmed polyline), and
 // writing. Planning (analysis::measure) is left out: it is measured by
@@ -36,7 +36,7 @@ void BM_ProgramParse(benchmark::State& state) {
 
 // One G5.2 NURBS block of n points, each written three times (a cusp, so a
 // corner the reader cuts the block at): the cuts must cost O(n) together,
-// not a copy of the rest of the block at each (issue 6, whole programs).
+// not a copy of the rest of the block at each.
 std::string cusped_nurbs_block(std::size_t n) {
     std::ostringstream out;
     out << "G21 G90 G64 P0.01\nG0 X0 Y0\nG1 F1000 X0 Y0\nG5.2 X0 Y0 P1 L4\n";

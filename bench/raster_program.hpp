@@ -1,6 +1,6 @@
 #pragma once
-// The generated G1 finishing program of the scale benchmarks (issue 6
-// section 4), shared by program_bench and make_raster (which writes it to a
+// The generated G1 finishing program of the scale benchmarks, shared by
+// program_bench and make_raster (which writes it to a
 // file for timing the command line).
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // tpsmooth analyze FILE [--feed F --accel A --jerk J] [--json]: length,
-// curvature, machining time and average feedrate per pass (issue 4).
+// curvature, machining time and average feedrate per pass.
 #include <algorithm>
 #include <iostream>
 #include <optional>

@@ -1,5 +1,5 @@
 // tpsmooth profile FILE [limits] [--dt 0.001] -o profile.csv: the planned
-// motion sampled at a fixed period, t,s,v,a,j,x,y[,z] (issue 4).
+// motion sampled at a fixed period, t,s,v,a,j,x,y[,z].
 #include <iostream>
 
 #include <fmt/core.h>

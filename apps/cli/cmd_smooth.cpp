@@ -304,10 +304,9 @@ int run_smooth(SmoothArgs& args) {
     if (!gcode_in && !args.options.fix_ends) args.options.fix_ends = *method == smooth::Method::optimal;
     // Outside G-code (a spline, CSV or DXF path) the optimal method runs its
     // curvature stage, as `bench` does, so that smooth reproduces a bench
-    // row; G-code programs take the energy stage alone (smooth_pass). Until
-    // session 9 every input took the energy stage, whatever the help said:
-    // case 4 at R = 0.125 came out 17 % *above* its input's average
-    // curvature (0.4316 /mm; the bench row 0.2785).
+    // row (the energy stage alone leaves case 4 at R = 0.125 17 % *above*
+    // its input's average curvature: 0.4316 /mm, the bench row 0.2785);
+    // G-code programs take the energy stage alone (smooth_pass).
     if (!gcode_in && !args.options.curvature_rounds)
         args.options.curvature_rounds = smooth::OptimalOptions{}.curvature_rounds;
     args.metrics.precision = args.options.precision;

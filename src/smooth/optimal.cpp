@@ -487,7 +487,7 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
     // and time on the rows where it matters most. When written: curvature
     // on 13 of the 15 bench rows, case 3 at R = 0.125 3.3399 -> 3.4789 s,
     // case 4 at R = 0.125 24.3 -> 12.6 %, case 1 at R = 0.125 5.62 -> 5.10 %,
-    // below OCCT's smoothing (5.21 %). Session 8, the code of then: average
+    // below OCCT's smoothing (5.21 %). Measured earlier with this code: average
     // curvature higher on 11 rows (by up to 5.4 %, case 3 at R = 0.25
     // 0.009580 vs 0.009086 /mm; case 1 at R = 0.125 0.029293 vs 0.029034),
     // lower on case 4 at R = 0.125 / 0.25; planned time higher on case 3 at

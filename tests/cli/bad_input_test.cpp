@@ -42,7 +42,7 @@ std::vector<BadCase> load_cases() {
 
 TEST(BadInput, TableHasCasesForEveryFormat) {
     const auto cases = load_cases();
-    EXPECT_GE(cases.size(), 40u);  // issue 8: at least 40 malformed files
+    EXPECT_GE(cases.size(), 40u);  // at least 40 malformed files
     for (const char* ext : {".json", ".csv", ".ngc", ".dxf"}) {
         EXPECT_GE(std::count_if(cases.begin(), cases.end(),
                                 [&](const BadCase& c) { return fs::path(c.file).extension() == ext; }),

@@ -1,4 +1,4 @@
-// The command line contract of issue 2: info, eval, convert, exit statuses.
+// The command line contract: info, eval, convert, exit statuses.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -165,7 +165,7 @@ TEST(Cli, SmoothCurvatureRoundStepsSelectsInexactRounds) {
 
 TEST(Cli, SmoothOfOnePathRunsTheCurvatureStageAsBenchDoes) {
     // A spline file with --method optimal runs the 40 curvature rounds by
-    // default, as the help and bench say (until session 9 it ran the energy
+    // default, as the help and bench say (it once ran the energy
     // stage alone: case 4 at R = 0.125 ended 17 % above its input's average
     // curvature, 0.4316 /mm, where its bench row has 0.2785); a G-code
     // program keeps the energy stage alone.

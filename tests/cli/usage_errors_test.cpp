@@ -1,4 +1,4 @@
-// Command-line mistakes (issue 8, section 5), table-driven through the real
+// Command-line mistakes table-driven through the real
 // binary: an unknown flag or subcommand, a value that is not a number, a
 // missing argument or required option, a number <= 0, infinite or NaN where
 // a positive finite one is needed -- for every subcommand that takes them.

@@ -1,4 +1,4 @@
-// analyze and profile through the real binary (issue 4, section 2).
+// analyze and profile through the real binary.
 #include <gtest/gtest.h>
 
 #include <fmt/core.h>

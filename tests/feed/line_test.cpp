@@ -1,5 +1,5 @@
 // Straight lines rest to rest: the closed-form time-optimal 7-segment time
-// (issue 4 sections 1 and 4; reference times from DESIGN.md "Feed planning").
+// (reference times from DESIGN.md "Feed planning").
 #include <gtest/gtest.h>
 
 #include <algorithm>

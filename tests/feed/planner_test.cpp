@@ -1,5 +1,5 @@
 // The planner on curved paths: cruise on arcs, bounds on random paths,
-// the acceleration-only lower bound, continuity (issue 4, section 4).
+// the acceleration-only lower bound, continuity.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Jerk-limited ramps and segments against closed forms (issue 4, section 1).
+// Jerk-limited ramps and segments against closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -423,7 +423,7 @@ TEST(GcodeWriter, ThreeDPolylineAroundATightKinkHasCornersOfAtMostTenDegrees) {
     EXPECT_EQ(read(out, ReadOptions{.break_angle_deg = 10}).passes.size(), 1u);
 }
 
-// Found by the gcode fuzz target (session 10): a G1 move to X402482 and a G5
+// Found by the gcode fuzz target: a G1 move to X402482 and a G5
 // from there whose first control point offset (0.87, -0.22) starts it along
 // the move, but which reverses within 4e-7 mm of its start (the rest of it
 // runs back 402 480 mm). Read as one pass (14 degrees between the move and
@@ -563,7 +563,7 @@ TEST(GcodeBadInput, MessagesNameTheProblemAndPosition) {
     expect_error("X1 Y1\n", "t.ngc:1:1: error: axis words without a motion mode, expected G0, G1, G2, G3 or G5 first");
 }
 
-TEST(GcodeBadInput, Issue2ArcRadiusMismatch) {
+TEST(GcodeBadInput, ArcRadiusMismatch) {
     // r1 = 10.015, r2 = 9.985: |r1 - r2| = 0.03 mm > 0.0283 mm and 0.3 % > 0.1 %:
     // LinuxCNC 2.9's rs274 rejects this very line (checked by hand).
     expect_error("G21 G90\nG0 X0 Y0 Z0\nG2 X20 Y0 I10.015 J0 F100\n",

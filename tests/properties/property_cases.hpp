@@ -1,5 +1,5 @@
 #pragma once
-// Case counts of the property suite (issue 8, section 3): every property runs
+// Case counts of the property suite: every property runs
 // a fixed, seeded number of cases, counts the ones it checked, and records
 // the count (gtest XML property "cases", and a "[cases]" line on stdout).
 //

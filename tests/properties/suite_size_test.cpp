@@ -1,4 +1,4 @@
-// The property suite's size (issue 8: at least 10^4 seeded cases in total).
+// The property suite's size (at least 10^4 seeded cases in total).
 #include <gtest/gtest.h>
 
 #include "properties/property_cases.hpp"

@@ -1,5 +1,5 @@
 // The optimal method's curvature stage on the bench rows it used to lose
-// (issue 5: below the paper's method in average curvature AND planned time on
+// (below the paper's method in average curvature AND planned time on
 // every case x R), judged against the paper's method run on the same input
 // here, plus determinism, the time rule and its options.
 #include <gtest/gtest.h>
@@ -68,7 +68,7 @@ TEST(OptimalCurvature, ZigZagAtTheWideBandBeatsThePaper) {
 }
 
 TEST(OptimalCurvature, NoisyLineLosesNinetyNinePercent) {
-    // Issue 5: on the noisy line at R = 0.25 the average curvature falls by
+    // On the noisy line at R = 0.25 the average curvature falls by
     // at least 99 % (measured 99.01 %; 98.67 % with 12 rounds).
     const BSpline in = cases::paper_cases()[4].path;
     const auto res = smooth_optimal(in, {.tolerance = 0.25});
@@ -99,7 +99,7 @@ TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
 }
 
 TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
-    // Issue 5 on all 15 rows (5 cases x R = 0.025, 0.125, 0.25), centred
+    // All 15 rows (5 cases x R = 0.025, 0.125, 0.25), centred
     // rounds (the default) and inexact rounds of 4 steps: measured margins
     // >= 0.7 % in average curvature and >= 0.1 % in planned time (inexact,
     // case 1 at R = 0.025: 1.7930 s vs 1.7993 s).
@@ -112,7 +112,7 @@ TEST(OptimalCurvature, CentredRoundsSaveMoreCurvatureThanInexactOnes) {
     // Why centred rounds are the default: on case 3 at R = 0.25 the inexact
     // rounds' average is 5.4 % higher (measured 0.00958 vs 0.00909 /mm) and
     // at R = 0.125 they machine 1.9 % slower (3.4505 vs 3.3866 s). Since the
-    // pruned dual bound (session 7) case 4, the row this test used to take,
+    // pruned dual bound, case 4, the row this test used to take,
     // goes the other way at R = 0.25 (inexact 0.2369 vs 0.2415 /mm; before
     // it, 0.2622 vs 0.2414) and is level at R = 0.125 (0.2782 vs 0.2785).
     const Row centred = bench_row(2, 0.25, 0);

@@ -1,5 +1,5 @@
 // Properties of smooth_optimal on 1000 seeded random 2-D and 3-D splines
-// (issue 5 section 5): certified deviation <= R, confirmed by an independent
+// certified deviation <= R, confirmed by an independent
 // dense sampling; objective (energy, or mean curvature after the curvature
 // stage) not above the input's; bitwise determinism.
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@ namespace {
 
 using namespace tpsmooth;
 
-constexpr int cases = 1000;  // issue 5: at least 1000
+constexpr int cases = 1000;  // at least 1000
 
 struct Case {
     BSpline spline;

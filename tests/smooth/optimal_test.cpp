@@ -1,4 +1,4 @@
-// smooth_optimal on named cases: the noisy line of issue 5, the tightness of
+// smooth_optimal on named cases: the noisy line, the tightness of
 // the certificate, end conditions, 3-D passes and bad options.
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ using namespace tpsmooth;
 using smooth::OptimalOptions;
 using smooth::smooth_optimal;
 
-// Issue 5's noisy line: a cubic through 39 points 1 mm apart on the x axis,
+// The noisy line: a cubic through 39 points 1 mm apart on the x axis,
 // two adjacent ones lifted by 0.3 mm (41 control points).
 BSpline noisy_line() {
     std::vector<Vec3> pts;
@@ -32,9 +32,9 @@ double reduction(const BSpline& before, const BSpline& after) {
     return 1.0 - curvature_stats(after).average / curvature_stats(before).average;
 }
 
-TEST(SmoothOptimal, NoisyLineIssue5Reductions) {
+TEST(SmoothOptimal, NoisyLineReductions) {
     // Given the noisy line; when smoothed with the plain energy and fixed
-    // ends; then the average curvature falls as issue 5 measured with the
+    // ends; then the average curvature falls as measured with the
     // constraint on D's curve (98.9 % at R = 0.25), and it grows with R.
     const BSpline in = noisy_line();
     ASSERT_EQ(in.size(), 41u);
@@ -47,11 +47,11 @@ TEST(SmoothOptimal, NoisyLineIssue5Reductions) {
         EXPECT_GT(red, last);
         last = red;
     }
-    EXPECT_GE(last, 0.988);  // issue 5: 98.9 % with dense samples of D
+    EXPECT_GE(last, 0.988);  // 98.9 % with dense samples of D
 }
 
 TEST(SmoothOptimal, NoisyLineBeatsControlPointDiscs) {
-    // Issue 5: discs on D's control points (|Delta_i| <= R) reach only 69 %.
+    // Discs on D's control points (|Delta_i| <= R) reach only 69 %.
     // The curve constraint must do clearly better at R = 0.25.
     const auto res = smooth_optimal(noisy_line(), {.tolerance = 0.25});
     EXPECT_GT(reduction(noisy_line(), res.path), 0.9);
@@ -67,7 +67,7 @@ TEST(SmoothOptimal, NoisyLineBeatsControlPointDiscs) {
 TEST(SmoothOptimal, LineWithOneBumpUsesTheBand) {
     // Given a straight line with one 0.5 mm bump and R = 0.1; then the bump
     // cannot be removed, so the optimum touches the band: the sampled
-    // deviation reaches at least 90 % of R (issue 5's tightness test).
+    // deviation reaches at least 90 % of R.
     std::vector<Vec3> pts;
     for (int i = 0; i < 21; ++i) pts.emplace_back(2.0 * i, i == 10 ? 0.5 : 0.0, 0.0);
     const BSpline in = interpolate_cubic(pts);

@@ -1,5 +1,5 @@
 #pragma once
-// The optimizing smoother (issue 5): moves the control points to minimize a
+// The optimizing smoother: moves the control points to minimize a
 // curvature energy while the difference spline D = Q - P stays within R,
 // and proves the band with the convex hull bound. Works in 2-D and 3-D.
 //
