@@ -44,6 +44,8 @@ add_library(tpsmooth::tpsmooth ALIAS tpsmooth)
 target_include_directories(tpsmooth PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Internals (src/**.hpp): the library's own, and the tests' through their private path.
+target_include_directories(tpsmooth PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(tpsmooth
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::DXFLIB)

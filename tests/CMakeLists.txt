@@ -4,7 +4,7 @@ include(GoogleTest)
 file(GLOB_RECURSE TPSMOOTH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(tpsmooth_tests ${TPSMOOTH_TEST_SOURCES})
 target_link_libraries(tpsmooth_tests PRIVATE tpsmooth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(tpsmooth_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(tpsmooth_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
 # Tests of the command line run the real binary on files in tests/data.
 target_compile_definitions(tpsmooth_tests PRIVATE
   TPSMOOTH_CLI="$<TARGET_FILE:tpsmooth_cli>"

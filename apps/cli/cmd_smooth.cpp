@@ -239,6 +239,8 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     const std::size_t budget = args.max_memory_mib << 20;
     io::ReadOptions read = args.input.read;
     read.max_pass_moves = std::max<std::size_t>(1, budget / bytes_per_move);
+    // A line that control flow runs is held until its block ends (a few hundred bytes each).
+    read.max_expanded_lines = std::max<std::size_t>(10000, budget / 256);
 
     std::vector<PassReport> reports;
     Progress progress(::isatty(STDERR_FILENO) != 0);
@@ -254,6 +256,14 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
             [&](io::GcodeItem&& item) {
                 if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
                     pipeline.submit({}, [&writer, text = std::move(v->text)] { writer.verbatim(text); });
+                    return;
+                }
+                if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
+                    pipeline.submit({}, [&writer, begin = std::move(*e)] { writer.expansion_begin(begin); });
+                    return;
+                }
+                if (std::holds_alternative<io::ExpansionEnd>(item)) {
+                    pipeline.submit({}, [&writer] { writer.expansion_end(); });
                     return;
                 }
                 const std::size_t index = passes++;

@@ -37,6 +37,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <istream>
 #include <memory>
 #include <numbers>
@@ -48,9 +49,11 @@
 #include "tpsmooth/bspline/arc.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
+#include "io/gcode/control_flow.hpp"
+#include "io/gcode/parameters.hpp"
 #include "tpsmooth/io/detail/g1_drawing.hpp"
-#include "tpsmooth/io/detail/gcode_codes.hpp"
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/codes.hpp"
+#include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/detail/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -82,13 +85,21 @@ constexpr int mode_nurbs = 52;
 constexpr int mode_nurbs_end = 53;
 constexpr int mode_cancel = 800;
 
+// Canned cycles (G73 G74 G76 G81-G89), probing (G38.2-G38.5) and
+// spindle-synchronized motion (G33, G33.1): copied, their end tracked.
+bool is_cycle(int c) { return c == 730 || c == 740 || (c >= 810 && c <= 890 && c % 10 == 0); }
+bool is_probe(int c) { return c >= 382 && c <= 385; }
+bool is_copied_motion(int c) { return is_cycle(c) || is_probe(c) || c == 330 || c == 331 || c == 760; }
+
 struct Piece {
     bool is_line = true;
     Vec3 start;
     Vec3 end;
     std::optional<BSpline> spline;  // arcs and G5/G5.1/G5.2 pieces
     bool arc = false;               // G2/G3: `spline` is within tol::arc_to_cubic of the arc
-    std::optional<Arc> arc_geometry;  // G2/G3: the arc itself
+    std::optional<Arc> arc_geometry;  // G2/G3: the arc itself, in its plane's frame (first, second, normal axis)
+    Vec3 arc_center = Vec3::Zero();   // G2/G3: its centre at the start's height, and its axis (sense of turning)
+    Vec3 arc_axis = Vec3::UnitZ();
 };
 
 // Turning angle in degrees from direction a to direction b; 180 when either
@@ -234,8 +245,7 @@ BSpline pinned_ends(const BSpline& s, const Vec3& start, const Vec3& end) {
 
 class GcodeLineReader::Reader {
 public:
-    Reader(const std::string& file, const ReadOptions& options, std::function<void(GcodeItem&&)> emit)
-        : file_(file), options_(options), emit_(std::move(emit)) {}
+    Reader(const std::string& file, const ReadOptions& options, std::function<void(GcodeItem&&)> emit);
 
     void line(std::string_view text);
     void finish();
@@ -261,7 +271,34 @@ private:
     }
 
     void process(std::string_view text);
-    void verbatim(std::string_view text) { emit_(GcodeItem{VerbatimLine{std::string(text)}}); }
+    template <class Item>
+    void out(Item&& item) {
+        if (expanding_) {
+            unit_items_.emplace_back(std::in_place_type<std::decay_t<Item>>, std::forward<Item>(item));
+        } else {
+            emit_(GcodeItem{std::forward<Item>(item)});
+        }
+    }
+    void verbatim(std::string_view text) { out(VerbatimLine{std::string(text)}); }
+    // A line as the program runs it: lexed with the parameters, its settings
+    // applied; `expanded`: run by control flow, written with its values.
+    void run_line(std::string_view text, bool expanded);
+    // O-word blocks at the top level: gathered whole, then run.
+    void gather(std::string_view text);
+    void run_unit();
+    std::optional<detail::Value> computed_parameter(int number) const;
+    std::optional<detail::Value> computed_parameter(const std::string& name) const;
+    std::string expanded_text(std::string_view text, const LexedLine& line);
+    void apply_settings(const LexedLine& line);
+    // The axes named stop being known (until programmed absolutely again).
+    void forget_position(bool x, bool y, bool z) {
+        const bool axes[3] = {x, y, z};
+        for (std::size_t a = 0; a < 3; ++a)
+            if (axes[a]) unknown_since_[a] = line_number_;
+        g5_mirror_.reset();
+    }
+    void settle_g10(const std::array<const Word*, 26>& w);
+    void copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w);
     void hold(std::string_view text) {
         if (run_.open) {
             pending_.emplace_back(text);
@@ -279,7 +316,6 @@ private:
     void add_parts(std::vector<BSpline> parts, bool feed_word, std::size_t first_line);
     double scale() const { return inch_ ? mm_per_inch : 1.0; }
     Vec3 target(const std::array<const Word*, 26>& w) const;
-    void require_known_start(int column) const;
     void require_feed(int column) const;
     // The word of G code `code10` on the line being read (g_codes_), or null.
     const Word* g_word(int code10) const {
@@ -329,6 +365,28 @@ private:
     feed::PathMode path_mode_ = feed::PathMode::blend;
     double blend_p_ = -1.0;  // G64 P and Q as written (program units); < 0: not given
     double blend_q_ = -1.0;
+    // Parameters and O-word control flow.
+    detail::Parameters params_;
+    std::unique_ptr<detail::ControlFlow> flow_;
+    enum class Gathering { none, definition, unit } gathering_ = Gathering::none;
+    std::vector<detail::SourceLine> gathered_;
+    std::string gather_name_, gather_close_;  // the O-word that ends what is gathered
+    bool expanding_ = false;     // running a unit: items go to unit_items_
+    bool unit_runtime_ = false;  // the unit computed a value only the machine knows
+    std::vector<GcodeItem> unit_items_;
+    std::map<std::string, int> unit_settings_;  // parameters a unit set that outlive it: name or #n
+    // Modal state that moves the program's coordinates without motion.
+    int coordinate_system_ = 540;
+    bool tool_offset_ = false;      // G43 in force
+    bool compensation_ = false;     // G41/G42 in force: moves copied
+    bool inverse_time_ = false;     // G93: moves copied
+    bool retract_to_r_ = false;     // G99 (else G98)
+    double cycle_r_ = 0.0;          // canned cycles' sticky R, mm
+    bool cycle_r_known_ = false;
+    double cycle_old_z_ = 0.0;      // Z when the cycle began, mm
+    bool feed_runtime_ = false;     // F known only when the program runs
+    std::vector<std::string> nurbs_lines_;  // the G5.2 block's own lines
+    bool nurbs_copied_ = false;             // weighted, or with values known only when it runs
     // Per-line scratch, kept to reuse its storage (no allocation per line).
     LexedLine line_;
     std::vector<std::pair<int, const Word*>> g_codes_;
@@ -347,11 +405,242 @@ void GcodeLineReader::Reader::line(std::string_view text) {
     if (!any_text_) {
         for (const char c : text) any_text_ = any_text_ || (c != ' ' && c != '\t' && c != '\r');
     }
-    process(text);
+    if (ended_) {
+        verbatim(text);
+        return;
+    }
+    if (gathering_ != Gathering::none) {
+        gather(text);
+        return;
+    }
+    if (const auto o = detail::lex_oword(text, file_, line_number_); o && !o->keyword.empty()) {
+        const std::string& kw = o->keyword;
+        close_run();
+        gathered_.assign(1, detail::SourceLine{std::string(text), line_number_});
+        gather_name_ = o->name;
+        if (kw == "call") {
+            run_unit();
+            return;
+        }
+        if (kw == "sub" || kw == "while" || kw == "do" || kw == "if" || kw == "repeat") {
+            gathering_ = kw == "sub" ? Gathering::definition : Gathering::unit;
+            gather_close_ = kw == "sub" ? "endsub" : kw == "while" ? "endwhile" : kw == "do" ? "while"
+                          : kw == "if" ? "endif" : "endrepeat";
+            if (kw == "sub") verbatim(text);
+            return;
+        }
+        fail(o->column, fmt::format("o{} {} without its opening block, expected the block's own O-word first", o->name,
+                                    kw));
+    }
+    run_line(text, false);
+}
+
+GcodeLineReader::Reader::Reader(const std::string& file, const ReadOptions& options,
+                                std::function<void(GcodeItem&&)> emit)
+    : file_(file), options_(options), emit_(std::move(emit)) {
+    params_.computed_number = [this](int n) { return computed_parameter(n); };
+    params_.computed_name = [this](const std::string& name) { return computed_parameter(name); };
+    params_.set_named("_value", {});
+    params_.set_named("_value_returned", {});
+    detail::ControlFlow::Hooks hooks;
+    hooks.run = [this](const detail::SourceLine& l) {
+        line_number_ = l.number;
+        if (!ended_) run_line(l.text, true);
+    };
+    hooks.evaluate = [this](const detail::SourceLine& l) {
+        line_number_ = l.number;
+        return detail::lex_line(l.text, file_, l.number, &params_);
+    };
+    hooks.control = [this](const detail::SourceLine& l) {
+        line_number_ = l.number;
+        if (ended_) return;
+        std::string_view t = l.text;
+        while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.remove_prefix(1);
+        const std::string comment = "; " + std::string(t);
+        detail::lex_line(comment, file_, l.number, line_);
+        process(comment);
+    };
+    flow_ = std::make_unique<detail::ControlFlow>(file_, params_, options_.max_expanded_lines, std::move(hooks));
+}
+
+std::optional<detail::Value> GcodeLineReader::Reader::computed_parameter(int n) const {
+    if (n < 5420 || n > 5428) return std::nullopt;
+    const int a = n - 5420;
+    if (a >= 3) return detail::Value{0.0, true};  // A B C U V W: not followed
+    return detail::Value{pos_[a] / scale(), unknown_since_[static_cast<std::size_t>(a)] != 0};
+}
+
+std::optional<detail::Value> GcodeLineReader::Reader::computed_parameter(const std::string& name) const {
+    const auto known = [](double v) { return detail::Value{v, false}; };
+    if (name == "_x" || name == "_y" || name == "_z") return computed_parameter(5420 + (name[1] - 'x'));
+    if (name == "_metric") return known(inch_ ? 0.0 : 1.0);
+    if (name == "_imperial") return known(inch_ ? 1.0 : 0.0);
+    if (name == "_absolute") return known(incremental_ ? 0.0 : 1.0);
+    if (name == "_incremental") return known(incremental_ ? 1.0 : 0.0);
+    if (name == "_ijk_absolute_mode") return known(arc_absolute_ ? 1.0 : 0.0);
+    if (name == "_plane") return known(static_cast<double>(plane_ == 170 ? 170 : plane_ == 180 ? 180 : 190));
+    if (name == "_call_level") return known(static_cast<double>(params_.call_level()));
+    if (name == "_feed") return detail::Value{feed_.value_or(0.0), feed_runtime_};
+    if (name == "_vmajor") return known(2.0);
+    if (name == "_vminor") return known(9.0);
+    static const char* const machine[] = {
+        "_line", "_motion_mode", "_ccomp", "_inverse_time", "_units_per_minute", "_units_per_rev",
+        "_coord_system", "_tool_offset", "_retract_r_plane", "_retract_old_z", "_spindle_rpm_mode",
+        "_spindle_css_mode", "_lathe_diameter_mode", "_lathe_radius_mode", "_spindle_on", "_spindle_cw", "_mist",
+        "_flood", "_speed_override", "_feed_override", "_adaptive_feed", "_feed_hold", "_rpm", "_a", "_b", "_c",
+        "_u", "_v", "_w", "_current_tool", "_current_pocket", "_selected_tool", "_selected_pocket", "_task",
+        "_remap_level"};
+    for (const char* m : machine)
+        if (name == m) return detail::Value{0.0, true};
+    return std::nullopt;
+}
+
+void GcodeLineReader::Reader::apply_settings(const LexedLine& line) {
+    for (const detail::Assignment& a : line.assignments) {
+        const bool persists = a.target.name.empty()
+                                  ? (a.target.number > 30 || params_.call_level() == 0)
+                                  : (detail::Parameters::is_global(a.target.name) || params_.call_level() == 0);
+        if (a.target.name.empty()) {
+            if (a.target.number >= 5400 && !a.target.runtime) {
+                fail(a.column, fmt::format("parameter #{} is set by the machine, expected a parameter below #5400",
+                                           a.target.number));
+            }
+            if (a.target.runtime) {
+                params_.forget_all();  // which one is known only when the program runs
+                unit_runtime_ = unit_runtime_ || expanding_;
+                continue;
+            }
+            params_.set_number(a.target.number, a.value);
+            if (expanding_ && persists) unit_settings_[fmt::format("#{}", a.target.number)] = a.target.number;
+        } else {
+            if (computed_parameter(a.target.name)) {
+                fail(a.column, fmt::format("parameter #<{}> is read-only, expected a parameter of the program's own",
+                                           a.target.name));
+            }
+            params_.set_named(a.target.name, a.value);
+            if (expanding_ && persists) unit_settings_["#<" + a.target.name + ">"] = 0;
+        }
+    }
+}
+
+// The line with every computed value written as a number and its settings
+// left out (the unit's lasting ones are written once after it).
+std::string GcodeLineReader::Reader::expanded_text(std::string_view text, const LexedLine& line) {
+    struct Span {
+        std::size_t begin, end;
+        std::string with;
+    };
+    std::vector<Span> spans;
+    for (const Word& w : line.words) {
+        if (!w.computed) continue;
+        if (w.runtime) unit_runtime_ = true;
+        spans.push_back({w.begin, w.end, std::string(1, w.letter) + detail::format_number(w.value, 8)});
+    }
+    for (const detail::Assignment& a : line.assignments) {
+        if (a.value.runtime) unit_runtime_ = true;
+        spans.push_back({a.begin, a.end, ""});
+    }
+    std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.begin < b.begin; });
+    std::string out;
+    std::size_t at = 0;
+    for (const Span& sp : spans) {
+        out.append(text.substr(at, sp.begin - at));
+        out.append(sp.with);
+        at = sp.end;
+    }
+    out.append(text.substr(at));
+    while (!out.empty() && (out.back() == ' ' || out.back() == '\t')) out.pop_back();
+    return out;
+}
+
+void GcodeLineReader::Reader::run_line(std::string_view text, bool expanded) {
+    detail::lex_line(text, file_, line_number_, line_, &params_);
+    if (!expanded || !line_.computed) {
+        apply_settings(line_);
+        process(text);
+        return;
+    }
+    const std::string plain = expanded_text(text, line_);
+    apply_settings(line_);
+    if (plain.find_first_not_of(" \t") == std::string::npos) return;  // only settings: written after the unit
+    detail::lex_line(plain, file_, line_number_, line_, &params_);
+    line_.assignments.clear();
+    process(plain);
+}
+
+void GcodeLineReader::Reader::gather(std::string_view text) {
+    gathered_.push_back(detail::SourceLine{std::string(text), line_number_});
+    if (gathering_ == Gathering::definition) verbatim(text);
+    const auto o = detail::lex_oword(text, file_, line_number_);
+    if (!o || o->name != gather_name_ || o->keyword != gather_close_) return;
+    if (gathering_ == Gathering::unit) {
+        gathering_ = Gathering::none;
+        run_unit();
+        return;
+    }
+    gathering_ = Gathering::none;
+    auto block = std::make_shared<const detail::Block>(std::move(gathered_), file_);
+    gathered_.clear();
+    flow_->define(gather_name_, block, 1, block->lines().size() - 1);
+}
+
+void GcodeLineReader::Reader::run_unit() {
+    auto block = std::make_shared<const detail::Block>(std::move(gathered_), file_);
+    gathered_.clear();
+    const int last_line = line_number_;
+    close_run();
+    expanding_ = true;
+    unit_runtime_ = false;
+    unit_items_.clear();
+    unit_settings_.clear();
+    bool runtime_flow = false;
+    try {
+        flow_->run(block);
+    } catch (const detail::RuntimeFlow&) {
+        runtime_flow = true;
+    }
+    line_number_ = last_line;
+    close_run();
+    expanding_ = false;
+    const auto& lines = block->lines();
+    if (runtime_flow) {
+        // Which way it goes is known only on the machine: nothing after it
+        // is known until programmed again.
+        params_.forget_all();
+        unknown_since_ = {lines.front().source.number, lines.front().source.number, lines.front().source.number};
+        feed_runtime_ = true;
+    }
+    std::vector<std::string> settings;
+    for (const auto& [name, number] : unit_settings_) {
+        const detail::Value v = number > 0 ? params_.number(number) : *params_.named(name.substr(2, name.size() - 3));
+        if (v.runtime) unit_runtime_ = true;
+        settings.push_back(fmt::format("{}={}", name, detail::format_number(v.number, 10)));
+    }
+    if (runtime_flow || unit_runtime_) {
+        // Copied as it is: what it runs depends on the machine.
+        for (const auto& l : lines) emit_(GcodeItem{VerbatimLine{l.source.text}});
+        unit_items_.clear();
+        return;
+    }
+    ExpansionBegin begin;
+    for (const auto& l : lines) begin.source.push_back(l.source.text);
+    begin.first_line = static_cast<std::size_t>(lines.front().source.number);
+    begin.last_line = static_cast<std::size_t>(lines.back().source.number);
+    emit_(GcodeItem{std::move(begin)});
+    for (GcodeItem& item : unit_items_) emit_(std::move(item));
+    unit_items_.clear();
+    for (const std::string& setting : settings) emit_(GcodeItem{VerbatimLine{setting}});
+    emit_(GcodeItem{ExpansionEnd{}});
 }
 
 void GcodeLineReader::Reader::finish() {
     if (!any_text_) throw ParseError(file_, 1, 1, "empty file, expected G-code");
+    if (gathering_ != Gathering::none) {
+        const auto o = detail::lex_oword(gathered_.front().text, file_, gathered_.front().number);
+        throw ParseError(file_, gathered_.front().number, o->column,
+                         fmt::format("o{} {} not closed, expected o{} {} after it", o->name, o->keyword, o->name,
+                                     gather_close_));
+    }
     if (in_nurbs_) {
         throw ParseError(file_, nurbs_line_, nurbs_column_,
                          "G5.2 NURBS block not closed, expected G5.3 after its control points");
@@ -400,7 +689,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         pass.moves = std::move(run_.moves);
         pass.lead_in = std::move(run_.lead_in);
         if (run_.copyable) pass.source_lines = std::move(run_.source);
-        emit_(GcodeItem{std::move(pass)});
+        out(std::move(pass));
     }
     run_ = Run{};
     for (const std::string& line : pending_) verbatim(line);
@@ -433,12 +722,14 @@ void GcodeLineReader::Reader::check_word_uses(const std::array<const Word*, 26>&
     if (const Word* h = word('H'); h && !has_g(430) && !has_g(432)) {  // "H word with no G43 or G76 to use it"
         fail(h->column, "H word without G43 or G43.2, expected H (the tool length offset's tool) only beside them");
     }
-    if (const Word* d = word('D'); d && !has_g(960)) {  // "D word with no ... G96 to use it"
-        fail(d->column, "D word without G96, expected D (the maximum spindle speed) only beside G96 (cutter "
-                        "compensation is not supported)");
+    const bool compensation_code = has_g(410) || has_g(411) || has_g(420) || has_g(421);
+    if (const Word* d = word('D'); d && !has_g(960) && !compensation_code) {  // "D word with no G41 ... G96 to use it"
+        fail(d->column, "D word without G41, G42 or G96, expected D (a tool or the maximum spindle speed) only "
+                        "beside them");
     }
-    if (const Word* l = word('L'); l && !m66 && !in_nurbs_ && motion_code != mode_nurbs) {
-        fail(l->column, "L word without G5.2 or M66, expected L (an order or a wait mode) only with them");
+    const bool cycle = is_cycle(motion_code) || (motion_code == mode_none && is_cycle(motion_));
+    if (const Word* l = word('L'); l && !m66 && !in_nurbs_ && motion_code != mode_nurbs && !has_g(100) && !cycle) {
+        fail(l->column, "L word without G5.2, G10, a canned cycle or M66, expected L only with them");
     }
     if (const Word* g4 = g_word(40)) {  // "Dwell time missing with G4"
         const Word* p = word('P');
@@ -461,45 +752,68 @@ void GcodeLineReader::Reader::require_feed(int column) const {
     }
 }
 
-void GcodeLineReader::Reader::require_known_start(int column) const {
-    const char axes[3] = {'X', 'Y', 'Z'};
-    for (int a = 0; a < 3; ++a) {
-        if (unknown_since_[static_cast<std::size_t>(a)] != 0) {
-            fail(column, fmt::format("feed move from an unknown {} position (not programmed since the G28/G30/G53 "
-                                     "on line {}), expected a G0 or G1 to a known {} first",
-                                     axes[a], unknown_since_[static_cast<std::size_t>(a)], axes[a]));
-        }
-    }
+namespace {
+
+// An arc plane as RS274NGC orders it: its first, second and normal axis
+// (G17: X Y Z, G18: Z X Y, G19: Y Z X, each a rotation of X Y Z, so that
+// G2 is clockwise seen from the normal's positive side in all three), the
+// offset letters of the first and second axis, and the one it refuses.
+struct ArcPlane {
+    std::array<int, 3> axis;
+    char first, second, refused;
+    const char* name;
+};
+
+ArcPlane arc_plane(int plane) {
+    if (plane == 180) return {{2, 0, 1}, 'K', 'I', 'J', "XZ plane (G18)"};
+    if (plane == 190) return {{1, 2, 0}, 'J', 'K', 'I', "YZ plane (G19)"};
+    return {{0, 1, 2}, 'I', 'J', 'K', "XY plane (G17)"};
 }
 
-Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end, int column) const {
+// A point in the plane's frame (first, second, normal) and back.
+Vec3 to_plane(const ArcPlane& pl, const Vec3& p) { return {p[pl.axis[0]], p[pl.axis[1]], p[pl.axis[2]]}; }
+Vec3 from_plane(const ArcPlane& pl, const Vec3& q) {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[pl.axis[static_cast<std::size_t>(k)]] = q[k];
+    return p;
+}
+
+}  // namespace
+
+Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*, 26>& w, const Vec3& end_xyz,
+                                         int column) const {
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
     const std::string name = g_name(mode);
-    if (plane_ != 170) {
-        fail(column, fmt::format("unsupported {} in plane {} (arcs outside the XY plane), expected G17 arcs", name,
-                                 g_name(plane_)));
-    }
-    const bool ijk = word('I') || word('J') || word('K');
+    const ArcPlane pl = arc_plane(plane_);
+    const char fi = pl.first, se = pl.second;
+    const bool ijk = word(fi) || word(se);
     if (!ijk && !word('R')) {
-        fail(column, fmt::format("missing arc centre for {}: none of I J R given, expected I and J (centre) or R "
-                                 "(radius)", name));
+        fail(column, fmt::format("missing arc centre for {}: none of {} {} R given, expected {} and {} (centre) or R "
+                                 "(radius)", name, fi, se, fi, se));
     }
-    if (ijk && word('R')) fail(word('R')->column, fmt::format("{} with both R and I/J, expected one of them", name));
-    if (word('K')) fail(word('K')->column, fmt::format("K word with {} in the XY plane (G17), expected I and J", name));
-    const Vec3 start = pos_;
+    if (ijk && word('R')) {
+        fail(word('R')->column, fmt::format("{} with both R and {}/{}, expected one of them", name, fi, se));
+    }
+    if (word(pl.refused)) {
+        fail(word(pl.refused)->column, fmt::format("{} word with {} in the {}, expected {} and {}", pl.refused, name,
+                                                   pl.name, fi, se));
+    }
+    // Worked in the plane's frame: x, y the plane's axes, z its normal.
+    const Vec3 start = to_plane(pl, pos_);
+    const Vec3 end = to_plane(pl, end_xyz);
     const double s = scale();
     Vec3 center = start;
     if (ijk) {
         if (arc_absolute_) {
-            if (!word('I') || !word('J')) {
-                fail(column, fmt::format("missing {} word in absolute centre arc (G90.1), expected both I and J",
-                                         word('I') ? 'J' : 'I'));
+            if (!word(fi) || !word(se)) {
+                fail(column, fmt::format("missing {} word in absolute centre arc (G90.1), expected both {} and {}",
+                                         word(fi) ? se : fi, fi, se));
             }
-            center.x() = word('I')->value * s;
-            center.y() = word('J')->value * s;
+            center.x() = word(fi)->value * s;
+            center.y() = word(se)->value * s;
         } else {
-            center.x() += word('I') ? word('I')->value * s : 0.0;
-            center.y() += word('J') ? word('J')->value * s : 0.0;
+            center.x() += word(fi) ? word(fi)->value * s : 0.0;
+            center.y() += word(se) ? word(se)->value * s : 0.0;
         }
     } else {
         const Vec3 chord(end.x() - start.x(), end.y() - start.y(), 0.0);
@@ -567,16 +881,93 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
     const Arc arc{center, r1, a0, sweep, start.z(), end.z()};
     Piece piece;
     piece.is_line = false;
-    piece.start = start;
-    piece.end = end;
+    piece.start = pos_;
+    piece.end = end_xyz;
     try {
-        piece.spline = pinned_ends(arc_to_cubic(arc, tol::arc_to_cubic, 3), start, end);
+        const BSpline in_plane = arc_to_cubic(arc, tol::arc_to_cubic, 3);
+        std::vector<Vec3> points;
+        points.reserve(in_plane.control_points().size());
+        for (const Vec3& q : in_plane.control_points()) points.push_back(from_plane(pl, q));
+        piece.spline = pinned_ends(in_plane.with_control_points(std::move(points)), pos_, end_xyz);
     } catch (const Unsupported& e) {  // too many turns or too large a radius for its pieces
         fail(column, std::string(e.what()).substr(std::string_view("error: ").size()));
     }
     piece.arc = true;
     piece.arc_geometry = arc;
+    piece.arc_center = from_plane(pl, Vec3(center.x(), center.y(), start.z()));
+    piece.arc_axis = from_plane(pl, Vec3(0, 0, sweep > 0 ? 1.0 : -1.0));
     return piece;
+}
+
+// G10: offsets set. Where they are the ones in force, the program's
+// coordinates move without motion: L20 says where the axes named now are,
+// L2 shifts them by an amount not known here, and a tool-table change
+// (L1 L10 L11) may move Z under a tool length offset in force.
+void GcodeLineReader::Reader::settle_g10(const std::array<const Word*, 26>& w) {
+    const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    const Word* l = word('L');
+    const Word* p = word('P');
+    const int kind = l ? static_cast<int>(std::lround(l->value)) : 0;
+    if (kind == 1 || kind == 10 || kind == 11) {
+        if (tool_offset_) forget_position(true, true, true);
+        return;
+    }
+    if (kind != 2 && kind != 20) return;
+    static constexpr int systems[] = {540, 550, 560, 570, 580, 590, 591, 592, 593};
+    const long n = p ? std::lround(p->value) : 0;
+    const bool in_force = n == 0 || (n >= 1 && n <= 9 && systems[n - 1] == coordinate_system_) || (p && p->runtime);
+    if (!in_force) return;
+    for (int a = 0; a < 3; ++a) {
+        const Word* v = word(static_cast<char>('X' + a));
+        if (!v) continue;
+        if (kind == 20 && !v->runtime) {
+            pos_[a] = v->value * scale();
+            unknown_since_[static_cast<std::size_t>(a)] = 0;
+        } else {
+            unknown_since_[static_cast<std::size_t>(a)] = line_number_;
+        }
+    }
+}
+
+// A canned cycle, probe or spindle-synchronized move: copied as written,
+// the position it leaves followed where RS274NGC defines it.
+void GcodeLineReader::Reader::copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w) {
+    const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    bool runtime = false;
+    for (const Word& x : line_.words) runtime = runtime || x.runtime;
+    motion_ = mode;
+    g5_mirror_.reset();
+    if (is_cycle(mode)) {
+        if (explicit_code) cycle_old_z_ = pos_.z();
+        if (const Word* r = word('R')) {
+            cycle_r_ = r->value * scale();
+            cycle_r_known_ = !r->runtime && !incremental_;
+        }
+        if (incremental_ || runtime || word('L')) {  // repeats and G91 holes: not followed
+            forget_position(true, true, true);
+            return;
+        }
+        for (int a = 0; a < 2; ++a) {
+            if (const Word* v = word(static_cast<char>('X' + a))) {
+                pos_[a] = v->value * scale();
+                unknown_since_[static_cast<std::size_t>(a)] = 0;
+            }
+        }
+        // After each hole: the R plane (G99), or the higher of R and where Z was (G98).
+        if (!cycle_r_known_ || unknown_since_[2] != 0) {
+            forget_position(false, false, true);
+            return;
+        }
+        pos_.z() = retract_to_r_ ? cycle_r_ : std::max(cycle_r_, pos_.z());
+        return;
+    }
+    if (mode == 330 && !runtime) {  // G33 ends where it says
+        const Vec3 end = target(w);
+        pos_ = end;
+        return;
+    }
+    // Probes stop where they touch; tapping and threading return by their own rules.
+    forget_position(word('X') != nullptr || mode == 760, word('Y') != nullptr, word('Z') != nullptr || mode == 760);
 }
 
 void GcodeLineReader::Reader::move(feed::Move m) {
@@ -705,7 +1096,7 @@ std::string rest_of_line(std::string_view text, const LexedLine& line, const std
             keeps_word = true;
         }
     }
-    if (!keeps_word) return {};
+    if (!keeps_word && line.assignments.empty()) return {};
     std::string out;
     for (std::size_t k = 0; k < text.size(); ++k) {
         if (drop[k]) continue;
@@ -720,12 +1111,8 @@ std::string rest_of_line(std::string_view text, const LexedLine& line, const std
 
 }  // namespace
 
+// The line just lexed into line_ (its settings applied), `text` as written out.
 void GcodeLineReader::Reader::process(std::string_view text) {
-    if (ended_) {
-        verbatim(text);
-        return;
-    }
-    detail::lex_line(text, file_, line_number_, line_);
     const LexedLine& line = line_;
     text_ = text;
     line_whole_ = true;
@@ -738,6 +1125,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (detail::is_pass_break(line)) {
         if (in_nurbs_) fail(1, "pass break inside a G5.2 NURBS block, expected X Y P control points or G5.3");
         close_run();  // dropped: the writer puts it back between the two passes
+        return;
+    }
+    if (line.empty() && (!line.assignments.empty() || line.oword)) {  // settings, a program number
+        if (in_nurbs_) fail(1, "parameter setting inside a G5.2 NURBS block, expected X Y P control points or G5.3");
+        close_run();
+        verbatim(text);
         return;
     }
     if (line.empty()) {
@@ -759,7 +1152,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     g_codes.clear();
     const Word* motion_word = nullptr;
     int motion_code = mode_none;
-    bool program_end = false, m66 = false;
+    bool program_end = false, m66 = false, extra_axes = false;
     std::array<int, detail::modal_group_count> g_in_group, m_in_group;  // the code of each modal group on this line
     g_in_group.fill(-1);
     m_in_group.fill(-1);
@@ -788,9 +1181,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             }
             claim_group(g_in_group, g_modal_group(c), word, c);
             const bool is_motion = c == 0 || c == 10 || c == 20 || c == 30 || c == 50 || c == 51 || c == 52 ||
-                                   c == 53 || c == mode_cancel;
+                                   c == 53 || c == mode_cancel || is_copied_motion(c);
             if (is_motion) {
-                if (motion_word != nullptr) {
+                // G80 beside another motion word: LinuxCNC runs the other one.
+                if (motion_word != nullptr && c == mode_cancel) continue;
+                if (motion_word != nullptr && motion_code != mode_cancel) {
                     fail(word.column, fmt::format("two motion words {} and {} on one line, expected one",
                                                   g_name(motion_code), g_name(c)));
                 }
@@ -812,9 +1207,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             if (c == 660) m66 = true;
             continue;
         }
-        if (l == 'A' || l == 'B' || l == 'C' || l == 'U' || l == 'V' || l == 'W') {
-            fail(word.column, fmt::format("unsupported axis word {} (rotary and extra axes), expected X Y Z", l));
-        }
+        if (l == 'A' || l == 'B' || l == 'C' || l == 'U' || l == 'V' || l == 'W') extra_axes = true;
         if (l == 'E') fail(word.column, "unsupported word E, expected RS274NGC words (E is not a LinuxCNC axis)");
         auto& slot = w[static_cast<std::size_t>(l - 'A')];
         if (slot != nullptr) fail(word.column, fmt::format("two {} words on one line, expected one", l));
@@ -861,6 +1254,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                 break;
             case 900: incremental_ = false; break;
             case 940: case 950:  // RS274NGC zeroes the rate on every G94/G95; an F on the line comes after
+                inverse_time_ = false;
+                feed_runtime_ = false;
                 feed_ = 0.0;
                 feed_mm_ = 0.0;
                 feed_line_ = line_number_;
@@ -870,6 +1265,30 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             case 901: arc_absolute_ = true; break;
             case 911: arc_absolute_ = false; break;
             case 170: case 180: case 190: plane_ = c; break;
+            case 921: case 922: case 923: case 520:  // offsets dropped or restored by an amount not known here
+                forget_position(true, true, true);
+                break;
+            case 540: case 550: case 560: case 570: case 580: case 590: case 591: case 592: case 593:
+                if (c != coordinate_system_) forget_position(true, true, true);
+                coordinate_system_ = c;
+                break;
+            case 430: case 432:
+                forget_position(false, false, true);
+                tool_offset_ = true;
+                break;
+            case 431:
+                forget_position(word('X') != nullptr, word('Y') != nullptr, word('Z') != nullptr);
+                tool_offset_ = true;
+                break;
+            case 490:
+                if (tool_offset_) forget_position(false, false, true);
+                tool_offset_ = false;
+                break;
+            case 400: compensation_ = false; break;
+            case 410: case 411: case 420: case 421: compensation_ = true; break;
+            case 930: inverse_time_ = true; break;
+            case 980: retract_to_r_ = false; break;
+            case 990: retract_to_r_ = true; break;
             case 610: path_mode_ = feed::PathMode::exact_stop; break;
             case 611: path_mode_ = feed::PathMode::exact_path; break;
             case 640:
@@ -884,11 +1303,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (const Word* f = word('F')) {
         feed_ = f->value, feed_line_ = line_number_, feed_zeroed_by_ = -1;
         feed_mm_ = f->value * feed_scale;
+        feed_runtime_ = f->runtime;
     }
     if (motion_code == mode_cancel) motion_ = mode_none;
 
     const bool axis_words = word('X') || word('Y') || word('Z');
-    const bool axes_consumed = has_g(280) || has_g(300) || has_g(431);
+    const bool axes_consumed = has_g(280) || has_g(300) || has_g(431) || has_g(920) || has_g(100) || has_g(520);
     int mode = motion_code;
     if (mode == mode_none && axis_words && !axes_consumed) {
         if (motion_ == mode_none) {
@@ -917,6 +1337,22 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             }
             g5_mirror_.reset();
         }
+        if (has_g(920)) {  // G92: the axes named are where it says, whatever the offset was
+            for (int a = 0; a < 3; ++a) {
+                const Word* v = word(static_cast<char>('X' + a));
+                if (!v) continue;
+                pos_[a] = v->value * scale();
+                unknown_since_[static_cast<std::size_t>(a)] = v->runtime ? line_number_ : 0;
+            }
+        }
+        if (has_g(100)) settle_g10(w);
+        ended_ = program_end;
+        close_run();
+        verbatim(text);
+        return;
+    }
+    if (is_copied_motion(mode)) {
+        copied_motion(mode, motion_code == mode, w);
         ended_ = program_end;
         close_run();
         verbatim(text);
@@ -974,6 +1410,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             pure = false;
         }
     }
+    if (!line.assignments.empty()) pure = false;
     const bool feed_word = word('F') != nullptr;
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
     // The words of a pass's first line that the pass does not take (M8 on
@@ -996,9 +1433,18 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         if (plane_ != 170) fail(column, fmt::format("unsupported G5.2 in plane {}, expected G17", g_name(plane_)));
         if (word('Z')) fail(word('Z')->column, "Z word in a G5.2 NURBS block, expected X Y P control points");
         const Word* p = word('P');
+        bool block_runtime = false;
+        for (const Word& x : line.words) block_runtime = block_runtime || x.runtime;
         if (!in_nurbs_) {
             require_feed(column);
-            require_known_start(column);
+            std::string own;  // the block's first line without the words it does not take
+            for (const Word* r : removed) {
+                if (!own.empty()) own.push_back(' ');
+                own.append(text.substr(r->begin, r->end - r->begin));
+            }
+            nurbs_lines_.assign(1, pure ? std::string(text) : own);
+            nurbs_copied_ = unknown_since_ != std::array<int, 3>{0, 0, 0} || compensation_ || inverse_time_ ||
+                            feed_runtime_;
             begin_pass_line(false);
             in_nurbs_ = true;
             nurbs_line_ = line_number_;
@@ -1007,11 +1453,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             nurbs_feed_word_ = feed_word;
             nurbs_base_ = pos_;
             nurbs_points_.assign(1, pos_);
-            if (!word('X') && !word('Y') && p != nullptr && std::abs(p->value - 1.0) > 1e-12) {
-                fail(p->column, fmt::format("rational NURBS (weight P{} of the start point), expected weights of 1",
-                                            p->value));
-            }
+            // A weighted (rational) block is copied: a polynomial spline does not hold it exactly.
+            if (!word('X') && !word('Y') && p != nullptr && std::abs(p->value - 1.0) > 1e-12) nurbs_copied_ = true;
+        } else {
+            nurbs_lines_.emplace_back(text);
         }
+        nurbs_copied_ = nurbs_copied_ || block_runtime;
         if (const Word* l = word('L')) {
             const long order = std::lround(l->value);
             if (std::abs(l->value - static_cast<double>(order)) > 1e-9 || order > max_degree + 1) {
@@ -1026,9 +1473,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                                          word('X') ? 'X' : 'Y'));
             }
             if (p == nullptr) fail(column, "missing weight P of a NURBS control point, expected P1");
-            if (std::abs(p->value - 1.0) > 1e-12) {
-                fail(p->column, fmt::format("rational NURBS (weight P{}), expected weights of 1", p->value));
-            }
+            if (p->value <= 0.0) fail(p->column, fmt::format("NURBS weight P{}, expected a weight > 0", p->value));
+            if (std::abs(p->value - 1.0) > 1e-12) nurbs_copied_ = true;
             // LinuxCNC updates the current point only at G5.3: in G91 every
             // control point is relative to the start of the block.
             Vec3 point = nurbs_base_;
@@ -1061,6 +1507,21 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         motion_ = mode_none;
         g5_mirror_.reset();
         pos_ = block.back();
+        if (nurbs_copied_) {
+            if (unknown_since_ == std::array<int, 3>{0, 0, 0}) {
+                feed::Move m = motion(feed::MoveKind::spline, block.front(), block.back());
+                m.control_points = nurbs_points_;
+                m.degree = nurbs_order_ - 1;
+                move(std::move(m));
+            }
+            if (!incremental_) unknown_since_[0] = unknown_since_[1] = 0;
+            close_run();
+            for (const std::string& l : nurbs_lines_) verbatim(l);
+            verbatim(text);
+            nurbs_lines_.clear();
+            ended_ = program_end;
+            return;
+        }
         feed::Move m = motion(feed::MoveKind::spline, block.front(), block.back());
         m.control_points = nurbs_points_;
         m.degree = nurbs_order_ - 1;
@@ -1083,12 +1544,23 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     };
     motion_ = mode;
     const bool start_known = unknown_since_ == std::array<int, 3>{0, 0, 0};
-    if (mode == mode_rapid || verbatim_move) {
+    bool runtime_words = false;
+    for (const Word& x : line.words) runtime_words = runtime_words || (x.runtime && x.letter != 'F');
+    // Moves that are copied, never smoothed: under cutter compensation or
+    // inverse-time feed, with rotary or extra axes, with values or a start
+    // known only when the program runs.
+    const bool copied = compensation_ || inverse_time_ || extra_axes || runtime_words || feed_runtime_ || !start_known;
+    if (mode == mode_rapid || verbatim_move || copied) {
+        if (mode != mode_rapid && !verbatim_move && !inverse_time_ && !feed_runtime_) require_feed(column);
         // A G53 move goes to machine coordinates: where that is is not known here.
-        if (start_known && !has_g(530)) {
+        if (start_known && !has_g(530) && !runtime_words && !extra_axes) {
             move(motion(mode == mode_rapid ? feed::MoveKind::rapid : feed::MoveKind::line, start, end));
         }
         update_known();
+        for (int a = 0; a < 3; ++a) {
+            const Word* v = word(static_cast<char>('X' + a));
+            if (v && v->runtime) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
+        }
         g5_mirror_.reset();
         if (mode == mode_cubic && word('P') && word('Q')) g5_mirror_ = Vec3(-word('P')->value * s, -word('Q')->value * s, 0);
         pos_ = end;
@@ -1113,7 +1585,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
         return;
     }
-    require_known_start(column);
 
     Piece piece;
     piece.start = start;
@@ -1166,8 +1637,8 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     } else if (piece.arc_geometry) {
         const Arc& a = *piece.arc_geometry;
         feed::Move m = motion(feed::MoveKind::arc, start, end);
-        m.center = Vec3(a.center.x(), a.center.y(), start.z());
-        m.axis = a.sweep > 0 ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ());
+        m.center = piece.arc_center;
+        m.axis = piece.arc_axis;
         m.sweep = std::abs(a.sweep);
         move(std::move(m));
     } else {

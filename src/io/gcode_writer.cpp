@@ -58,7 +58,7 @@
 
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/detail/g1_drawing.hpp"
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -247,6 +247,14 @@ void write_items(std::ostream& out, const Program& program, const WriteOptions& 
             writer.verbatim(v->text);
             continue;
         }
+        if (const auto* e = std::get_if<ExpansionBegin>(&item)) {
+            writer.expansion_begin(*e);
+            continue;
+        }
+        if (std::holds_alternative<ExpansionEnd>(item)) {
+            writer.expansion_end();
+            continue;
+        }
         const std::size_t index = std::get<PassRef>(item).index;
         if (index >= program.passes.size()) {
             throw Error(fmt::format("error: program item {} refers to pass {} of {}, expected an existing pass", k,
@@ -284,7 +292,8 @@ void write_paths(std::ostream& out, const Program& program, const WriteOptions& 
 
 }  // namespace
 
-GcodeItemWriter::GcodeItemWriter(std::ostream& out, const WriteOptions& options) : out_(out), options_(options) {}
+GcodeItemWriter::GcodeItemWriter(std::ostream& out, const WriteOptions& options)
+    : out_(&out), real_out_(out), options_(options) {}
 
 namespace {
 
@@ -307,22 +316,22 @@ void GcodeItemWriter::use_blend(double p, double q, const GcodeState& state) {
     const std::string words = "G64 P" + num(p) + " Q" + num(q);
     if (path_mode_set_ != words) {
         path_mode_restore_.reset();
-        out_ << words << '\n';
+        *out_ << words << '\n';
         path_mode_set_ = words;
     }
     path_mode_restore_ = path_mode_words(state);
 }
 
 void GcodeItemWriter::restore_path_mode() {
-    if (path_mode_restore_) out_ << *path_mode_restore_ << '\n';
+    if (path_mode_restore_) *out_ << *path_mode_restore_ << '\n';
     path_mode_restore_.reset();
     path_mode_set_.reset();
 }
 
 void GcodeItemWriter::settle(bool modal_needed) {
-    if (restore_ && modal_needed) out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
+    if (restore_ && modal_needed) *out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
     restore_.reset();
-    for (const std::string& line : held_) out_ << line << '\n';
+    for (const std::string& line : held_) *out_ << line << '\n';
     held_.clear();
 }
 
@@ -343,31 +352,32 @@ void GcodeItemWriter::verbatim(const std::string& text) {
         }
         settle(*needed);
     }
-    out_ << text << '\n';
+    *out_ << text << '\n';
 }
 
 void GcodeItemWriter::pass(const Pass& pass) {
+    if (!(pass.write_source && !pass.source_lines.empty() && !pass.source_blend)) expansion_rewritten_ = true;
     if (pass.lead_in && !pass.lead_in->empty() && !(pass.write_source && !pass.source_lines.empty()))
         verbatim(*pass.lead_in);
     settle(false);
     if (pass.write_source && !pass.source_lines.empty()) {
-        if (after_pass_) out_ << detail::pass_break_line << '\n';
+        if (after_pass_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
             use_blend(*pass.source_blend, *pass.source_blend, pass.gcode);
         } else {
             restore_path_mode();
         }
-        for (const std::string& line : pass.source_lines) out_ << line << '\n';
+        for (const std::string& line : pass.source_lines) *out_ << line << '\n';
         after_pass_ = true;
         return;
     }
-    if (after_pass_) out_ << detail::pass_break_line << '\n';
+    if (after_pass_) *out_ << detail::pass_break_line << '\n';
     const GcodeState& state = pass.gcode;
     // A pass kept as it was but without lines of its own to copy: its moves
     // exactly (G1 runs, G5 for the cubics of arcs and splines), not redrawn.
     WriteOptions exact = options_;
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
-    PassWriter writer(out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
+    PassWriter writer(*out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
         use_blend(*pass.source_blend, *pass.source_blend, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
@@ -375,29 +385,59 @@ void GcodeItemWriter::pass(const Pass& pass) {
     } else {
         restore_path_mode();
     }
-    if (state.incremental) out_ << "G90\n";
+    if (state.incremental) *out_ << "G90\n";
     // A G1 pass read in the G18/G19 plane may be written as G5, which is G17 only.
-    if (state.plane != 170) out_ << "G17\n";
+    if (state.plane != 170) *out_ << "G17\n";
     std::optional<double> feed;
     if (state.feed_word_in_pass && state.feed) feed = state.feed;
     if ((pass.path.front() - state.start_position).norm() > start_gap) {
-        out_ << "G1 " << writer.xyz(pass.path.front());
-        if (feed) out_ << " F" << detail::format_number(*feed, 6);
-        out_ << '\n';
+        *out_ << "G1 " << writer.xyz(pass.path.front());
+        if (feed) *out_ << " F" << detail::format_number(*feed, 6);
+        *out_ << '\n';
         feed.reset();
     }
     const int mode = writer.write(pass.path, feed);
-    if (state.plane != 170) out_ << "G" << state.plane / 10 << "\n";
-    if (state.incremental) out_ << "G91\n";
+    if (state.plane != 170) *out_ << "G" << state.plane / 10 << "\n";
+    if (state.incremental) *out_ << "G91\n";
     const int after = state.motion_after;
     if (after != mode && (after == 0 || after == 10)) restore_ = after;
     after_pass_ = true;
 }
 
+void GcodeItemWriter::expansion_begin(const ExpansionBegin& begin) {
+    if (expansion_) expansion_end();
+    settle(true);
+    restore_path_mode();
+    after_pass_ = false;
+    expansion_ = begin;
+    expanded_.str("");
+    expanded_.clear();
+    expansion_rewritten_ = false;
+    out_ = &expanded_;
+}
+
+void GcodeItemWriter::expansion_end() {
+    if (!expansion_) return;
+    settle(true);
+    restore_path_mode();
+    out_ = &real_out_;
+    if (expansion_rewritten_) {
+        *out_ << fmt::format("(tpsmooth: lines {}-{} as LinuxCNC runs them: O-word control flow expanded, values "
+                             "computed)\n", expansion_->first_line, expansion_->last_line);
+        *out_ << expanded_.str();
+    } else {
+        for (const std::string& line : expansion_->source) *out_ << line << '\n';
+    }
+    expansion_.reset();
+    expanded_.str("");
+    after_pass_ = false;
+}
+
 void GcodeItemWriter::finish() {
     settle(false);
     restore_path_mode();
-    if (!out_) throw Error("error: writing G-code failed, expected a writable stream");
+    if (expansion_) expansion_end();
+    if (!real_out_) throw Error("error: writing G-code failed, expected a writable stream");
 }
 
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options) {

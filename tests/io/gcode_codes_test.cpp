@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tpsmooth/io/detail/gcode_codes.hpp"
+#include "io/gcode/codes.hpp"
 
 using namespace tpsmooth::io::detail;
 
@@ -22,7 +22,8 @@ TEST(GcodeCodes, NamesCarryTheDecimalOnlyWhenThereIsOne) {
 // reader's check (a code added to the accepted list without its group fails
 // here).
 TEST(GcodeCodes, EveryAcceptedNonMotionGCodeHasAModalGroup) {
-    const int motion[] = {0, 10, 20, 30, 50, 51, 52, 53, 800};
+    const int motion[] = {0,   10,  20,  30,  50,  51,  52,  53,  800, 330, 331, 382, 383, 384,
+                          385, 730, 740, 760, 810, 820, 830, 840, 850, 860, 870, 880, 890};
     int accepted = 0;
     for (int c = 0; c < 10000; ++c) {
         if (unsupported_g_reason(c)) continue;
@@ -30,9 +31,10 @@ TEST(GcodeCodes, EveryAcceptedNonMotionGCodeHasAModalGroup) {
         if (std::find(std::begin(motion), std::end(motion), c) != std::end(motion)) continue;
         EXPECT_TRUE(g_modal_group(c).has_value()) << g_name(c);
     }
-    // expected_g_words counted by hand: 8 motion codes, G4 ... G53 16, G54-G59.3 9,
-    // G61 ... G91.1 8, G94 ... G99 6.
-    EXPECT_EQ(accepted, 8 + 16 + 9 + 8 + 6);
+    // expected_g_words counted by hand: motion G0 ... G5.3 8, G33 G33.1 2, G38.2-G38.5 4,
+    // G73 G74 G76 3, G81-G89 9; G4 ... G53 23, G54-G59.3 9, G61 ... G91.1 8, G92 ... G92.3 4,
+    // G93 ... G99 7.
+    EXPECT_EQ(accepted, 8 + 2 + 4 + 3 + 9 + 23 + 9 + 8 + 4 + 7);
 }
 
 TEST(GcodeCodes, GroupNumbersAreLinuxCncs) {

@@ -16,7 +16,7 @@
 
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
 
 using tpsmooth::BSpline;
@@ -546,19 +546,21 @@ TEST(GcodeBadInput, MessagesNameTheProblemAndPosition) {
     expect_error("G21\nG0 X-inf\n", "t.ngc:2:4: error: number of X is not finite (inf), expected a finite decimal number");
     expect_error("G21\nG0 X Y1\n", "t.ngc:2:4: error: missing number after X, expected a number such as X1.5");
     expect_error("G0 X1e5\n", "t.ngc:1:4: error: exponent notation in X1e..., expected a plain decimal number");
-    expect_error("G21\nG81 X0 Y0 Z-1 R1\n",
-                 "t.ngc:2:1: error: unsupported G-code word G81 (canned cycle), expected one of G0 G1 G2 G3 G5 G5.1 "
-                 "G5.2 G5.3 or a non-motion word (G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 "
-                 "G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
-    EXPECT_THROW(read("G38.2 Z-5 F10\n"), ParseError);
+    expect_error("G21\nG7 X0 Y0\n",
+                 "t.ngc:2:1: error: unsupported G-code word G7 (lathe diameter mode), expected one of G0 G1 G2 G3 G5 G5.1 "
+                 "G5.2 G5.3 G33 G33.1 G38.2-G38.5 G73 G74 G76 G81-G89 or a non-motion word (G4 G8 G10 G17 G18 G19 G20 "
+                 "G21 G28 G28.1 G30 G30.1 G40 G41 G41.1 G42 G42.1 G43 G43.1 G43.2 G49 G52 G53 G54-G59.3 G61 G61.1 G64 "
+                 "G80 G90 G91 G90.1 G91.1 G92 G92.1 G92.2 G92.3 G93 G94 G95 G96 G97 G98 G99)");
     expect_error("G21\n  G12.5 X1\n",
-                 "t.ngc:2:3: error: unknown G-code word G12.5, expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a "
-                 "non-motion word (G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 G53 G54-G59.3 "
-                 "G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G94 G95 G96 G97 G98 G99)");
-    expect_error("o100 sub\n", "t.ngc:1:1: error: unsupported O-word (subroutines and control flow), expected plain G-code words");
-    expect_error("#1 = 5\n", "t.ngc:1:1: error: unsupported parameter '#' (named or numbered parameters), expected plain numbers");
-    expect_error("G0 X[1+2]\n", "t.ngc:1:5: error: unsupported expression '[' (expressions), expected plain numbers");
-    expect_error("G0 A90\n", "t.ngc:1:4: error: unsupported axis word A (rotary and extra axes), expected X Y Z");
+                 "t.ngc:2:3: error: unknown G-code word G12.5, expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 G33 G33.1 "
+                 "G38.2-G38.5 G73 G74 G76 G81-G89 or a non-motion word (G4 G8 G10 G17 G18 G19 G20 G21 G28 G28.1 G30 "
+                 "G30.1 G40 G41 G41.1 G42 G42.1 G43 G43.1 G43.2 G49 G52 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 "
+                 "G91.1 G92 G92.1 G92.2 G92.3 G93 G94 G95 G96 G97 G98 G99)");
+    expect_error("o100 sub\n", "t.ngc:1:1: error: o100 sub not closed, expected o100 endsub after it");
+    expect_error("G0 X[1+]\n", "t.ngc:1:8: error: missing number in an expression, expected a number, [expression], "
+                               "#parameter or function");
+    expect_error("G0 X#<nowhere>\n", "t.ngc:1:5: error: named parameter #<nowhere> is not defined, expected it set "
+                                     "before it is read");
     expect_error("G1 X1 F100 (open\n", "t.ngc:1:12: error: unclosed comment '(', expected ')' on the same line");
     expect_error("X1 Y1\n", "t.ngc:1:1: error: axis words without a motion mode, expected G0, G1, G2, G3 or G5 first");
 }
@@ -591,8 +593,11 @@ TEST(GcodeBadInput, MissingCoordinates) {
                  "t.ngc:4:1: error: NURBS control point with only X, expected both X and Y");
     expect_error("G21 F100\nG0 X0 Y0 Z0\nG5.2 X1 Y1 P1 L4\nX2 Y2 P1\n",
                  "t.ngc:3:1: error: G5.2 NURBS block not closed, expected G5.3 after its control points");
-    expect_error("G21\nG18\nG0 X0 Y0 Z0\nG2 X10 Z0 I5 K0 F100\n",
-                 "t.ngc:4:1: error: unsupported G2 in plane G18 (arcs outside the XY plane), expected G17 arcs");
+    expect_error("G21\nG18\nG0 X0 Y0 Z0\nG2 X10 Z0 I5 J0 F100\n",
+                 "t.ngc:4:14: error: J word with G2 in the XZ plane (G18), expected K and I");
+    expect_error("G21\nG19\nG0 X0 Y0 Z0\nG2 Y10 Z0 F100\n",
+                 "t.ngc:4:1: error: missing arc centre for G2: none of J K R given, expected J and K (centre) or R "
+                 "(radius)");
 }
 
 // LinuxCNC refuses these programs (tests/io/rs274_test.cpp runs its
@@ -658,10 +663,9 @@ TEST(GcodeBadInput, WordsTheControllerHasNoUseFor) {
                    "them"},
         {"M6 T1 H1", "t.ngc:2:7: error: H word without G43 or G43.2, expected H (the tool length offset's tool) only "
                      "beside them"},
-        {"G97 S100 D2000", "t.ngc:2:10: error: D word without G96, expected D (the maximum spindle speed) only beside G96 "
-                           "(cutter compensation is not supported)"},
-        {"G64 P0.1 L2", "t.ngc:2:10: error: L word without G5.2 or M66, expected L (an order or a wait mode) only with "
-                        "them"},
+        {"G97 S100 D2000", "t.ngc:2:10: error: D word without G41, G42 or G96, expected D (a tool or the maximum spindle "
+                           "speed) only beside them"},
+        {"G64 P0.1 L2", "t.ngc:2:10: error: L word without G5.2, G10, a canned cycle or M66, expected L only with them"},
         {"G4", "t.ngc:2:1: error: G4 without P, expected G4 P<seconds>"},
         {"G4 P-1", "t.ngc:2:4: error: dwell P-1 with G4, expected P >= 0 seconds"},
         {"T-1", "t.ngc:2:1: error: tool T-1, expected a whole tool number >= 0"},
@@ -669,7 +673,7 @@ TEST(GcodeBadInput, WordsTheControllerHasNoUseFor) {
     };
     for (const auto& [line, what] : cases) expect_error(std::string("G21 F600\n") + line + "\nG1 X1 Y1\nM2\n", what);
     // Their uses are fine.
-    EXPECT_EQ(read("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG1 X1 Y1\nM2\n").passes.size(),
+    EXPECT_EQ(read("G21 F600\nG43 H1\nG96 S100 D2000\nM66 P0 L3 Q5\nG4 P0.5\nT0 M6\nG0 Z1\nG1 X1 Y1\nM2\n").passes.size(),
               1u);
 }
 
@@ -684,18 +688,24 @@ TEST(GcodeBadInput, G53InIncrementalModeIsAnError) {
     EXPECT_EQ(read("G21 F600\nG91\nG90 G53 G0 Z0\nG0 X0 Y0 Z1\nG1 X1 Y1\nM2\n").passes.size(), 1u);
 }
 
-// G28.1 / G30.1 (store a home position) and G43.2 (an added tool length
-// offset) move nothing and change no reading of coordinates: copied, and the
-// axis words beside G28.1 are a move in the modal motion, as in rs274.
+// G28.1 / G30.1 (store a home position) move nothing and change no reading
+// of coordinates: copied. G43.2 (an added tool length offset from the tool
+// table) moves the program's Z by a length not known here: the moves after
+// it are copied until a Z is programmed.
 TEST(Gcode, StoreAndOffsetCodesAreCopied) {
-    const Program p = read("G21 G90 F600\nG0 X0 Y0\nG28.1\nG30.1\nG43.2 H1\nG1 X10 Y0\nX20 Y1\nM2\n");
-    EXPECT_EQ(verbatim_lines(p),
-              (std::vector<std::string>{"G21 G90 F600", "G0 X0 Y0", "G28.1", "G30.1", "G43.2 H1", "<pass 0>", "M2"}));
+    const Program p = read("G21 G90 F600\nG0 X0 Y0\nG28.1\nG30.1\nG43.2 H1\nG1 X10 Y0\nG0 Z1\nG1 X20 Y1\nX30 Y3\nM2\n");
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21 G90 F600", "G0 X0 Y0", "G28.1", "G30.1", "G43.2 H1",
+                                                           "G1 X10 Y0", "G0 Z1", "<pass 0>", "M2"}));
 }
 
-TEST(GcodeBadInput, RationalNurbs) {
-    expect_error("G21\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P0.5\nX3 Y1 P1\nG5.3\n",
-                 "t.ngc:5:7: error: rational NURBS (weight P0.5), expected weights of 1");
+// A weighted (rational) G5.2 block is not a polynomial spline: copied as it
+// is, and the position after it is its last control point.
+TEST(Gcode, RationalNurbsIsCopiedAndFollowed) {
+    const Program p = read("G21\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\nX2 Y0 P0.5\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nG1 X10 Y0\nX20 Y1\nM2\n");
+    EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21", "G0 X0 Y0 Z0", "F100", "G5.2 X1 Y1 P1 L4", "X2 Y0 P0.5",
+                                                           "X3 Y1 P1", "X4 Y0 P1", "G5.3", "<pass 0>", "M2"}));
+    ASSERT_EQ(p.passes.size(), 1u);
+    EXPECT_LT((p.passes[0].path.front() - Vec3(4, 0, 0)).norm(), 1e-12);
 }
 
 TEST(GcodeBadInput, CliExitsWithStatus2AndWritesNothing) {
@@ -703,11 +713,11 @@ TEST(GcodeBadInput, CliExitsWithStatus2AndWritesNothing) {
     const fs::path dir = fs::temp_directory_path() / ("tpsmooth-gcode-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     {
-        std::ofstream(dir / "bad.ngc") << "G21\nG0 X0 Y0 Z0\nG81 X1 Y1 Z-1 R1\nM2\n";
+        std::ofstream(dir / "bad.ngc") << "G21\nG0 X0 Y0 Z0\nG7 X1 Y1\nM2\n";
     }
     const auto r = tpsmooth::test::run_cli("convert bad.ngc out.ngc", dir.string());
     EXPECT_EQ(r.status, 2);
-    EXPECT_NE(r.err.find("bad.ngc:3:1: error: unsupported G-code word G81 (canned cycle)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("bad.ngc:3:1: error: unsupported G-code word G7 (lathe diameter mode)"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out.ngc"));
     fs::remove_all(dir);
 }

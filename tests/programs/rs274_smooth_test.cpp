@@ -16,7 +16,7 @@
 #include "support/programs.hpp"
 #include "support/rs274.hpp"
 #include "support/run_cli.hpp"
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
 
 using tpsmooth::BSpline;

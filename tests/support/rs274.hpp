@@ -19,7 +19,7 @@
 
 #include "support/run_cli.hpp"
 #include "tpsmooth/geometry.hpp"
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/lexer.hpp"
 
 namespace tpsmooth::test {
 

@@ -24,6 +24,9 @@ struct ReadOptions {
     // G-code: a pass with more moves is an error (0: no limit); the bound
     // that keeps one pass's smoothing within a memory budget.
     std::size_t max_pass_moves = 0;
+    // G-code: the most lines O-word control flow may run in one block (a
+    // loop that never ends is an error at its line, not a hang).
+    std::size_t max_expanded_lines = 10'000'000;
     // G-code: called with every motion, dwell and planner stop of the program,
     // in program order, as the controller receives them (feed/linuxcnc.hpp).
     std::function<void(const feed::Move&)> on_move = {};

@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -19,9 +20,10 @@ namespace tpsmooth::io {
 // `file_name` is used in error messages only. Throws ParseError.
 Program read_gcode(std::string_view text, const std::string& file_name, const ReadOptions& options = {});
 
-// One item of a program as the reader completes it: a verbatim line, or a
-// whole pass (emitted when the line after its last move has been read).
-using GcodeItem = std::variant<VerbatimLine, Pass>;
+// One item of a program as the reader completes it: a verbatim line, a
+// whole pass (emitted when the line after its last move has been read), or
+// the edges of what O-word control flow runs (program.hpp).
+using GcodeItem = std::variant<VerbatimLine, Pass, ExpansionBegin, ExpansionEnd>;
 
 // The reader, one line at a time (without the '\n'): `emit` gets every item
 // in program order as soon as it is complete, so that memory is the current
@@ -73,6 +75,10 @@ public:
     GcodeItemWriter(std::ostream& out, const WriteOptions& options);
     void verbatim(const std::string& text);
     void pass(const Pass& pass);
+    // What control flow runs: its source copied, or, when a pass inside it
+    // is rewritten, the lines as they run (each value computed).
+    void expansion_begin(const ExpansionBegin& begin);
+    void expansion_end();
     // End of the program: writes what is held. Throws Error when the stream failed.
     void finish();
 
@@ -81,8 +87,12 @@ private:
     void restore_path_mode();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
-    std::ostream& out_;
+    std::ostream* out_;
+    std::ostream& real_out_;
     WriteOptions options_;
+    std::optional<ExpansionBegin> expansion_;  // inside one: written to expanded_ first
+    std::ostringstream expanded_;
+    bool expansion_rewritten_ = false;
     std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
     std::vector<std::string> held_;   // lines after the pass, not yet decided
     bool after_pass_ = false;         // only absorbed lines since the last pass

@@ -71,6 +71,17 @@ struct VerbatimLine {
     std::string text;
 };
 
+// Lines run by O-word control flow (a subroutine call, a loop, a branch):
+// `source` is what the program says; the items up to the matching
+// ExpansionEnd are what LinuxCNC runs, line after line, with every value
+// computed. A writer copies `source` unless a pass inside is rewritten.
+struct ExpansionBegin {
+    std::vector<std::string> source;
+    std::size_t first_line = 0;  // 1-based lines of `source` in the input
+    std::size_t last_line = 0;
+};
+struct ExpansionEnd {};
+
 // A reference to passes[index] at this place of the program.
 struct PassRef {
     std::size_t index;
@@ -81,7 +92,7 @@ struct Program {
     // For programs read from G-code: the order of lines and passes. Empty for
     // formats that hold only paths (JSON, CSV, DXF): writers then make their
     // own header and footer.
-    std::vector<std::variant<VerbatimLine, PassRef>> items;
+    std::vector<std::variant<VerbatimLine, PassRef, ExpansionBegin, ExpansionEnd>> items;
     std::string units = "mm";  // units of the source file ("mm" or "inch"); paths are always mm
 };
 

@@ -1,4 +1,4 @@
-#include "tpsmooth/io/detail/gcode_lexer.hpp"
+#include "io/gcode/lexer.hpp"
 
 #include <cctype>
 #include <charconv>
@@ -26,17 +26,104 @@ std::string lower_prefix(std::string_view s, std::size_t n) {
     return out;
 }
 
+// "elseif" before "else", which would match its start.
+constexpr std::string_view oword_keywords[] = {"sub", "endsub", "return", "call", "do", "while", "endwhile",
+                                              "if", "elseif", "else", "endif", "repeat", "endrepeat", "break",
+                                              "continue"};
+
+// An O-word at text[i] ('o' or 'O'): its name, keyword and (with `params`)
+// its bracketed values; without `params` they are skipped unread. Comments
+// may follow it, no other words.
+OWord read_oword(std::string_view text, std::size_t& i, const std::string& file, int line_number,
+                 const Parameters* params, std::vector<Comment>* comments) {
+    Cursor c{text, i + 1, file, line_number};
+    OWord o;
+    o.column = static_cast<int>(i) + 1;
+    if (c.peek() == '<') {
+        const std::size_t close = text.find('>', c.pos);
+        if (close == std::string_view::npos) c.fail(c.pos, "O-word name not closed, expected '>'");
+        o.name.push_back('<');
+        for (std::size_t k = c.pos + 1; k < close; ++k)
+            if (!is_space(text[k])) o.name.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(text[k]))));
+        o.name.push_back('>');
+        c.pos = close + 1;
+    } else {
+        while (is_digit(c.peek())) o.name.push_back(text[c.pos++]);
+        if (o.name.empty()) c.fail(i, "O-word without a number or <name>, expected O100 or O<name>");
+        o.name.erase(0, std::min(o.name.find_first_not_of('0'), o.name.size() - 1));  // O0100 is O100
+    }
+    for (const std::string_view k : oword_keywords) {
+        if (c.take(k)) {
+            o.keyword = std::string(k);
+            break;
+        }
+    }
+    if (o.keyword.empty() && std::isalpha(static_cast<unsigned char>(c.peek()))) {
+        c.fail(c.pos, "unknown O-word keyword, expected sub endsub return call do while endwhile if elseif else "
+                      "endif repeat endrepeat break continue");
+    }
+    for (;;) {
+        const char ch = c.peek();
+        if (ch == '[') {
+            if (params) {
+                o.args.push_back(read_real_value(c, *params));
+            } else {
+                int depth = 0;
+                for (; c.pos < text.size(); ++c.pos) {
+                    if (text[c.pos] == '[') ++depth;
+                    if (text[c.pos] == ']' && --depth == 0) break;
+                }
+                if (depth != 0) c.fail(c.pos, "expression not closed, expected ']'");
+                ++c.pos;
+            }
+            continue;
+        }
+        if (ch == '(' || ch == ';') {
+            const std::size_t close = ch == ';' ? text.size() : text.find(')', c.pos + 1);
+            if (close == std::string_view::npos) c.fail(c.pos, "unclosed comment '(', expected ')' on the same line");
+            if (comments) {
+                const std::size_t end = ch == ';' ? close : close + 1;
+                comments->push_back({std::string(text.substr(c.pos + 1, close - c.pos - 1)), c.pos, end});
+            }
+            c.pos = ch == ';' ? text.size() : close + 1;
+            continue;
+        }
+        if (ch == '\0') break;
+        c.fail(c.pos, fmt::format("'{}' after the O-word, expected only its [values] and comments on its line",
+                                  printable(text.substr(c.pos, 1))));
+    }
+    i = text.size();
+    return o;
+}
+
 }  // namespace
 
-LexedLine lex_line(std::string_view text, const std::string& file, int line_number) {
+std::optional<OWord> lex_oword(std::string_view text, const std::string& file, int line_number) {
+    std::size_t i = 0;
+    while (i < text.size() && is_space(text[i])) ++i;
+    if (i < text.size() && text[i] == '/') ++i;
+    while (i < text.size() && is_space(text[i])) ++i;
+    if (i < text.size() && (text[i] == 'n' || text[i] == 'N')) {  // an N number before it
+        ++i;
+        while (i < text.size() && (is_digit(text[i]) || is_space(text[i]) || text[i] == '.')) ++i;
+    }
+    if (i >= text.size() || (text[i] != 'o' && text[i] != 'O')) return std::nullopt;
+    return read_oword(text, i, file, line_number, nullptr, nullptr);
+}
+
+LexedLine lex_line(std::string_view text, const std::string& file, int line_number, const Parameters* params) {
     LexedLine out;
-    lex_line(text, file, line_number, out);
+    lex_line(text, file, line_number, out, params);
     return out;
 }
 
-void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out) {
+void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out,
+              const Parameters* params) {
     out.words.clear();
     out.comments.clear();
+    out.assignments.clear();
+    out.oword.reset();
+    out.computed = false;
     out.block_delete = false;
     out.percent = false;
     auto fail = [&](std::size_t pos, const std::string& message) -> void {
@@ -77,6 +164,21 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
             out.comments.push_back({std::string(text.substr(i + 1)), i, n});
             break;
         }
+        if (c == '#' && params) {  // a parameter setting
+            Cursor cur{text, i, file, line_number};
+            Assignment a;
+            a.column = static_cast<int>(i) + 1;
+            a.target = read_parameter_name(cur, *params);
+            if (cur.peek() != '=') cur.fail(cur.pos, "parameter without '=', expected #<parameter> = <value>");
+            ++cur.pos;
+            a.value = read_real_value(cur, *params);
+            a.begin = i;
+            a.end = cur.pos;
+            out.assignments.push_back(std::move(a));
+            out.computed = true;
+            i = cur.pos;
+            continue;
+        }
         if (c == '#') fail(i, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
         if (c == '[') fail(i, "unsupported expression '[' (expressions), expected plain numbers");
         if (!std::isalpha(static_cast<unsigned char>(c))) {
@@ -84,11 +186,30 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
                                 printable(text.substr(i, 1))));
         }
         const char letter = upper(c);
+        if (letter == 'O' && params) {
+            if (!out.words.empty() && !(out.words.size() == 1 && out.words.front().letter == 'N'))
+                fail(i, "O-word after other words, expected it first on its line");
+            out.oword = read_oword(text, i, file, line_number, params, &out.comments);
+            out.computed = true;
+            break;
+        }
         if (letter == 'O') fail(i, "unsupported O-word (subroutines and control flow), expected plain G-code words");
         const std::size_t begin = i;
         std::size_t j = i + 1;
         while (j < n && is_space(text[j])) ++j;
         const std::size_t number_begin = j;
+        if (params && starts_computed_value(text, j)) {
+            Cursor cur{text, j, file, line_number};
+            const Value v = read_real_value(cur, *params);
+            if (std::string_view("XYZIJKPQR").find(letter) != std::string_view::npos &&
+                std::abs(v.number) > tol::max_coordinate)
+                fail(begin, fmt::format("value of {} is {}, expected at most {:g} in magnitude", letter, v.number,
+                                        tol::max_coordinate));
+            out.words.push_back({letter, v.number, static_cast<int>(begin) + 1, begin, cur.pos, true, v.runtime});
+            out.computed = true;
+            i = cur.pos;
+            continue;
+        }
         if (j < n && text[j] == '[') fail(j, "unsupported expression '[' (expressions), expected plain numbers");
         if (j < n && text[j] == '#') {
             fail(j, "unsupported parameter '#' (named or numbered parameters), expected plain numbers");
@@ -164,7 +285,7 @@ void lex_line(std::string_view text, const std::string& file, int line_number, L
             std::abs(value) > tol::max_coordinate)
             fail(begin, fmt::format("number of {} is {}, expected at most {:g} in magnitude", letter, digits(),
                                     tol::max_coordinate));
-        out.words.push_back({letter, value, static_cast<int>(begin) + 1, begin, j});
+        out.words.push_back({letter, value, static_cast<int>(begin) + 1, begin, j, false, false});
         i = j;
     }
     return;
@@ -212,7 +333,7 @@ bool is_pass_break(const LexedLine& line) {
 }
 
 bool is_absorbed(const LexedLine& line) {
-    if (!line.empty() || line.block_delete || line.percent) return false;
+    if (!line.empty() || line.block_delete || line.percent || !line.assignments.empty() || line.oword) return false;
     for (const Comment& c : line.comments)
         if (is_active_comment(c)) return false;
     return !is_pass_break(line);

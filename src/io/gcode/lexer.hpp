@@ -3,9 +3,12 @@
 // with the column of every word for error messages. Internal to io.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "io/gcode/expression.hpp"
 
 namespace tpsmooth::io::detail {
 
@@ -16,6 +19,27 @@ struct Word {
     int column = 0;       // 1-based column of the letter
     std::size_t begin = 0;  // [begin, end): the characters of the word in the line
     std::size_t end = 0;
+    bool computed = false;  // an expression, parameter or function gave the value
+    bool runtime = false;   // the value is known only when the program runs
+};
+
+// A parameter setting `#n = value` / `#<name> = value`: it takes effect once
+// the whole line is read (LinuxCNC: `#1=2 X#1` moves to the old #1).
+struct Assignment {
+    ParameterName target;
+    Value value;
+    int column = 0;
+    std::size_t begin = 0;  // [begin, end): its characters in the line
+    std::size_t end = 0;
+};
+
+// An O-word: `o100 while [#1 LT 3]`, `o<probe> call [1] [2]`; a keyword-less
+// one (`O1001`) is a program number.
+struct OWord {
+    std::string name;     // "100" or "<probe>", lower case
+    std::string keyword;  // sub endsub return call do while endwhile if elseif else endif repeat endrepeat break continue, or ""
+    std::vector<Value> args;  // the bracketed values after the keyword, read when the line is
+    int column = 0;
 };
 
 struct Comment {
@@ -29,18 +53,27 @@ struct LexedLine {
     std::vector<Comment> comments;
     bool block_delete = false;  // the line starts with '/'
     bool percent = false;       // a '%' program delimiter line
+    std::vector<Assignment> assignments;
+    std::optional<OWord> oword;
+    // Any value of it computed (expressions, parameters, O-words, settings):
+    // its text does not say alone what it does.
+    bool computed = false;
     // No words (blank, or comments only).
     bool empty() const { return words.empty(); }
 };
 
 // Throws ParseError(file, line_number, column, ...) for what the reader does
 // not accept: missing or non-finite numbers, X Y Z I J K P Q R beyond
-// tol::max_coordinate, exponent notation, parameters
-// (#), expressions ([ ]), O-words, unclosed or nested comments, stray
-// characters.
-LexedLine lex_line(std::string_view text, const std::string& file, int line_number);
+// tol::max_coordinate, exponent notation, unclosed or nested comments, stray
+// characters. Values are evaluated against `params`; without it parameters
+// (#), expressions ([ ]) and O-words are refused.
+LexedLine lex_line(std::string_view text, const std::string& file, int line_number,
+                   const Parameters* params = nullptr);
 // The same into `out`, reusing its storage (the reader's per-line loop).
-void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out);
+void lex_line(std::string_view text, const std::string& file, int line_number, LexedLine& out,
+              const Parameters* params = nullptr);
+// Only the O-word of a line, if it has one (control flow finding the end of a block).
+std::optional<OWord> lex_oword(std::string_view text, const std::string& file, int line_number);
 
 // The word's G or M number times ten (G5.1 -> 51, G90.1 -> 901, G1 -> 10);
 // -1 when the number has more than one decimal (G5.12) or is beyond 10^8.

@@ -1,14 +1,13 @@
-#include "tpsmooth/io/detail/gcode_codes.hpp"
+#include "io/gcode/codes.hpp"
 
 #include <fmt/core.h>
 
 namespace tpsmooth::io::detail {
 
 const char* const expected_g_words =
-    "expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 or a non-motion word "
-    "(G4 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G43 G43.1 G43.2 G49 G53 G54-G59.3 G61 G61.1 G64 G80 G90 G91 "
-    "G90.1 G91.1 "
-    "G94 G95 G96 G97 G98 G99)";
+    "expected one of G0 G1 G2 G3 G5 G5.1 G5.2 G5.3 G33 G33.1 G38.2-G38.5 G73 G74 G76 G81-G89 or a non-motion word "
+    "(G4 G8 G10 G17 G18 G19 G20 G21 G28 G28.1 G30 G30.1 G40 G41 G41.1 G42 G42.1 G43 G43.1 G43.2 G49 G52 G53 "
+    "G54-G59.3 G61 G61.1 G64 G80 G90 G91 G90.1 G91.1 G92 G92.1 G92.2 G92.3 G93 G94 G95 G96 G97 G98 G99)";
 
 std::string code_name(char letter, int code10) {
     return code10 % 10 == 0 ? fmt::format("{}{}", letter, code10 / 10)
@@ -23,16 +22,13 @@ std::optional<std::string> unsupported_g_reason(int c) {
         case 540: case 550: case 560: case 570: case 580: case 590: case 591: case 592: case 593:
         case 610: case 611: case 640: case 800: case 900: case 910: case 901: case 911:
         case 940: case 950: case 960: case 970: case 980: case 990:
-            return std::nullopt;
-        case 330: case 331: return "spindle-synchronized motion";
-        case 382: case 383: case 384: case 385: return "probing";
-        case 410: case 420: case 411: case 421: return "cutter radius compensation";
+        // Copied where they move (their end followed), or followed as offsets.
+        case 330: case 331: case 382: case 383: case 384: case 385: case 410: case 420: case 411: case 421:
         case 730: case 740: case 760: case 810: case 820: case 830: case 840: case 850:
-        case 860: case 870: case 880: case 890: return "canned cycle";
-        case 100: return "setting offsets";
-        case 920: case 921: case 922: case 923: return "coordinate system offset";
-        case 930: return "inverse time feed";
-        case 70: case 80: return "lathe diameter mode";
+        case 860: case 870: case 880: case 890: case 100: case 520: case 920: case 921: case 922: case 923:
+        case 930: case 80:
+            return std::nullopt;
+        case 70: return "lathe diameter mode";
         case 171: case 181: case 191: return "UVW plane";
         default: return "unknown";
     }
@@ -40,7 +36,7 @@ std::optional<std::string> unsupported_g_reason(int c) {
 
 std::optional<ModalGroup> g_modal_group(int c) {
     switch (c) {
-        case 40: case 100: case 280: case 281: case 300: case 301: case 530: case 920: case 921: case 922: case 923:
+        case 40: case 100: case 280: case 281: case 300: case 301: case 520: case 530: case 920: case 921: case 922: case 923:
             return ModalGroup{0, "non-modal"};
         case 170: case 180: case 190: case 171: case 181: case 191: return ModalGroup{2, "plane selection"};
         case 900: case 910: return ModalGroup{3, "distance mode"};
