@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include <fmt/core.h>
 
@@ -182,10 +183,19 @@ struct Kernel {
     // alpha lowered to 0.99 of the step at which the row leaves the ball
     // (|y + alpha ad|^2 = R^2, a quadratic in alpha), when that comes before
     // reach = alpha / 0.99; the root is needed only then.
-    static void limit_step(const RowDots& q, double r2, double& alpha, double& reach) {
+    static void limit_step(const RowDots& q, double r2_ball, double& alpha, double& reach) {
         if (q.dd <= 0.0) return;
+        // A ball smaller by 1e-12 of R^2: rounding in y's update (of order
+        // 1e-16 R^2) then cannot put a row on or past the sphere.
+        const double r2 = r2_ball * (1.0 - 1e-12);
         if (q.yy + reach * (2.0 * q.yd + reach * q.dd) < r2) return;
-        const double root = (-q.yd + std::sqrt(std::max(q.yd * q.yd + q.dd * (r2 - q.yy), 0.0))) / q.dd;
+        // The root without cancellation: moving outwards (yd > 0) near the
+        // sphere, -yd + sqrt(yd^2 + dd s) loses every digit of a root of
+        // order s / yd and can step past the sphere (a 3-D surfacing pass
+        // left the ball there and its next system had negative pivots).
+        const double s = std::max(r2 - q.yy, 0.0);
+        const double disc = std::sqrt(q.yd * q.yd + q.dd * s);
+        const double root = q.yd > 0.0 ? s / (q.yd + disc) : (disc - q.yd) / q.dd;
         alpha = std::min(alpha, 0.99 * root);
         reach = alpha / 0.99;
     }
@@ -430,6 +440,15 @@ struct Kernel {
 
     // ldlt_factor(k, true) with the bandwidth fixed.
     static void factor(BandMatrix& l) {
+        if (const auto j = try_factor(l)) {
+            throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", *j,
+                                            l.a[*j * (BW + 1)]));
+        }
+    }
+
+    // The same, telling the first pivot that is not positive (left in place)
+    // instead of throwing.
+    static std::optional<std::size_t> try_factor(BandMatrix& l) {
         for (std::size_t j = 0; j < l.n; ++j) {
             double* lj = &l.a[j * (BW + 1)];
             double d = j >= BW ? eliminate<true>(lj, j) : eliminate<false>(lj, j);
@@ -443,10 +462,10 @@ struct Kernel {
             // points): the step stays finite and the next one sees the row.
             const double diag = lj[0];
             if (diag > 0.0 && !(d > 1e-14 * diag)) d = 1e64 * diag;
-            if (!(d > 0.0))
-                throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
             lj[0] = d;
+            if (!(d > 0.0)) return j;
         }
+        return std::nullopt;
     }
 
     // ldlt_solve(l, b, 1) with the bandwidth fixed (and fixed loop bounds
@@ -751,7 +770,9 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
         K::grad_hess(a, y, [&](std::size_t r, double nn) { return RowWeights{0.0, kept(nn) ? 2.0 * lambda[r] : 0.0, 0.0}; },
                      tmp, wm);
         pin_fixed(wm, fixed, dim);
-        K::factor(wm);
+        // Without the pruned rows W may be singular (a coordinate no energy
+        // term and no kept row holds): no bound from it.
+        if (K::try_factor(wm)) return -std::numeric_limits<double>::infinity();
         tmp.assign(g.begin(), g.end());
         mask(tmp);
         std::copy(tmp.begin(), tmp.end(), rhs.begin());
