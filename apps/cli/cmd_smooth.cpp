@@ -23,6 +23,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -302,6 +303,34 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     return reports;
 }
 
+// The input with every pass kept as programmed and run within R (each
+// wrapped as smooth_pass wraps a kept pass): what the output must beat when
+// the program's own blending leaves R.
+std::string kept_within_band(const SmoothArgs& args, const smooth::ProgramOptions& popts) {
+    std::ostringstream out;
+    io::GcodeItemWriter writer(out, args.output.write);
+    std::ifstream in(args.in, std::ios::binary);
+    if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
+    io::ReadOptions read = args.input.read;
+    read.max_pass_moves = 0;
+    io::read_gcode(in, args.in, read, [&](io::GcodeItem&& item) {
+        if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
+            writer.verbatim(v->text);
+        } else if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
+            writer.expansion_begin(*e);
+        } else if (std::holds_alternative<io::ExpansionEnd>(item)) {
+            writer.expansion_end();
+        } else {
+            io::Pass& pass = std::get<io::Pass>(item);
+            pass.write_source = true;
+            pass.source_blend = smooth::kept_blend(pass, popts);
+            writer.pass(pass);
+        }
+    });
+    writer.finish();
+    return out.str();
+}
+
 int run_smooth(SmoothArgs& args) {
     const io::Format in_format = io::format_for(args.in, args.input.format);
     const bool gcode_in = in_format == io::Format::gcode;
@@ -385,25 +414,38 @@ int run_smooth(SmoothArgs& args) {
 
     // The whole program, rapids and the moves outside passes included, as the controller runs it.
     std::optional<std::pair<feed::ControllerTime, feed::ControllerTime>> program_times;
+    std::optional<feed::ControllerTime> within_band;  // the input run within R, where its own modes leave R
     bool kept_whole = false;
     if (args.machine && gcode_out) {
         io::ReadOptions read = args.input.read;
         read.max_pass_moves = 0;
         program_times.emplace(program_time(args.in, read, *args.machine), program_time(args.out, read, *args.machine));
         // Never worse: passes judged one by one can still slow the whole (the
-        // joints to the moves around them blend tighter); where the program
-        // already ran within R, a program the model runs no faster is written
-        // back as it was, byte for byte.
+        // joints to the moves around them blend tighter). The output must
+        // beat the program as programmed, run within R: the input itself
+        // where every pass's own mode stays within R, else the input with
+        // its passes wrapped as kept passes are (kept_blend). A program the
+        // model runs no faster is written as that, the input byte for byte.
         bool own_modes = true;
         for (const PassReport& r : reports) own_modes = own_modes && !(r.program && !r.program->own_mode_in_band);
         auto& [b, a] = *program_times;
-        if (own_modes && gcode_in && !(a.motion < b.motion * (1.0 - 1e-4))) {
+        std::optional<std::string> kept_text;
+        if (gcode_in && !own_modes) {
+            kept_text = kept_within_band(args, popts);
+            within_band = program_text_time(*kept_text, args.in, read, *args.machine);
+        }
+        const feed::ControllerTime& baseline = within_band ? *within_band : b;
+        if (gcode_in && !(a.motion < baseline.motion * (1.0 - 1e-4))) {
             io::write_file_atomically(args.out, [&](std::ostream& out) {
+                if (kept_text) {
+                    out << *kept_text;
+                    return;
+                }
                 std::ifstream in(args.in, std::ios::binary);
                 if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
                 out << in.rdbuf();
             });
-            a = b;
+            a = baseline;
             kept_whole = true;
             for (PassReport& r : reports) {
                 r.after = r.before;
@@ -416,9 +458,11 @@ int run_smooth(SmoothArgs& args) {
     }
     const auto program_json = [&] {
         const auto& [b, a] = *program_times;
-        return nlohmann::json{{"before", b.motion}, {"after", a.motion}, {"dwell", b.dwell},
-                              {"segments_before", b.segments}, {"segments_after", a.segments},
-                              {"kept_whole", kept_whole}};
+        nlohmann::json j{{"before", b.motion}, {"after", a.motion}, {"dwell", b.dwell},
+                         {"segments_before", b.segments}, {"segments_after", a.segments},
+                         {"kept_whole", kept_whole}};
+        if (within_band) j["within_band"] = within_band->motion;
+        return j;
     };
     if (args.json) {
         if (reports.size() == 1) {
@@ -473,9 +517,18 @@ int run_smooth(SmoothArgs& args) {
     }
     if (program_times) {
         const auto& [b, a] = *program_times;
-        fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %){}\n",
-                   b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion),
-                   kept_whole ? "; not faster as a whole: written as it was" : "");
+        if (within_band) {
+            // Its own G64 blends beyond R: what it is judged against is the program run within R.
+            const double w = within_band->motion;
+            fmt::print("program on LinuxCNC (model, rapids included): {:.6f} s as programmed (its G64 blends beyond "
+                       "R), {:.6f} s within R -> {:.6f} s (saved {:.6f} s, {:.2f} % within R){}\n",
+                       b.motion, w, a.motion, w - a.motion, pct_drop(w, a.motion),
+                       kept_whole ? "; not faster as a whole: written as programmed, within R" : "");
+        } else {
+            fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %){}\n",
+                       b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion),
+                       kept_whole ? "; not faster as a whole: written as it was" : "");
+        }
     }
     return 0;
 }

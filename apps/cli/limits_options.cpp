@@ -79,4 +79,12 @@ feed::ControllerTime program_time(const std::string& path, io::ReadOptions read,
     return timer.finish();
 }
 
+feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
+                                       const feed::Machine& machine) {
+    feed::LinuxcncTimer timer(machine);
+    read.on_move = [&timer](const feed::Move& m) { timer.add(m); };
+    io::read_gcode(text, path, read);
+    return timer.finish();
+}
+
 }  // namespace tpsmooth::cli

@@ -38,5 +38,8 @@ void add_controller_options(CLI::App& cmd, ControllerOptions& options);
 
 // The model's time of a whole G-code file (streamed: only the planner's segments are held).
 feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine);
+// The same of a program's text (`path` names it in errors).
+feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
+                                       const feed::Machine& machine);
 
 }  // namespace tpsmooth::cli

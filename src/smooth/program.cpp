@@ -277,25 +277,53 @@ double own_blending(const io::GcodeState& s) {
 
 }  // namespace
 
+namespace {
+
+constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
+
+// The pass as programmed, run within the band: in its own mode when that
+// stays inside R (the time it is judged against), else in G64 P<R/2>
+// Q<R/2> (corners blended and moves merged within R together). Kept, it is
+// written in whichever of the two runs faster inside R.
+struct KeptRun {
+    bool own_mode_in_band = false;
+    double time_programmed = 0.0;
+    std::optional<double> blend;
+    double time = 0.0;
+};
+
+KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
+    const feed::Machine& machine = *options.controller;
+    const double R = options.smooth.tolerance;
+    std::vector<feed::Move> wrapped = pass.moves;
+    for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
+    const double t_wrapped = feed::linuxcnc_time(wrapped, machine).motion;
+    KeptRun k;
+    k.own_mode_in_band = own_blending(pass.gcode) <= R;
+    k.time_programmed = k.own_mode_in_band ? feed::linuxcnc_time(pass.moves, machine).motion : t_wrapped;
+    const bool wrap = !k.own_mode_in_band || t_wrapped < k.time_programmed * faster;
+    if (wrap) k.blend = 0.5 * R;
+    k.time = wrap ? t_wrapped : k.time_programmed;
+    return k;
+}
+
+}  // namespace
+
+std::optional<double> kept_blend(const io::Pass& pass, const ProgramOptions& options) {
+    if (!options.controller) return std::nullopt;
+    return kept_run(pass, options).blend;
+}
+
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
     o.copy_source = o.unchanged;
     if (!options.controller) return o;
     const feed::Machine& machine = *options.controller;
-    // The pass as programmed, run within the band: in its own mode when that
-    // stays inside R (the time it is judged against), else in G64 P<R/2>
-    // Q<R/2> (corners blended and moves merged within R together). Kept, it
-    // is written in whichever of the two runs faster inside R.
-    const double R = options.smooth.tolerance;
-    const double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
-    std::vector<feed::Move> wrapped = pass.moves;
-    for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
-    const double t_wrapped = feed::linuxcnc_time(wrapped, machine).motion;
-    o.own_mode_in_band = own_blending(pass.gcode) <= R;
-    o.time_programmed = o.own_mode_in_band ? feed::linuxcnc_time(pass.moves, machine).motion : t_wrapped;
-    const bool wrap = !o.own_mode_in_band || t_wrapped < o.time_programmed * faster;
-    if (wrap) o.source_blend = 0.5 * R;
-    o.time_written = wrap ? t_wrapped : o.time_programmed;
+    const KeptRun k = kept_run(pass, options);
+    o.own_mode_in_band = k.own_mode_in_band;
+    o.time_programmed = k.time_programmed;
+    o.source_blend = k.blend;
+    o.time_written = k.time;
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend,
                              .servo_period = options.servo_period};

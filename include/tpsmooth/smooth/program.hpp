@@ -114,6 +114,12 @@ private:
 // Smooths one pass (see smooth_program); `pass` is not modified.
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options);
 
+// A pass kept as programmed, run within the band (options.controller set):
+// the blend and merge tolerance (mm) to wrap its lines in, G64 P<R/2>
+// Q<R/2>, when its own mode would leave R or runs slower than that;
+// std::nullopt: its own mode.
+std::optional<double> kept_blend(const io::Pass& pass, const ProgramOptions& options);
+
 // Smooths every pass of `program` in place (paths replaced, everything else
 // untouched) and returns one outcome per pass, in pass order. The band is
 // around the programmed path: when the first result is not proven within R
