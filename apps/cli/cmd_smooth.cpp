@@ -80,6 +80,7 @@ struct PassReport {
     double cpu_seconds = 0.0;  // wall time of this pass's smoothing on its thread
     std::optional<smooth::PassOutcome> program;  // G-code input: deviation from the programmed path
     bool copy_source = false;  // kept: its own input lines go out as they came in
+    std::size_t first_line = 0, last_line = 0;  // G-code input: the pass's input lines (1-based)
 };
 
 // The figures of a path with the controller model's time in place of the S-curve planner's.
@@ -150,6 +151,7 @@ nlohmann::json report_json(const std::string& method, double tolerance, const Pa
             {"deviation_programmed", r.program ? r.program->deviation_programmed : r.result.deviation_certified},
             {"tolerance_used", r.program ? r.program->tolerance_used : tolerance},
             {"unchanged", r.program ? r.program->unchanged : false},
+            {"lines", nlohmann::json::array({r.first_line, r.last_line})},
             {"before", metrics_json(r.before)},
             {"after", metrics_json(r.after)}};
 }
@@ -198,7 +200,8 @@ PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::P
     }
     const bool copy_source = outcome.copy_source;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    PassReport r{outcome.result, before, after, seconds, std::nullopt, copy_source && gcode_in};
+    PassReport r{outcome.result, before, after, seconds, std::nullopt, copy_source && gcode_in,
+                 pass.source_line, pass.source_line_end};
     if (gcode_in) r.program = std::move(outcome);
     return r;
 }
@@ -359,6 +362,12 @@ int run_smooth(SmoothArgs& args) {
     const double R = args.options.tolerance;
     if (gcode_out) {
         io::WriteOptions& w = args.output.write;
+        if (gcode_in) {  // a program with CR LF line ends keeps them
+            std::ifstream first(args.in, std::ios::binary);
+            std::string line;
+            std::getline(first, line);
+            w.crlf = !line.empty() && line.back() == '\r';
+        }
         // A tenth of R for the G1 drawing and a tenth for the controller's
         // blending of its joints: longer segments run faster on LinuxCNC
         // (a noisy contour at R = 0.05: 2.33 s at 0.001 mm each, 2.22 s at 0.004).

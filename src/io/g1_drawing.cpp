@@ -84,6 +84,11 @@ void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
 }
 
 void g1_polyline(const BSpline& path, double chord, double min_move, const std::function<void(const Vec3&)>& vertex) {
+    g1_polyline(path, chord, min_move, [&](const Vec3& p, double) { vertex(p); });
+}
+
+void g1_polyline(const BSpline& path, double chord, double min_move,
+                 const std::function<void(const Vec3&, double)>& vertex) {
     const std::vector<Bezier> segments = path.to_bezier();
     const double limit = ReadOptions{}.break_angle_deg;
     const auto turn_deg = [](const Vec3& u, const Vec3& v) {
@@ -100,13 +105,17 @@ void g1_polyline(const BSpline& path, double chord, double min_move, const std::
     // drawing the reader measures a G1 pass's corners on (gcode.cpp).
     const double piece_chord = min_move > 0.0 ? 0.5 * chord : chord;
     std::vector<Vec3> fine{path.front()};
+    std::vector<double> fine_t{path.t_min()};
     for (std::size_t k = 0; k < segments.size(); ++k) {
         const double start = k > 0 ? margin(segments[k - 1], segments[k]) : 0.0;
         const double end = k + 1 < segments.size() ? margin(segments[k], segments[k + 1]) : 0.0;
-        g1_pieces(segments[k], piece_chord, start, end, [&](const Bezier& b) { fine.push_back(b.points.back()); });
+        g1_pieces(segments[k], piece_chord, start, end, [&](const Bezier& b) {
+            fine.push_back(b.points.back());
+            fine_t.push_back(b.t1);
+        });
     }
     if (!(min_move > 0.0)) {
-        for (std::size_t k = 1; k < fine.size(); ++k) vertex(fine[k]);
+        for (std::size_t k = 1; k < fine.size(); ++k) vertex(fine[k], fine_t[k]);
         return;
     }
     // Vertices that stay: real corners of the fine drawing and their neighbours.
@@ -136,7 +145,7 @@ void g1_polyline(const BSpline& path, double chord, double min_move, const std::
                within(a, b + 1) &&
                (!last_direction || turn_deg(*last_direction, fine[b + 1] - fine[a]) <= polyline_corner_deg))
             ++b;
-        vertex(fine[b]);
+        vertex(fine[b], fine_t[b]);
         last_direction = fine[b] - fine[a];
         a = b;
     }

@@ -264,6 +264,8 @@ private:
         std::size_t source_through = 0;   // last line number in `source`
         bool copyable = true;             // every line of it is its own, whole
         std::optional<std::string> lead_in;
+        // Lines inside it that are not moves, each after how many of its pieces.
+        std::vector<std::pair<std::size_t, std::string>> inner;
     };
 
     [[noreturn]] void fail(int column, const std::string& message) const {
@@ -376,6 +378,9 @@ private:
     std::vector<GcodeItem> unit_items_;
     std::map<std::string, int> unit_settings_;  // parameters a unit set that outlive it: name or #n
     // Modal state that moves the program's coordinates without motion.
+    bool percent_open_ = false;    // the program opened with '%'
+    bool any_line_ = false;        // a line with text read (this one included)
+    bool any_line_before_ = false;  // ... before this one
     int coordinate_system_ = 540;
     bool tool_offset_ = false;      // G43 in force
     bool compensation_ = false;     // G41/G42 in force: moves copied
@@ -405,6 +410,8 @@ void GcodeLineReader::Reader::line(std::string_view text) {
     if (!any_text_) {
         for (const char c : text) any_text_ = any_text_ || (c != ' ' && c != '\t' && c != '\r');
     }
+    any_line_before_ = any_line_before_ || any_line_;
+    any_line_ = any_text_;
     if (ended_) {
         verbatim(text);
         return;
@@ -667,18 +674,39 @@ void GcodeLineReader::Reader::close_run(bool cut) {
             }
             points.clear();
         };
+        // Where each piece ends on the pass's parameter (parts continue one
+        // another's parameters, concatenate()): a G1 vertex is a knot of its
+        // polyline, a curve ends where its part does.
+        std::vector<double> piece_end;
+        double offset = 0.0;
+        std::size_t line_pieces = 0;
+        auto flush_ends = [&] {
+            if (line_pieces > 0) {
+                const BSpline& poly = programmed.back();
+                const auto& u = poly.knots();
+                for (std::size_t j = 1; j <= line_pieces; ++j)
+                    piece_end.push_back(offset + u[std::min(j + 1, u.size() - 1)] - poly.t_min());
+                offset += poly.t_max() - poly.t_min();
+            }
+            line_pieces = 0;
+        };
         for (const Piece& piece : run_.pieces) {
             if (piece.is_line) {
                 if (points.empty()) points.push_back(piece.start);
                 points.push_back(piece.end);
+                ++line_pieces;
             } else {
                 flush_points();
+                flush_ends();
                 parts.push_back(*piece.spline);
                 programmed.push_back(*piece.spline);
+                offset += piece.spline->t_max() - piece.spline->t_min();
+                piece_end.push_back(offset);
                 if (piece.arc) any_arc = true;
             }
         }
         flush_points();
+        flush_ends();
         BSpline path = parts.size() == 1 ? parts.front() : concatenate(parts);
         Pass pass{std::move(path)};
         if (any_line) pass.programmed = programmed.size() == 1 ? programmed.front() : concatenate(programmed);
@@ -688,6 +716,11 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         pass.gcode = run_.state;
         pass.moves = std::move(run_.moves);
         pass.lead_in = std::move(run_.lead_in);
+        const double t0 = pass.path.t_min();
+        for (auto& [count, text] : run_.inner) {
+            const double t = count == 0 || piece_end.empty() ? 0.0 : piece_end[std::min(count, piece_end.size()) - 1];
+            pass.inner_lines.push_back({t0 + t, std::move(text)});
+        }
         if (run_.copyable) pass.source_lines = std::move(run_.source);
         out(std::move(pass));
     }
@@ -1059,6 +1092,11 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     // Comments and zero-length moves inside a pass belong to it.
     const bool opening_line = run_.pieces.empty();  // a split line can only open a run
     if ((!line_whole_ && !opening_line) || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
+    for (const std::string& held : pending_) run_.inner.emplace_back(run_.pieces.size(), held);
+    if (first_line == static_cast<std::size_t>(line_number_) && run_.source_through != first_line) {
+        for (const detail::Comment& c : line_.comments)  // the move line's own comments, after its move
+            run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
+    }
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
         for (std::string& held : pending_) run_.source.push_back(std::move(held));
         run_.source.emplace_back(text_);
@@ -1118,6 +1156,15 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     line_whole_ = true;
     line_move_.reset();
     if (line.percent) {
+        // LinuxCNC: a '%' alone on the first line opens the program and the
+        // next one ends it; any other '%' is "Bad character '%' used".
+        if (!percent_open_ && any_line_before_) {
+            fail(static_cast<int>(text.find('%')) + 1,
+                 "'%' with no '%' opening the program on its first line, expected both or neither (LinuxCNC stops "
+                 "on it: bad character)");
+        }
+        if (percent_open_) ended_ = true;
+        percent_open_ = true;
         close_run();
         verbatim(text);
         return;

@@ -93,15 +93,39 @@ public:
     std::string xy(const Vec3& p) const { return fmt::format("X{} Y{}", num(p.x()), num(p.y())); }
     std::string xyz(const Vec3& p) const { return fmt::format("X{} Y{} Z{}", num(p.x()), num(p.y()), num(p.z())); }
 
+    // Lines to keep among the moves (Pass::inner_lines), each after the first
+    // move that reaches its parameter.
+    void keep_inner(const std::vector<Pass::InnerLine>* inner) {
+        inner_ = inner;
+        next_inner_ = 0;
+    }
+
     // The motion of a pass; returns the motion mode the output is left in.
     int write(const BSpline& path, std::optional<double> feed) {
+        const int mode = write_moves(path, feed);
+        inner_upto(std::numeric_limits<double>::infinity());
+        return mode;
+    }
+
+private:
+    void inner_upto(double t) {
+        if (!inner_) return;
+        while (next_inner_ < inner_->size() && (*inner_)[next_inner_].t <= t + 1e-9 * (1.0 + std::abs(t))) {
+            out_ << (*inner_)[next_inner_++].text << '\n';
+        }
+    }
+
+    int write_moves(const BSpline& path, std::optional<double> feed) {
         feed_ = feed;
         const bool curves = options_.gcode_style == GcodeStyle::g5 || options_.gcode_style == GcodeStyle::g5_2;
         const bool planar = path.is_planar() && curves;
         if (!planar) return write_polyline(path);
         const int degree = path.degree();
         if (degree == 1) {
-            for (std::size_t k = 1; k < path.size(); ++k) line(fmt::format("G1 {}", xy(path.control_points()[k])));
+            for (std::size_t k = 1; k < path.size(); ++k) {
+                line(fmt::format("G1 {}", xy(path.control_points()[k])));
+                inner_upto(path.knots()[k + 1]);
+            }
             return 10;
         }
         if (options_.gcode_style == GcodeStyle::g5_2 || degree >= 4) return write_nurbs(path);
@@ -113,6 +137,7 @@ public:
             // X70 Y5 to X60 Y10 ran on to X-339 Y207). A straight piece is a G1.
             if (straight(b)) {
                 line(fmt::format("G1 {}", xy(p.back())));
+                inner_upto(b.t1);
                 mode = 10;
                 continue;
             }
@@ -126,11 +151,11 @@ public:
                 const Vec3 ij = p[1] - p[0];
                 line(fmt::format("G5.1 {} I{} J{}", xy(p[2]), num(ij.x()), num(ij.y())));
             }
+            inner_upto(b.t1);
         }
         return mode;
     }
 
-private:
     // Every control point within tol::same_point of the chord: the piece is
     // the line between its ends (as a G1 part of a pass is).
     static bool straight(const Bezier& b) {
@@ -161,7 +186,7 @@ private:
         // Z only where it changes (after the first move): a pass at one depth
         // reads as the plane it is.
         std::optional<std::string> z;
-        detail::g1_polyline(path, options_.chord, min_move_, [&](const Vec3& p) {
+        detail::g1_polyline(path, options_.chord, min_move_, [&](const Vec3& p, double t) {
             std::string pz = num(p.z());
             if (z == pz) {
                 line(fmt::format("G1 {}", xy(p)));
@@ -169,6 +194,7 @@ private:
                 line(fmt::format("G1 {} Z{}", xy(p), pz));
                 z = std::move(pz);
             }
+            inner_upto(t);
         });
         return 10;
     }
@@ -202,6 +228,8 @@ private:
     }
 
     std::ostream& out_;
+    const std::vector<Pass::InnerLine>* inner_ = nullptr;
+    std::size_t next_inner_ = 0;
     bool inch_;
     const WriteOptions& options_;
     double min_move_;
@@ -292,8 +320,35 @@ void write_paths(std::ostream& out, const Program& program, const WriteOptions& 
 
 }  // namespace
 
+namespace {
+
+// Passes characters on, '\n' as "\r\n".
+class CrlfBuffer : public std::streambuf {
+public:
+    explicit CrlfBuffer(std::streambuf* to) : to_(to) {}
+
+protected:
+    int_type overflow(int_type c) override {
+        if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+        if (c == '\n' && traits_type::eq_int_type(to_->sputc('\r'), traits_type::eof())) return traits_type::eof();
+        return to_->sputc(traits_type::to_char_type(c));
+    }
+    int sync() override { return to_->pubsync(); }
+
+private:
+    std::streambuf* to_;
+};
+
+}  // namespace
+
 GcodeItemWriter::GcodeItemWriter(std::ostream& out, const WriteOptions& options)
-    : out_(&out), real_out_(out), options_(options) {}
+    : out_(&out), real_out_(&out), options_(options) {
+    if (options.crlf) {
+        crlf_buffer_ = std::make_unique<CrlfBuffer>(out.rdbuf());
+        crlf_stream_ = std::make_unique<std::ostream>(crlf_buffer_.get());
+        out_ = real_out_ = crlf_stream_.get();
+    }
+}
 
 namespace {
 
@@ -396,6 +451,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         *out_ << '\n';
         feed.reset();
     }
+    writer.keep_inner(&pass.inner_lines);
     const int mode = writer.write(pass.path, feed);
     if (state.plane != 170) *out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) *out_ << "G91\n";
@@ -420,7 +476,7 @@ void GcodeItemWriter::expansion_end() {
     if (!expansion_) return;
     settle(true);
     restore_path_mode();
-    out_ = &real_out_;
+    out_ = real_out_;
     if (expansion_rewritten_) {
         *out_ << fmt::format("(tpsmooth: lines {}-{} as LinuxCNC runs them: O-word control flow expanded, values "
                              "computed)\n", expansion_->first_line, expansion_->last_line);
@@ -437,7 +493,8 @@ void GcodeItemWriter::finish() {
     settle(false);
     restore_path_mode();
     if (expansion_) expansion_end();
-    if (!real_out_) throw Error("error: writing G-code failed, expected a writable stream");
+    real_out_->flush();
+    if (!*real_out_) throw Error("error: writing G-code failed, expected a writable stream");
 }
 
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options) {

@@ -42,6 +42,7 @@ enum class GcodeStyle {
 
 struct WriteOptions {
     GcodeStyle gcode_style = GcodeStyle::automatic;
+    bool crlf = false;  // G-code: lines end with CR LF (as the program read had them)
     double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline, >= min_chord
     // mm: a rewritten pass is wrapped in `G64 P<blend> Q0` (the controller
     // blends its joints within it and merges none of its moves), the

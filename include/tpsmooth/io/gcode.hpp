@@ -87,8 +87,10 @@ private:
     void restore_path_mode();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
+    std::unique_ptr<std::streambuf> crlf_buffer_;  // options.crlf: '\n' written as "\r\n"
+    std::unique_ptr<std::ostream> crlf_stream_;
     std::ostream* out_;
-    std::ostream& real_out_;
+    std::ostream* real_out_;
     WriteOptions options_;
     std::optional<ExpansionBegin> expansion_;  // inside one: written to expanded_ first
     std::ostringstream expanded_;

@@ -59,6 +59,15 @@ struct Pass {
     // `G1 X1 F100 M8`): a line of its own before the pass when it is rewritten;
     // inside source_lines otherwise.
     std::optional<std::string> lead_in;
+    // Lines inside the pass that are not moves (comments, blank lines, a
+    // move line's own comment), each with the parameter on `path` of the
+    // programmed point it followed: a rewritten pass writes each after its
+    // first move that reaches that parameter.
+    struct InnerLine {
+        double t = 0.0;
+        std::string text;
+    };
+    std::vector<InnerLine> inner_lines;
     // With write_source: the blend and merge tolerance (mm) to run the
     // copied lines with (G64 P Q around them), where the program's own mode
     // would take them out of the band; std::nullopt: the program's own mode.

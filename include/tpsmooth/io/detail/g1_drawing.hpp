@@ -53,5 +53,8 @@ void g1_pieces(const Bezier& b, double chord, double start_deg, double end_deg,
 // Real corners of the fine drawing (over polyline_corner_deg) and the moves
 // beside them are kept.
 void g1_polyline(const BSpline& path, double chord, double min_move, const std::function<void(const Vec3&)>& vertex);
+// The same, each vertex with its parameter on `path`.
+void g1_polyline(const BSpline& path, double chord, double min_move,
+                 const std::function<void(const Vec3&, double)>& vertex);
 
 }  // namespace tpsmooth::io::detail
