@@ -287,6 +287,10 @@ private:
     void run_line(std::string_view text, bool expanded);
     // O-word blocks at the top level: gathered whole, then run.
     void gather(std::string_view text);
+    // LinuxCNC: a block's O-word label names one block of the file only.
+    void check_label(const detail::OWord& o);
+    std::map<std::string, int> labels_;   // block label -> line of its opening O-word
+    std::vector<std::string> open_do_;     // labels of do blocks not yet closed by their while
     void run_unit();
     std::optional<detail::Value> computed_parameter(int number) const;
     std::optional<detail::Value> computed_parameter(const std::string& name) const;
@@ -421,6 +425,7 @@ void GcodeLineReader::Reader::line(std::string_view text) {
         return;
     }
     if (const auto o = detail::lex_oword(text, file_, line_number_); o && !o->keyword.empty()) {
+        check_label(*o);
         const std::string& kw = o->keyword;
         close_run();
         gathered_.assign(1, detail::SourceLine{std::string(text), line_number_});
@@ -570,15 +575,39 @@ void GcodeLineReader::Reader::run_line(std::string_view text, bool expanded) {
     const std::string plain = expanded_text(text, line_);
     apply_settings(line_);
     if (plain.find_first_not_of(" \t") == std::string::npos) return;  // only settings: written after the unit
+    // The values known only at run time stay so in the line as written out
+    // (its words are the same, in the same order).
+    std::vector<bool> runtime;
+    for (const Word& w : line_.words) runtime.push_back(w.runtime);
     detail::lex_line(plain, file_, line_number_, line_, &params_);
     line_.assignments.clear();
+    for (std::size_t k = 0; k < line_.words.size() && k < runtime.size(); ++k) line_.words[k].runtime = runtime[k];
     process(plain);
+}
+
+void GcodeLineReader::Reader::check_label(const detail::OWord& o) {
+    const std::string& kw = o.keyword;
+    if (kw == "while") {
+        const auto it = std::find(open_do_.begin(), open_do_.end(), o.name);
+        if (it != open_do_.end()) {  // the end of a do block
+            open_do_.erase(it);
+            return;
+        }
+    }
+    if (kw != "sub" && kw != "while" && kw != "do" && kw != "if" && kw != "repeat") return;
+    if (kw == "do") open_do_.push_back(o.name);
+    const auto [it, fresh] = labels_.emplace(o.name, line_number_);
+    if (!fresh) {
+        fail(o.column, fmt::format("duplicate O-word label o{} (its block opens on line {}), expected each block's "
+                                   "label used by that block only", o.name, it->second));
+    }
 }
 
 void GcodeLineReader::Reader::gather(std::string_view text) {
     gathered_.push_back(detail::SourceLine{std::string(text), line_number_});
     if (gathering_ == Gathering::definition) verbatim(text);
     const auto o = detail::lex_oword(text, file_, line_number_);
+    if (o && !o->keyword.empty()) check_label(*o);
     if (!o || o->name != gather_name_ || o->keyword != gather_close_) return;
     if (gathering_ == Gathering::unit) {
         gathering_ = Gathering::none;
@@ -1601,7 +1630,16 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         if (mode != mode_rapid && !verbatim_move && !inverse_time_ && !feed_runtime_) require_feed(column);
         // A G53 move goes to machine coordinates: where that is is not known here.
         if (start_known && !has_g(530) && !runtime_words && !extra_axes) {
-            move(motion(mode == mode_rapid ? feed::MoveKind::rapid : feed::MoveKind::line, start, end));
+            if ((mode == mode_cw || mode == mode_ccw) && !verbatim_move) {
+                const Piece arc = arc_piece(mode, w, end, column);
+                feed::Move m = motion(feed::MoveKind::arc, start, end);
+                m.center = arc.arc_center;
+                m.axis = arc.arc_axis;
+                m.sweep = std::abs(arc.arc_geometry->sweep);
+                move(std::move(m));
+            } else {
+                move(motion(mode == mode_rapid ? feed::MoveKind::rapid : feed::MoveKind::line, start, end));
+            }
         }
         update_known();
         for (int a = 0; a < 3; ++a) {
@@ -1620,7 +1658,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     const bool xy_moves = std::hypot(end.x() - start.x(), end.y() - start.y()) >= tol::same_point;
     const bool z_moves = std::abs(end.z() - start.z()) >= tol::same_point;
     if (mode == mode_line && !xy_moves) {
-        if (start_known && z_moves) move(motion(feed::MoveKind::line, start, end));
+        if (start_known) move(motion(feed::MoveKind::line, start, end));  // a zero-length one too, as rs274
         update_known();
         g5_mirror_.reset();
         pos_ = end;
@@ -1733,6 +1771,10 @@ std::function<void(GcodeItem&&)> collect_into(Program& program) {
     return [&program](GcodeItem&& item) {
         if (auto* v = std::get_if<VerbatimLine>(&item)) {
             program.items.emplace_back(std::move(*v));
+        } else if (auto* b = std::get_if<ExpansionBegin>(&item)) {
+            program.items.emplace_back(std::move(*b));
+        } else if (std::holds_alternative<ExpansionEnd>(item)) {
+            program.items.emplace_back(ExpansionEnd{});
         } else {
             program.items.emplace_back(PassRef{program.passes.size()});
             program.passes.push_back(std::move(std::get<Pass>(item)));
