@@ -266,6 +266,7 @@ private:
         std::optional<std::string> lead_in;
         // Lines inside it that are not moves, each after how many of its pieces.
         std::vector<std::pair<std::size_t, std::string>> inner;
+        std::optional<std::string> keep_reason;
     };
 
     [[noreturn]] void fail(int column, const std::string& message) const {
@@ -745,6 +746,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         pass.gcode = run_.state;
         pass.moves = std::move(run_.moves);
         pass.lead_in = std::move(run_.lead_in);
+        pass.keep_reason = std::move(run_.keep_reason);
         const double t0 = pass.path.t_min();
         for (auto& [count, text] : run_.inner) {
             const double t = count == 0 || piece_end.empty() ? 0.0 : piece_end[std::min(count, piece_end.size()) - 1];
@@ -1627,6 +1629,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     // known only when the program runs.
     const bool copied = compensation_ || inverse_time_ || extra_axes || runtime_words || feed_runtime_ || !start_known;
     if (mode == mode_rapid || verbatim_move || copied) {
+        // A copied line in the modal G2, G3 or G5 of the pass before it: that
+        // pass must keep its own last motion word.
+        if (motion_word == nullptr && mode != mode_rapid && mode != mode_line && run_.open)
+            run_.keep_reason = fmt::format("kept: line {} after it relies on its modal {}", line_number_, g_name(mode));
         if (mode != mode_rapid && !verbatim_move && !inverse_time_ && !feed_runtime_) require_feed(column);
         // A G53 move goes to machine coordinates: where that is is not known here.
         if (start_known && !has_g(530) && !runtime_words && !extra_axes) {

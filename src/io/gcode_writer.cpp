@@ -411,11 +411,12 @@ void GcodeItemWriter::verbatim(const std::string& text) {
 }
 
 void GcodeItemWriter::pass(const Pass& pass) {
-    if (!(pass.write_source && !pass.source_lines.empty() && !pass.source_blend)) expansion_rewritten_ = true;
-    if (pass.lead_in && !pass.lead_in->empty() && !(pass.write_source && !pass.source_lines.empty()))
-        verbatim(*pass.lead_in);
+    // A pass the next line's modal motion relies on keeps its own lines.
+    const bool copy = (pass.write_source || pass.keep_reason) && !pass.source_lines.empty();
+    if (!(copy && !pass.source_blend)) expansion_rewritten_ = true;
+    if (pass.lead_in && !pass.lead_in->empty() && !copy) verbatim(*pass.lead_in);
     settle(false);
-    if (pass.write_source && !pass.source_lines.empty()) {
+    if (copy) {
         if (after_pass_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
             use_blend(*pass.source_blend, *pass.source_blend, pass.gcode);

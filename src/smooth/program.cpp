@@ -230,6 +230,7 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     auto keep = [&](const std::string& why) {
         return outcome(kept(pass.programmed ? *pass.programmed : pass.path, why), 0.0, 0.0, true, why);
     };
+    if (pass.keep_reason) return keep(*pass.keep_reason);
     if (budget <= 0.0) {
         return keep(fmt::format("chord, blending and arc errors ({:.6g} mm) leave no tolerance of R = {} mm: pass kept as programmed",
                                 allowance, R));

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "support/rs274.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/gcode.hpp"
@@ -46,7 +47,7 @@ Canon run_rs274(const fs::path& program) {
     const std::string cmd = "cd '" + dir.string() + "' && timeout 300 /usr/bin/rs274 -t '" +
                             (corpus / "tools.tbl").string() + "' -g '" + program.string() +
                             "' canon.txt </dev/null >/dev/null 2>err.txt";
-    const int raw = std::system(cmd.c_str());
+    const int raw = tpsmooth::test::system_one_rs274(cmd);
     Canon c;
     c.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     std::istringstream in(tpsmooth::test::slurp(dir / "canon.txt"));

@@ -21,6 +21,7 @@
 
 #include "io/gcode/lexer.hpp"
 #include "support/preview_geometry.hpp"
+#include "support/rs274.hpp"
 #include "support/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -61,7 +62,7 @@ Rs274Run rs274_on(const fs::path& program, const fs::path& work) {
     const std::string cmd = "cd '" + work.string() + "' && timeout 300 /usr/bin/rs274 -t '" +
                             (corpus / "tools.tbl").string() + "' -g '" + program.string() +
                             "' canon.txt </dev/null >rs274.out 2>rs274.err";
-    const int raw = std::system(cmd.c_str());
+    const int raw = system_one_rs274(cmd);
     Rs274Run r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     r.err = slurp(work / "rs274.err");

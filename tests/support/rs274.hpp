@@ -42,6 +42,19 @@ struct Rs274Result {
     std::vector<Move> moves;
 };
 
+// std::system(cmd) for a command that runs rs274, one such at a time.
+// rs274 keeps its tool table in a memory-mapped file of a fixed name,
+// $HOME/.tool.mmap (libtooldata's tool_mmap_creator; each run rewrites it),
+// shared by every rs274 process of the user: two at once (ctest -j) clobber
+// it — SIGBUS, or "Requested tool 1 not found".
+inline int system_one_rs274(const std::string& cmd) {
+    const int lock = ::open((fs::temp_directory_path() / "tpsmooth-rs274.lock").c_str(), O_CREAT | O_RDWR, 0666);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    const int raw = std::system(cmd.c_str());
+    if (lock >= 0) ::close(lock);  // releases the lock
+    return raw;
+}
+
 // Runs rs274 on the program text in a fresh temporary folder (it writes
 // rs274ngc.var into its working folder).
 inline Rs274Result run_rs274(const std::string& program) {
@@ -53,14 +66,7 @@ inline Rs274Result run_rs274(const std::string& program) {
     // rs274 writes rs274ngc.var into its working folder: run it in the temporary one.
     const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + rs274 +
                             " -g in.ngc out.txt </dev/null >stdout.txt 2>stderr.txt";
-    // rs274 keeps its tool table in a memory-mapped file of a fixed name,
-    // $HOME/.tool.mmap (libtooldata's tool_mmap_creator; each run rewrites
-    // it), shared by every rs274 process of the user: two at once (ctest -j)
-    // clobber it — SIGBUS, or "Requested tool 1 not found". One at a time.
-    const int lock = ::open((fs::temp_directory_path() / "tpsmooth-rs274.lock").c_str(), O_CREAT | O_RDWR, 0666);
-    if (lock >= 0) ::flock(lock, LOCK_EX);
-    const int raw = std::system(cmd.c_str());
-    if (lock >= 0) ::close(lock);  // releases the lock
+    const int raw = system_one_rs274(cmd);
     Rs274Result r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     std::istringstream err(slurp(dir / "stderr.txt"));
