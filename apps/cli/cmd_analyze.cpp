@@ -161,7 +161,7 @@ int run_analyze(const AnalyzeArgs& args) {
 void register_analyze(CLI::App& app, Action& action) {
     auto args = std::make_shared<AnalyzeArgs>();
     CLI::App* cmd = app.add_subcommand("analyze", "Length, curvature, machining time and average feedrate per pass");
-    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required();
+    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required()->check(input_file);
     add_input_options(*cmd, args->input);
     add_limits_options(*cmd, args->limits);
     add_plan_options(*cmd, args->plan);

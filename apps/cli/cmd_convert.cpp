@@ -31,8 +31,8 @@ int run_convert(const ConvertArgs& args) {
 void register_convert(CLI::App& app, Action& action) {
     auto args = std::make_shared<ConvertArgs>();
     CLI::App* cmd = app.add_subcommand("convert", "Read a path in any format and write it in any format");
-    cmd->add_option("IN", args->in, "Input file")->required();
-    cmd->add_option("OUT", args->out, "Output file (format from its extension, or --to)")->required();
+    cmd->add_option("IN", args->in, "Input file")->required()->check(input_file);
+    cmd->add_option("OUT", args->out, "Output file (format from its extension, or --to)")->required()->check(output_file);
     add_input_options(*cmd, args->input);
     add_output_options(*cmd, args->output);
     cmd->callback([args, &action] { action = [args] { return run_convert(*args); }; });

@@ -61,7 +61,7 @@ void register_eval(CLI::App& app, Action& action) {
     auto args = std::make_shared<EvalArgs>();
     CLI::App* cmd = app.add_subcommand(
         "eval", "Point, first and second derivative and curvature at parameters, as CSV on stdout");
-    cmd->add_option("FILE", args->file, "Input file")->required();
+    cmd->add_option("FILE", args->file, "Input file")->required()->check(input_file);
     add_input_options(*cmd, args->input);
     auto* samples = cmd->add_option("--samples", args->samples,
                                     "N parameter-uniform samples over the whole spline, both ends included")

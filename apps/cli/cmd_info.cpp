@@ -56,7 +56,7 @@ int run_info(const InfoArgs& args) {
 void register_info(CLI::App& app, Action& action) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* cmd = app.add_subcommand("info", "Passes, degree, control points, spans, length and curvature per pass");
-    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required();
+    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required()->check(input_file);
     add_input_options(*cmd, args->input);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
     cmd->add_option("--precision", args->precision, "Curvature samples per knot span for the average")

@@ -71,7 +71,7 @@ int run_profile(const ProfileArgs& args) {
 void register_profile(CLI::App& app, Action& action) {
     auto args = std::make_shared<ProfileArgs>();
     CLI::App* cmd = app.add_subcommand("profile", "The planned motion sampled at a fixed period: t,s,v,a,j,x,y[,z]");
-    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required();
+    cmd->add_option("FILE", args->file, "Input file (.json .csv .ngc .nc .gcode .tap .dxf)")->required()->check(input_file);
     cmd->add_option("-o,--output", args->out, "CSV file to write (default: standard output)");
     add_input_options(*cmd, args->input);
     add_limits_options(*cmd, args->limits);

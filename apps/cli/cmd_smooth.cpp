@@ -231,6 +231,20 @@ void add_visual(report::PassCollector& visual, std::size_t i, const io::Pass& pa
 // vlim samples of both plans), generously: the unit of --max-memory.
 constexpr std::size_t bytes_per_move = 4096;
 
+// R so wide that it would swallow every pass (a tolerance in the wrong
+// units): an error naming the largest pass, before anything is written.
+void check_not_swallowed(const SmoothArgs& args, const std::vector<PassReport>& reports) {
+    if (reports.empty()) return;
+    const PassReport* largest = nullptr;
+    for (const PassReport& r : reports) {
+        if (!r.program || !r.program->swallowed) return;
+        if (!largest || r.before.length > largest->before.length) largest = &r;
+    }
+    throw Error(fmt::format("{}: error: tolerance R = {} mm swallows every pass (the longest, lines {}-{}, is {:.6g} "
+                            "mm long), expected R well under a quarter of a pass's extent (-R is in mm)", args.in, args.options.tolerance, largest->first_line, largest->last_line,
+                            largest->before.length));
+}
+
 // G-code to G-code: the file is read, smoothed and written pass by pass,
 // with a bounded window of passes in flight, into the temporary output file.
 std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
@@ -300,6 +314,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
             },
             [&](std::size_t bytes) { read_bytes = bytes; });
         pipeline.finish();
+        check_not_swallowed(args, reports);
         writer.finish();
         progress.stream_end();
     });
@@ -358,7 +373,7 @@ int run_smooth(SmoothArgs& args) {
     popts.method = *method;
     popts.smooth = args.options;
     popts.jobs = args.jobs;
-    const bool gcode_out = io::format_for(args.out, args.output.format) == io::Format::gcode;
+    const bool gcode_out = io::format_for(args.out, args.output.format, "--to") == io::Format::gcode;
     const double R = args.options.tolerance;
     if (gcode_out) {
         io::WriteOptions& w = args.output.write;
@@ -416,6 +431,7 @@ int run_smooth(SmoothArgs& args) {
             program.passes[i].source_blend = slots[i]->program ? slots[i]->program->source_blend : std::nullopt;
             reports.push_back(std::move(*slots[i]));
         }
+        check_not_swallowed(args, reports);
         save(args.out, program, args.output);
     }
     if (!args.report.empty()) report::write_html(args.report, visual);
@@ -547,8 +563,8 @@ int run_smooth(SmoothArgs& args) {
 void register_smooth(CLI::App& app, Action& action) {
     auto args = std::make_shared<SmoothArgs>();
     CLI::App* cmd = app.add_subcommand("smooth", "Lower the curvature of every pass inside its tolerance band, proven");
-    cmd->add_option("IN", args->in, "Input file")->required();
-    cmd->add_option("-o,--output", args->out, "Output file (any format tpsmooth writes)")->required();
+    cmd->add_option("IN", args->in, "Input file")->required()->check(input_file);
+    cmd->add_option("-o,--output", args->out, "Output file (any format tpsmooth writes)")->required()->check(output_file);
     cmd->add_option("--tolerance,-R", args->options.tolerance, "Tolerance band radius R (mm)")
         ->required()
         ->check(positive_finite);
@@ -591,8 +607,10 @@ void register_smooth(CLI::App& app, Action& action) {
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
-    cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
-    cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");
+    cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file")
+        ->check(in_existing_folder);
+    cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder")
+        ->check(in_existing_folder);
     add_input_options(*cmd, args->input);
     add_output_options(*cmd, args->output);
     add_limits_options(*cmd, args->metrics.limits);

@@ -1,5 +1,7 @@
 #include "input.hpp"
 
+#include <filesystem>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -41,6 +43,41 @@ CLI::Validator at_least(double min, const std::string& why) {
         },
         "");
 }
+
+const CLI::Validator input_file(
+    [](std::string& s) -> std::string {
+        std::error_code ec;
+        if (s == "-") {
+            return "'-' (standard input) is not read: a program is read twice (smoothed, then timed), expected the "
+                   "name of a file";
+        }
+        if (std::filesystem::is_directory(s, ec)) return fmt::format("'{}' is a directory, expected a file", s);
+        return {};
+    },
+    "FILE");
+
+const CLI::Validator output_file(
+    [](std::string& s) -> std::string {
+        std::error_code ec;
+        if (s == "-") {
+            return "'-' (standard output) is not written: the output goes to a file whole, then replaces it (never "
+                   "a partial one), expected the name of a file";
+        }
+        if (std::filesystem::is_directory(s, ec)) return fmt::format("'{}' is a directory, expected a file", s);
+        return {};
+    },
+    "FILE");
+
+// The folder a file is to be written into exists (checked before any output is written).
+const CLI::Validator in_existing_folder(
+    [](std::string& s) -> std::string {
+        std::error_code ec;
+        const auto parent = std::filesystem::path(s).parent_path();
+        if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+            return fmt::format("'{}': its folder '{}' does not exist, expected an existing folder", s, parent.string());
+        return {};
+    },
+    "PATH");
 
 const CLI::Validator format_name_check(
     [](std::string& s) -> std::string {

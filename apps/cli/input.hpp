@@ -32,6 +32,13 @@ inline const auto finite_number =
 // A number of at least `min` (after positive_finite): finer values of an
 // option only multiply the work without bound. `why` ends the message.
 CLI::Validator at_least(double min, const std::string& why);
+// An input file: not '-' or a folder (a missing one is told where it is opened).
+extern const CLI::Validator input_file;
+// An output file: not '-' or a folder.
+extern const CLI::Validator output_file;
+// A path whose folder exists: checked before anything is written, so that a
+// failing --report or --svg leaves no output behind.
+extern const CLI::Validator in_existing_folder;
 // A format name json, csv, gcode (ngc, nc, tap) or dxf, as --format and --to take.
 extern const CLI::Validator format_name_check;
 

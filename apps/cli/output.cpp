@@ -40,7 +40,7 @@ void check_not_overwriting_input(const std::string& in, const std::string& out, 
 }
 
 void save(const std::string& path, const io::Program& program, const OutputOptions& options) {
-    io::write_program(path, program, io::format_for(path, options.format), options.write);
+    io::write_program(path, program, io::format_for(path, options.format, "--to"), options.write);
 }
 
 }  // namespace tpsmooth::cli

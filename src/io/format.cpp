@@ -25,7 +25,8 @@ std::optional<Format> format_from_name(const std::string& raw) {
     return std::nullopt;
 }
 
-Format format_for(const std::string& path, const std::optional<std::string>& override_name) {
+Format format_for(const std::string& path, const std::optional<std::string>& override_name,
+                  std::string_view override_option) {
     if (override_name) {
         if (auto f = format_from_name(*override_name)) return *f;
         throw Error(fmt::format("error: unknown format '{}', expected json, csv, gcode or dxf", *override_name));
@@ -34,8 +35,8 @@ Format format_for(const std::string& path, const std::optional<std::string>& ove
     if (auto f = format_from_name(ext)) return *f;
     throw Error(fmt::format(
         "{}: error: cannot tell the format from the extension '{}', expected .json, .csv, .ngc, .nc, .gcode, "
-        ".tap or .dxf (or --format)",
-        path, ext));
+        ".tap or .dxf (or {})",
+        path, ext, override_option));
 }
 
 std::string format_name(Format f) {

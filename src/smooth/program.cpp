@@ -164,6 +164,13 @@ void OrderedPipeline::finish() {
 
 namespace {
 
+// The diagonal of the box around a path's control points, mm.
+double swallow_extent(const BSpline& path) {
+    Vec3 lo = path.control_points().front(), hi = lo;
+    for (const Vec3& p : path.control_points()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    return (hi - lo).norm();
+}
+
 SmoothResult kept(const BSpline& path, const std::string& note) {
     return SmoothResult{path, 0, 0.0, 0.0, 0.0, 0.0, false, note};
 }
@@ -231,6 +238,14 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
         return outcome(kept(pass.programmed ? *pass.programmed : pass.path, why), 0.0, 0.0, true, why);
     };
     if (pass.keep_reason) return keep(*pass.keep_reason);
+    // A band as wide as the pass could shrink it to nothing: kept.
+    const double extent = swallow_extent(pass.programmed ? *pass.programmed : pass.path);
+    if (R > 0.25 * extent) {
+        PassOutcome k = keep(fmt::format("kept: R = {} mm is not small against the pass's extent of {:.6g} mm (a "
+                                         "band that wide could shrink it to a point)", R, extent));
+        k.swallowed = true;
+        return k;
+    }
     if (budget <= 0.0) {
         return keep(fmt::format("chord, blending and arc errors ({:.6g} mm) leave no tolerance of R = {} mm: pass kept as programmed",
                                 allowance, R));

@@ -93,6 +93,14 @@ std::vector<Mistake> table() {
         {"smooth {in} -o {out} -R 0.1 --fix-ends --free-ends", "--fix-ends"},
         {"smooth {in} -o {out} -R 0.1 --bogus", "--bogus"},
         {"smooth {in} -o {out} -R 0.1 --fix-ends=maybe", "--fix-ends"},
+        // standard input and output, folders, a report into a missing folder
+        {"smooth - -o {out} -R 0.1", "'-' (standard input) is not read"},
+        {"smooth {in} -o - -R 0.1", "'-' (standard output) is not written"},
+        {"smooth {dir} -o {out} -R 0.1", "is a directory"},
+        {"smooth {in} -o {dir} -R 0.1", "is a directory"},
+        {"smooth {in} -o {out} -R 0.1 --report /nonexistent-folder/r.html", "--report"},
+        {"smooth {in} -o {out} -R 0.1 --svg /nonexistent-folder/plots", "--svg"},
+        {"info -", "'-' (standard input)"},
         // cases, bench
         {"cases", "DIR"},
         {"cases {outdir} --bogus", "--bogus"},
@@ -147,8 +155,10 @@ TEST(CliUsage, EveryMistakeExitsTwoWithOneLineNamingTheFlagAndNoOutput) {
     int checked = 0;
     for (const Mistake& m : table()) {
         const fs::path dir = tpsmooth::test::scratch_dir("usage");
-        const std::string args = fill(fill(fill(m.args, "{in}", "'" + in + "'"), "{outdir}", "'" + (dir / "cases").string() + "'"),
-                                      "{out}", "'" + (dir / "out.json").string() + "'");
+        const std::string args =
+            fill(fill(fill(fill(m.args, "{in}", "'" + in + "'"), "{outdir}", "'" + (dir / "cases").string() + "'"),
+                      "{out}", "'" + (dir / "out.json").string() + "'"),
+                 "{dir}", "'" + dir.string() + "'");
         const auto r = run_cli(args);
         SCOPED_TRACE("tpsmooth " + args);
         EXPECT_EQ(r.status, 2) << r.err;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "tpsmooth/feed/move.hpp"
 #include "tpsmooth/io/program.hpp"
@@ -67,7 +68,9 @@ inline constexpr double min_chord = 1e-6;
 std::optional<Format> format_from_name(const std::string& name);
 // Format from the file extension, or from `override_name` when given.
 // Throws Error naming the extension and the known ones.
-Format format_for(const std::string& path, const std::optional<std::string>& override_name = {});
+// `override_option` names, in the message, the option that gives the format instead.
+Format format_for(const std::string& path, const std::optional<std::string>& override_name = {},
+                  std::string_view override_option = "--format");
 std::string format_name(Format f);
 
 Program read_program(const std::string& path, Format format, const ReadOptions& options = {});

@@ -58,6 +58,7 @@ struct PassOutcome {
     // (io::Pass::source_blend).
     std::optional<double> source_blend = {};
     bool own_mode_in_band = true;  // the program's own blending for the pass stays within R
+    bool swallowed = false;        // kept: R is not small against the pass's extent
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept

@@ -159,9 +159,11 @@ Value read_number(Cursor& c) {
 
 Value unary(std::string_view name, const Value& a, Cursor& c, std::size_t at) {
     const double x = a.number;
+    std::string upper_name(name);
+    for (char& ch : upper_name) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     double r = 0.0;
     const auto domain = [&](bool ok, std::string_view expected) {
-        if (!ok) c.fail(at, fmt::format("{}[{}] is undefined, expected {}", name, x, expected));
+        if (!ok) c.fail(at, fmt::format("{}[{}] is undefined, expected {}", upper_name, x, expected));
     };
     if (name == "abs") r = std::abs(x);
     else if (name == "acos") domain(x >= -1.0 && x <= 1.0, "an argument from -1 to 1"), r = std::acos(x) * degrees;
@@ -175,7 +177,7 @@ Value unary(std::string_view name, const Value& a, Cursor& c, std::size_t at) {
     else if (name == "sin") r = std::sin(x / degrees);
     else if (name == "sqrt") domain(x >= 0.0, "an argument >= 0"), r = std::sqrt(x);
     else if (name == "tan") r = std::tan(x / degrees);
-    if (!std::isfinite(r)) c.fail(at, fmt::format("{}[{}] is not finite, expected a finite result", name, x));
+    if (!std::isfinite(r)) c.fail(at, fmt::format("{}[{}] is not finite, expected a finite result", upper_name, x));
     return {r, a.runtime};
 }
 
