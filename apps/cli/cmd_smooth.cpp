@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -81,6 +82,27 @@ struct PassReport {
     std::optional<smooth::PassOutcome> program;  // G-code input: deviation from the programmed path
     bool copy_source = false;  // kept: its own input lines go out as they came in
     std::size_t first_line = 0, last_line = 0;  // G-code input: the pass's input lines (1-based)
+};
+
+// Moves the reader copied as programmed (never smoothed), by reason: how
+// many, and the first and last line.
+struct CopiedMoves {
+    struct Group {
+        std::size_t moves = 0, first_line = 0, last_line = 0;
+    };
+    std::map<std::string, Group> by_reason;
+    void add(std::size_t line, const std::string& why) {
+        Group& g = by_reason[why];
+        if (g.moves++ == 0) g.first_line = line;
+        g.first_line = std::min(g.first_line, line);
+        g.last_line = std::max(g.last_line, line);
+    }
+    nlohmann::json json() const {
+        nlohmann::json out = nlohmann::json::array();
+        for (const auto& [why, g] : by_reason)
+            out.push_back({{"reason", why}, {"count", g.moves}, {"first_line", g.first_line}, {"last_line", g.last_line}});
+        return out;
+    }
 };
 
 // The figures of a path with the controller model's time in place of the S-curve planner's.
@@ -248,7 +270,7 @@ void check_not_swallowed(const SmoothArgs& args, const std::vector<PassReport>& 
 // G-code to G-code: the file is read, smoothed and written pass by pass,
 // with a bounded window of passes in flight, into the temporary output file.
 std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
-                                         report::PassCollector& visual) {
+                                         report::PassCollector& visual, CopiedMoves& copied) {
     const bool visual_wanted = !args.report.empty() || !args.svg_dir.empty();
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
@@ -256,6 +278,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     const std::uintmax_t file_bytes = std::filesystem::file_size(args.in, ec);
     const std::size_t budget = args.max_memory_mib << 20;
     io::ReadOptions read = args.input.read;
+    read.on_copied = [&copied](std::size_t line, const std::string& why) { copied.add(line, why); };
     read.max_pass_moves = std::max<std::size_t>(1, budget / bytes_per_move);
     // A line that control flow runs is held until its block ends (a few hundred bytes each).
     read.max_expanded_lines = std::max<std::size_t>(10000, budget / 256);
@@ -404,10 +427,13 @@ int run_smooth(SmoothArgs& args) {
                               args.options.precision, {}, {}, {}};
     report::PassCollector collector(visual);
     std::vector<PassReport> reports;
+    CopiedMoves copied;
     if (gcode_in && gcode_out) {
-        reports = smooth_streaming(args, popts, collector);
+        reports = smooth_streaming(args, popts, collector, copied);
     } else {
-        io::Program program = load(args.in, args.input);
+        InputOptions input = args.input;
+        input.read.on_copied = [&copied](std::size_t line, const std::string& why) { copied.add(line, why); };
+        io::Program program = load(args.in, input);
         const std::size_t n = program.passes.size();
         std::vector<std::optional<PassReport>> slots(n);
         Progress progress(::isatty(STDERR_FILENO) != 0);
@@ -494,6 +520,7 @@ int run_smooth(SmoothArgs& args) {
             nlohmann::json out = report_json(args.method, R, reports.front());
             out["planner"] = args.machine ? "linuxcnc" : "scurve";
             if (program_times) out["program_time"] = program_json();
+            if (gcode_in) out["copied"] = copied.json();
             std::cout << out.dump(2) << '\n';
             return 0;
         }
@@ -523,6 +550,7 @@ int run_smooth(SmoothArgs& args) {
                                  {"after", metrics_json(analysis::total(after))},
                                  {"passes", passes}};
         if (program_times) out["program_time"] = program_json();
+        if (gcode_in) out["copied"] = copied.json();
         std::cout << out.dump(2) << '\n';
         return 0;
     }
@@ -554,6 +582,9 @@ int run_smooth(SmoothArgs& args) {
                        b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion),
                        kept_whole ? "; not faster as a whole: written as it was" : "");
         }
+    }
+    for (const auto& [why, g] : copied.by_reason) {
+        fmt::print("copied as programmed: {} {}, lines {}-{}\n", g.moves, why, g.first_line, g.last_line);
     }
     return 0;
 }

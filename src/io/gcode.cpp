@@ -13,14 +13,16 @@
 //   next; a G5.2 block is cut the same way between its Bezier spans), and at
 //   the writer's pass break line `(tpsmooth: pass break)`, which is dropped
 //   (the writer makes it again where passes meet).
-// - Blank lines, plain comment lines and zero-length moves inside a pass are
-//   absorbed by it (not reproduced by the writer); after the pass's last move
-//   they stay verbatim lines.
+// - Blank lines, plain comment lines, lines of only an N number and
+//   zero-length moves inside a pass are absorbed by it; after the pass's
+//   last move they stay verbatim lines.
 // - A move line that also carries other words (`N120 G1 X1 Y2 M8`) is split:
 //   the other words (RS274NGC runs them before the motion) become a verbatim
 //   line before the pass, the motion words (G1 X Y Z and the arc/spline
-//   words) go into the pass. N numbers of pass lines are dropped; a rest with
-//   only an N number is dropped.
+//   words) go into the pass; a rest with only an N number is dropped (the
+//   N number stays with the pass's moves).
+// - Comments, blank lines and N numbers inside a pass are kept by a rewrite
+//   (Pass::inner_lines), each where the programmed move it followed ends.
 // - Paths are in mm (G20 values scaled by 25.4), absolute (G91 accumulated),
 //   dimension 3 (Z is part of the programmed path; BSpline::is_planar()
 //   tells the XY passes). Before any move the position is X0 Y0 Z0, as in
@@ -305,6 +307,9 @@ private:
         g5_mirror_.reset();
     }
     void settle_g10(const std::array<const Word*, 26>& w);
+    void copied(const std::string& why) const {
+        if (options_.on_copied) options_.on_copied(static_cast<std::size_t>(line_number_), why);
+    }
     void copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w);
     void hold(std::string_view text) {
         if (run_.open) {
@@ -655,6 +660,9 @@ void GcodeLineReader::Reader::run_unit() {
     }
     if (runtime_flow || unit_runtime_) {
         // Copied as it is: what it runs depends on the machine.
+        line_number_ = lines.front().source.number;
+        copied("O-word blocks on values known only when the program runs");
+        line_number_ = last_line;
         for (const auto& l : lines) emit_(GcodeItem{VerbatimLine{l.source.text}});
         unit_items_.clear();
         return;
@@ -997,6 +1005,7 @@ void GcodeLineReader::Reader::settle_g10(const std::array<const Word*, 26>& w) {
 // the position it leaves followed where RS274NGC defines it.
 void GcodeLineReader::Reader::copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w) {
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
+    copied(is_cycle(mode) ? "canned-cycle moves" : is_probe(mode) ? "probing moves (G38)" : "spindle-synchronized moves (G33, G76)");
     bool runtime = false;
     for (const Word& x : line_.words) runtime = runtime || x.runtime;
     motion_ = mode;
@@ -1125,7 +1134,10 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     if ((!line_whole_ && !opening_line) || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
     for (const std::string& held : pending_) run_.inner.emplace_back(run_.pieces.size(), held);
     if (first_line == static_cast<std::size_t>(line_number_) && run_.source_through != first_line) {
-        for (const detail::Comment& c : line_.comments)  // the move line's own comments, after its move
+        // The move line's N number in front of the moves drawn from it, its comments after them.
+        for (const Word& w : line_.words)
+            if (w.letter == 'N') run_.inner.emplace_back(run_.pieces.size(), std::string(text_.substr(w.begin, w.end - w.begin)));
+        for (const detail::Comment& c : line_.comments)
             run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
     }
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
@@ -1211,7 +1223,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         verbatim(text);
         return;
     }
-    if (line.empty()) {
+    if (line.only_line_numbers()) {  // a line number alone runs nothing: a comment line
         bool active = false;
         for (const auto& c : line.comments) active = active || detail::is_active_comment(c);
         if (active || line.block_delete) {
@@ -1586,6 +1598,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         g5_mirror_.reset();
         pos_ = block.back();
         if (nurbs_copied_) {
+            copied("G5.2 blocks with weights, or values known only when the program runs");
             if (unknown_since_ == std::array<int, 3>{0, 0, 0}) {
                 feed::Move m = motion(feed::MoveKind::spline, block.front(), block.back());
                 m.control_points = nurbs_points_;
@@ -1627,8 +1640,17 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     // Moves that are copied, never smoothed: under cutter compensation or
     // inverse-time feed, with rotary or extra axes, with values or a start
     // known only when the program runs.
-    const bool copied = compensation_ || inverse_time_ || extra_axes || runtime_words || feed_runtime_ || !start_known;
-    if (mode == mode_rapid || verbatim_move || copied) {
+    const bool copy_move = compensation_ || inverse_time_ || extra_axes || runtime_words || feed_runtime_ || !start_known;
+    if (copy_move && mode != mode_rapid && !verbatim_move) {
+        copied(compensation_ ? "moves under cutter compensation (G41/G42)"
+               : inverse_time_ ? "moves in inverse-time feed (G93)"
+               : extra_axes ? "moves with rotary or extra axes (A B C U V W)"
+               : (runtime_words || feed_runtime_) ? "moves with values known only when the program runs (probe "
+                                                    "results, tool data)"
+                                                  : "moves from a position not known here (after G28, G30, G53, an "
+                                                    "offset change or a probe)");
+    }
+    if (mode == mode_rapid || verbatim_move || copy_move) {
         // A copied line in the modal G2, G3 or G5 of the pass before it: that
         // pass must keep its own last motion word.
         if (motion_word == nullptr && mode != mode_rapid && mode != mode_line && run_.open)

@@ -102,16 +102,29 @@ public:
 
     // The motion of a pass; returns the motion mode the output is left in.
     int write(const BSpline& path, std::optional<double> feed) {
+        inner_upto(path.t_min());
         const int mode = write_moves(path, feed);
         inner_upto(std::numeric_limits<double>::infinity());
+        if (line_number_) out_ << *line_number_ << '\n';
+        line_number_.reset();
         return mode;
     }
 
 private:
+    // An N number goes in front of the next move written (one per line:
+    // a second before it, or a comment after it, puts it on a line of its own).
     void inner_upto(double t) {
         if (!inner_) return;
         while (next_inner_ < inner_->size() && (*inner_)[next_inner_].t <= t + 1e-9 * (1.0 + std::abs(t))) {
-            out_ << (*inner_)[next_inner_++].text << '\n';
+            const std::string& text = (*inner_)[next_inner_++].text;
+            const bool number = !text.empty() && (text.front() == 'N' || text.front() == 'n');
+            if (line_number_) out_ << *line_number_ << '\n';
+            line_number_.reset();
+            if (number) {
+                line_number_ = text;
+            } else {
+                out_ << text << '\n';
+            }
         }
     }
 
@@ -170,6 +183,8 @@ private:
     }
 
     void line(const std::string& text) {
+        if (line_number_) out_ << *line_number_ << ' ';
+        line_number_.reset();
         out_ << text;
         if (feed_) {
             out_ << " F" << detail::format_number(*feed_, 6);
@@ -230,6 +245,7 @@ private:
     std::ostream& out_;
     const std::vector<Pass::InnerLine>* inner_ = nullptr;
     std::size_t next_inner_ = 0;
+    std::optional<std::string> line_number_;  // an N number for the next move line
     bool inch_;
     const WriteOptions& options_;
     double min_move_;

@@ -31,6 +31,9 @@ struct ReadOptions {
     // G-code: called with every motion, dwell and planner stop of the program,
     // in program order, as the controller receives them (feed/linuxcnc.hpp).
     std::function<void(const feed::Move&)> on_move = {};
+    // G-code: called with every move copied as programmed, never smoothed,
+    // and why (cutter compensation, a canned cycle, probing, ...).
+    std::function<void(std::size_t line, const std::string& why)> on_copied = {};
 };
 
 // How G-code is written.

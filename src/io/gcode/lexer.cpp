@@ -333,7 +333,8 @@ bool is_pass_break(const LexedLine& line) {
 }
 
 bool is_absorbed(const LexedLine& line) {
-    if (!line.empty() || line.block_delete || line.percent || !line.assignments.empty() || line.oword) return false;
+    if (!line.only_line_numbers() || line.block_delete || line.percent || !line.assignments.empty() || line.oword)
+        return false;
     for (const Comment& c : line.comments)
         if (is_active_comment(c)) return false;
     return !is_pass_break(line);

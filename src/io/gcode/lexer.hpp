@@ -60,6 +60,12 @@ struct LexedLine {
     bool computed = false;
     // No words (blank, or comments only).
     bool empty() const { return words.empty(); }
+    // No words but N line numbers.
+    bool only_line_numbers() const {
+        for (const Word& w : words)
+            if (w.letter != 'N') return false;
+        return true;
+    }
 };
 
 // Throws ParseError(file, line_number, column, ...) for what the reader does
