@@ -280,8 +280,8 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     io::ReadOptions read = args.input.read;
     read.on_copied = [&copied](std::size_t line, const std::string& why) { copied.add(line, why); };
     read.max_pass_moves = std::max<std::size_t>(1, budget / bytes_per_move);
-    // A line that control flow runs is held until its block ends (a few hundred bytes each).
-    read.max_expanded_lines = std::max<std::size_t>(10000, budget / 256);
+    // A line that control flow runs is held until its block ends (1 KiB each, generously).
+    read.max_expanded_lines = std::max<std::size_t>(10000, budget / 1024);
 
     std::vector<PassReport> reports;
     Progress progress(::isatty(STDERR_FILENO) != 0);

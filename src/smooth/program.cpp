@@ -164,6 +164,11 @@ void OrderedPipeline::finish() {
 
 namespace {
 
+// The G1 drawing's chord error: as given, else R/10 (the command line's default too).
+double chord_of(const ProgramOptions& options) {
+    return options.chord > 0.0 ? options.chord : std::max(io::min_chord, options.smooth.tolerance / 10.0);
+}
+
 // The diagonal of the box around a path's control points, mm.
 double swallow_extent(const BSpline& path) {
     Vec3 lo = path.control_points().front(), hi = lo;
@@ -189,7 +194,7 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     o.fix_joints = true;  // where one move meets the next: corners stay corners, tangent joints tangent
 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
-    const double allowance = (as_polyline ? options.chord : 0.0) + options.blend + pass.programmed_error;
+    const double allowance = (as_polyline ? chord_of(options) : 0.0) + options.blend + pass.programmed_error;
     const double budget = R - allowance;
     // A G1 run is smoothed from the cubic through its points. Where that
     // cubic strays from the polyline (long legs, sharp turns: 0.01 mm on a
@@ -341,7 +346,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.source_blend = k.blend;
     o.time_written = k.time;
     if (o.unchanged) return o;
-    const io::WriteOptions w{.gcode_style = options.style, .chord = options.chord, .blend = options.blend,
+    const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
                              .servo_period = options.servo_period};
     const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
     // Faster by more than the model's rounding of equal geometry (a rewrite

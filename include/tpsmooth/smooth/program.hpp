@@ -26,6 +26,7 @@ struct ProgramOptions {
     // Chord error (mm) of the G1 polylines the writer will make of a smoothed
     // spline; it counts against R for every pass written as G1: non-planar
     // passes always, planar ones too when `chord_everywhere` (--gcode-style g1).
+    // 0: R/10, as the command line.
     double chord = 0.0;
     bool chord_everywhere = false;
     // The controller's corner blending (G64 P) the writer allows around a
