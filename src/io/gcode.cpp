@@ -311,9 +311,12 @@ private:
         if (options_.on_copied) options_.on_copied(static_cast<std::size_t>(line_number_), why);
     }
     void copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w);
-    void hold(std::string_view text) {
+    // A line a pass around it absorbs; `inner`: kept among a rewritten
+    // pass's moves (a comment, a blank line; not a zero-length move).
+    void hold(std::string_view text, bool inner = false) {
         if (run_.open) {
             pending_.emplace_back(text);
+            pending_inner_.push_back(inner);
         } else {
             verbatim(text);
         }
@@ -369,6 +372,7 @@ private:
 
     Run run_;
     std::vector<std::string> pending_;
+    std::vector<bool> pending_inner_;  // for each of pending_: hold()'s `inner`
     std::string_view text_;              // the line being read
     bool line_whole_ = true;             // its words all go to one pass (none split off)
     std::optional<std::string> lead_in_; // what the next run's first line keeps of itself
@@ -766,6 +770,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
     run_ = Run{};
     for (const std::string& line : pending_) verbatim(line);
     pending_.clear();
+    pending_inner_.clear();
 }
 
 Vec3 GcodeLineReader::Reader::target(const std::array<const Word*, 26>& w) const {
@@ -1132,7 +1137,8 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     // Comments and zero-length moves inside a pass belong to it.
     const bool opening_line = run_.pieces.empty();  // a split line can only open a run
     if ((!line_whole_ && !opening_line) || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
-    for (const std::string& held : pending_) run_.inner.emplace_back(run_.pieces.size(), held);
+    for (std::size_t k = 0; k < pending_.size(); ++k)
+        if (pending_inner_[k]) run_.inner.emplace_back(run_.pieces.size(), pending_[k]);
     if (first_line == static_cast<std::size_t>(line_number_) && run_.source_through != first_line) {
         // The move line's N number in front of the moves drawn from it, its comments after them.
         for (const Word& w : line_.words)
@@ -1147,6 +1153,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     if (!run_.copyable) run_.source.clear();
     pending_.clear();
+    pending_inner_.clear();
     if (line_move_) {
         run_.moves.push_back(std::move(*line_move_));
         line_move_.reset();
@@ -1231,7 +1238,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             close_run();
             verbatim(text);
         } else {
-            hold(text);
+            hold(text, true);
         }
         return;
     }
