@@ -79,7 +79,7 @@ test-sanitize: deps-test
 # replays the committed inputs, then fuzzes each target for FUZZ_SECONDS;
 # `make test` does the same for FUZZ_TEST_SECONDS each.
 FUZZ_DIR          ?= build-fuzz
-FUZZ_TARGETS      ?= gcode dxf json csv smooth
+FUZZ_TARGETS      ?= gcode dxf json csv smooth rs274_diff
 FUZZ_SECONDS      ?= 300
 FUZZ_TEST_SECONDS ?= 20
 FUZZ_TEST_RUNS    ?= 20000

@@ -8,7 +8,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace tpsmooth;
-    const auto read = [](std::string_view text) { return io::read_gcode(text, "fuzz.ngc"); };
+    // Control flow bounded low, so that a loop that never ends is found as
+    // the error at its line within the fuzzer's time limit.
+    const auto read = [](std::string_view text) {
+        return io::read_gcode(text, "fuzz.ngc", {.max_expanded_lines = 100'000});
+    };
     const int r = fuzz::read_write_read(data, size, read, [](std::ostream& out, const io::Program& p) {
         io::write_gcode(out, p, {.gcode_style = io::GcodeStyle::g5});
     });

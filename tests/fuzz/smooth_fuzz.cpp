@@ -26,7 +26,7 @@ constexpr int max_iterations = 12;
 
 io::Program read(unsigned format, const std::string& text) {
     switch (format) {
-        case 0: return io::read_gcode(text, "fuzz.ngc");
+        case 0: return io::read_gcode(text, "fuzz.ngc", {.max_expanded_lines = 100'000});
         case 1: return io::read_json(text, "fuzz.json");
         case 2: return io::read_csv(text, "fuzz.csv");
         default: return io::read_dxf_text(text, "fuzz.dxf");
