@@ -81,8 +81,12 @@ TEST(GcodeLanguage, SettingsTakeEffectAtTheEndOfTheirLine) {
     EXPECT_DOUBLE_EQ(e[2].z(), 7.0);  // ##1 is #2
     EXPECT_EQ(error_of("G0 X#<nowhere>\n"),
               "t.ngc:1:5: error: named parameter #<nowhere> is not defined, expected it set before it is read");
-    EXPECT_EQ(error_of("#5420 = 1\n"), "t.ngc:1:1: error: parameter #5420 is set by the machine, expected a parameter "
-                                       "below #5400");
+    // rs274's read-only parameters: #5400-#5413 (the tool) and #5420-#5428 (the position).
+    EXPECT_EQ(error_of("#5420 = 1\n"),
+              "t.ngc:1:1: error: parameter #5420 is read-only (the machine sets it), expected another parameter");
+    EXPECT_NE(error_of("#5401 = 1\n"), "no error");
+    EXPECT_EQ(error_of("#5414 = 1\n#5429 = 1\n#5601 = 1\n"), "no error");
+    EXPECT_EQ(error_of("#0 = 1\n"), "t.ngc:1:1: error: parameter number 0 out of range, expected #1 to #5601");
 }
 
 TEST(GcodeLanguage, SubroutinesHaveTheirOwnLocalsAndArguments) {

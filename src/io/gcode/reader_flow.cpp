@@ -115,9 +115,11 @@ void GcodeLineReader::Reader::apply_settings(const LexedLine& line) {
                                   ? (a.target.number > 30 || params_.call_level() == 0)
                                   : (detail::Parameters::is_global(a.target.name) || params_.call_level() == 0);
         if (a.target.name.empty()) {
-            if (a.target.number >= 5400 && !a.target.runtime) {
-                fail(a.column, fmt::format("parameter #{} is set by the machine, expected a parameter below #5400",
-                                           a.target.number));
+            // LinuxCNC's read-only ones: the tool's data and the current position.
+            const int n = a.target.number;
+            if (!a.target.runtime && ((n >= 5400 && n <= 5413) || (n >= 5420 && n <= 5428))) {
+                fail(a.column, fmt::format("parameter #{} is read-only (the machine sets it), expected another "
+                                           "parameter", n));
             }
             if (a.target.runtime) {
                 params_.forget_all();  // which one is known only when the program runs
