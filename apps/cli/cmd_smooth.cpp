@@ -37,7 +37,6 @@
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/linuxcnc.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
-#include "tpsmooth/io/detail/g1_drawing.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/report/html.hpp"
 #include "tpsmooth/smooth/optimal.hpp"

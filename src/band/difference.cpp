@@ -6,7 +6,7 @@
 
 #include <fmt/core.h>
 
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 
 namespace tpsmooth {

@@ -7,7 +7,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/bspline/knots.hpp"
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 

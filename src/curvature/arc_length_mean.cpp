@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 
-#include "tpsmooth/detail/gauss_legendre.hpp"
+#include "detail/gauss_legendre.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 

@@ -1,4 +1,4 @@
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 
 #include <cstdint>
 

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::feed {

@@ -8,8 +8,8 @@
 
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/detail/numbers.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/numbers.hpp"
+#include "io/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {

@@ -26,8 +26,8 @@
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
-#include "tpsmooth/io/detail/numbers.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/numbers.hpp"
+#include "io/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 // Reading is two passes over the same text. dxflib is permissive: a value

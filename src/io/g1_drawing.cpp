@@ -1,4 +1,4 @@
-#include "tpsmooth/io/detail/g1_drawing.hpp"
+#include "io/g1_drawing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -29,7 +29,7 @@
 //   piece's chord, so by the convex hull property the whole spline is within
 //   `chord` of the polyline, and until every edge of the piece's control
 //   polygon is within polyline_corner_deg / 2 of its chord. The second rule
-//   bounds the polyline's corners (see detail/g1_drawing) so that a pass reads back as
+//   bounds the polyline's corners (see io/g1_drawing) so that a pass reads back as
 //   one pass, its corners below the reader's break angle: where the path
 //   bends on a radius under ~0.26 mm the chord rule alone left corners of up
 //   to 72 degrees (a 5 um kink at chord 0.001 mm).
@@ -57,7 +57,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/detail/g1_drawing.hpp"
+#include "io/g1_drawing.hpp"
 #include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/tolerances.hpp"

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io {

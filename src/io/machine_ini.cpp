@@ -9,7 +9,7 @@
 
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/atomic_file.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/text_position.hpp"
 
 namespace tpsmooth::io {
 namespace {

@@ -1,4 +1,4 @@
-#include "tpsmooth/io/detail/numbers.hpp"
+#include "io/numbers.hpp"
 
 #include <charconv>
 #include <cstdlib>

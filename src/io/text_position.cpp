@@ -1,4 +1,4 @@
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/text_position.hpp"
 
 #include <string>
 

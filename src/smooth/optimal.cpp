@@ -54,10 +54,10 @@
 
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::smooth {

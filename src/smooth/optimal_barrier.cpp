@@ -12,7 +12,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <fmt/core.h>
 
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
 namespace {

@@ -8,7 +8,7 @@
 #include <array>
 #include <cmath>
 
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
 namespace {

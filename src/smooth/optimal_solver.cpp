@@ -6,7 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "tpsmooth/detail/gauss_legendre.hpp"
+#include "detail/gauss_legendre.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <numeric>
 #include <vector>
 
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 
 using tpsmooth::detail::advise_huge_pages;
 using tpsmooth::detail::assign_large;

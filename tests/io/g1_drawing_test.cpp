@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "tpsmooth/bspline/interpolate.hpp"
-#include "tpsmooth/io/detail/g1_drawing.hpp"
+#include "io/g1_drawing.hpp"
 
 using namespace tpsmooth;
 

@@ -9,7 +9,7 @@
 
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 
 namespace {
 

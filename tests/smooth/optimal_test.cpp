@@ -11,7 +11,7 @@
 #include "tpsmooth/cases/paper_cases.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/smooth/detail/optimal_parts.hpp"
+#include "smooth/optimal_parts.hpp"
 #include "tpsmooth/smooth/optimal.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io::detail {

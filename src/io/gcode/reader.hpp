@@ -59,10 +59,10 @@
 #include "tpsmooth/error.hpp"
 #include "io/gcode/control_flow.hpp"
 #include "io/gcode/parameters.hpp"
-#include "tpsmooth/io/detail/g1_drawing.hpp"
+#include "io/g1_drawing.hpp"
 #include "io/gcode/codes.hpp"
 #include "io/gcode/lexer.hpp"
-#include "tpsmooth/io/detail/text_position.hpp"
+#include "io/text_position.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io::detail {
@@ -107,7 +107,7 @@ double turning_angle_deg(const Vec3& a, const Vec3& b);
 // when read back), spans within tol::same_point of their start skipped.
 std::vector<BSpline> cut_at_corners(const BSpline& s, double break_angle_deg);
 
-// A piece as the G1 writer draws it (detail/g1_drawing): the directions it
+// A piece as the G1 writer draws it (io/g1_drawing): the directions it
 // starts and ends with, none for moves under min_polyline_piece, and the
 // parameters inside it where the drawing turns by more than break_angle_deg
 // across such moves (a cusp, a hairpin): a pass is cut there.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
-#include "tpsmooth/detail/large_buffer.hpp"
+#include "detail/large_buffer.hpp"
 
 namespace tpsmooth::smooth::detail {
 
