@@ -170,7 +170,7 @@ void register_analyze(CLI::App& app, Action& action) {
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file");
     cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder");
     cmd->add_option("--precision", args->precision, "Curvature samples per knot span for the average")
-        ->check(CLI::Range(1, 1000))
+        ->check(CLI::Range(1, 1000).description(""))
         ->capture_default_str();
     cmd->callback([args, &action] { action = [args] { return run_analyze(*args); }; });
 }

@@ -65,11 +65,11 @@ void register_eval(CLI::App& app, Action& action) {
     add_input_options(*cmd, args->input);
     auto* samples = cmd->add_option("--samples", args->samples,
                                     "N parameter-uniform samples over the whole spline, both ends included")
-                        ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
+                        ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}).description(""));
     auto* at = cmd->add_option("--at", args->at, "Comma-separated parameters t1,t2,...")->delimiter(',');
     samples->excludes(at);
     cmd->add_option("--pass", args->pass, "Which pass (1-based)")
-        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()))
+        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()).description(""))
         ->capture_default_str();
     cmd->callback([args, &action, samples, at] {
         if (samples->count() == 0 && at->count() == 0)

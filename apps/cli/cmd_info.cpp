@@ -60,7 +60,7 @@ void register_info(CLI::App& app, Action& action) {
     add_input_options(*cmd, args->input);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
     cmd->add_option("--precision", args->precision, "Curvature samples per knot span for the average")
-        ->check(CLI::Range(1, 1000))
+        ->check(CLI::Range(1, 1000).description(""))
         ->capture_default_str();
     cmd->callback([args, &action] { action = [args] { return run_info(*args); }; });
 }

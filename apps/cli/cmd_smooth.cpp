@@ -602,39 +602,39 @@ void register_smooth(CLI::App& app, Action& action) {
                     "paper (Naseath & Red) or optimal; default: optimal for G-code input, paper otherwise")
         ->check(CLI::IsMember({"paper", "optimal"}));
     cmd->add_option("--jobs,-j", args->jobs, "Passes smoothed in parallel (default: all hardware threads)")
-        ->check(CLI::Range(1, 4096));
+        ->check(CLI::Range(1, 4096).description(""));
     cmd->add_option("--max-memory", args->max_memory_mib,
                     "G-code: memory bound in MiB for the passes in flight; a pass that alone would need more "
                     "(4 KiB per move) is an error")
-        ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 24))
+        ->check(CLI::Range(std::size_t{16}, std::size_t{1} << 24).description(""))
         ->capture_default_str();
     cmd->add_option("--alpha", args->options.alpha, "Paper: apex weight of eq. 3.7")
-        ->check(CLI::Range(0.0, 1e6))
+        ->check(CLI::Range(0.0, 1e6).description(""))
         ->capture_default_str();
     cmd->add_option("--accuracy", args->options.accuracy, "Stop within this fraction of R of the band")
-        ->check(CLI::Range(1e-9, 1.0))
+        ->check(CLI::Range(1e-9, 1.0).description(""))
         ->capture_default_str();
     cmd->add_option("--max-iterations", args->options.max_iterations, "Iteration limit")
-        ->check(CLI::Range(1, 100000000))
+        ->check(CLI::Range(1, 100000000).description(""))
         ->capture_default_str();
     cmd->add_option("--precision", args->options.precision, "Samples per knot span (the paper's precision)")
-        ->check(CLI::Range(1, 1000))
+        ->check(CLI::Range(1, 1000).description(""))
         ->capture_default_str();
     auto* fix = cmd->add_flag("--fix-ends", args->fix_ends, "Keep the first and last control points in place");
     auto* free_ends = cmd->add_flag("--free-ends", args->free_ends, "Let the ends move (optimal method)");
     fix->excludes(free_ends);
     cmd->add_option("--refine", args->options.refine, "Optimal: extra knots per span")
-        ->check(CLI::Range(0, 16))
+        ->check(CLI::Range(0, 16).description(""))
         ->capture_default_str();
     cmd->add_flag("--fix-tangents", args->options.fix_tangents, "Optimal: keep the end tangents");
     cmd->add_option("--curvature-rounds", args->options.curvature_rounds,
                     "Optimal: rounds of the curvature stage after the energy solve; default 40 for a path read "
                     "from a spline, CSV or DXF file (as bench runs it), 0 (energy stage alone) for G-code programs")
-        ->check(CLI::Range(0, 100));
+        ->check(CLI::Range(0, 100).description(""));
     cmd->add_option("--curvature-round-steps", args->options.curvature_round_steps,
                     "Optimal: Newton steps per curvature round; 0 centres every round (the default), N > 0 "
                     "takes N steps per round (4: about 1.8x less CPU on the bench, averages up to 9 % higher)")
-        ->check(CLI::Range(0, 1000))
+        ->check(CLI::Range(0, 1000).description(""))
         ->capture_default_str();
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file")

@@ -15,7 +15,7 @@ void add_input_options(CLI::App& cmd, InputOptions& options) {
         ->check(format_name_check);
     cmd.add_option("--break-angle", options.read.break_angle_deg,
                    "G-code: split a pass at corners sharper than this (degrees)")
-        ->check(CLI::Range(0.0, 180.0))
+        ->check(CLI::Range(0.0, 180.0).description(""))
         ->capture_default_str();
 }
 

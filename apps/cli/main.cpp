@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
     tpsmooth::cli::register_cases(app, action);
     tpsmooth::cli::register_bench(app, action);
     require_finite_numbers(app);
+    if (argc <= 1) {  // no arguments: what the commands are, not an error
+        std::cout << app.help();
+        return 0;
+    }
     if (const auto unknown = unknown_first_argument(app, argc, argv)) {
         fmt::print(stderr, "tpsmooth: error: {} (see 'tpsmooth --help')\n", *unknown);
         return exit_bad_input;

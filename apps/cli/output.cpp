@@ -20,7 +20,8 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
     cmd.add_option("--gcode-style", options.write.gcode_style,
                    "G-code motion: auto (the form LinuxCNC runs fastest: G1), g1, g5 (G5 for XY passes, G1 for "
                    "3-D), g5.2 (NURBS blocks for XY passes)")
-        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case));
+        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case).description("auto, g1, g5 or g5.2"))
+        ->type_name("STYLE");
     cmd.add_option("--chord", options.write.chord,
                    fmt::format("Largest distance of a G1 polyline from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)

@@ -107,7 +107,8 @@ TEST(Cli, ConvertNeverOverwritesItsInputWithoutInPlace) {
 }
 
 TEST(Cli, UsageMistakesExitTwoWithOneLineAndAHint) {
-    for (const std::string args : {"", "frobnicate", "info", "info --bogus x.json", "info --precision abc x.json",
+    // (No arguments at all is the help: CliUsage.NoArgumentsShowsTheHelpAndTheHelpSpeaksPlainly.)
+    for (const std::string args : {"frobnicate", "info", "info --bogus x.json", "info --precision abc x.json",
                                    "convert onlyone.json"}) {
         const auto r = run_cli(args);
         EXPECT_EQ(r.status, 2) << args;
@@ -129,8 +130,7 @@ TEST(Cli, UnknownExtensionAndMissingFileAreBadInput) {
 
 TEST(Cli, ProfileOfTooManySamplesIsBadInputWithoutOutput) {
     // --dt 1e-300 passes the option's check (positive, finite) but would
-    // give ~1e300 samples: exit 2 naming the period, and no profile file (it
-    // used to write a profile of 2 samples).
+    // give ~1e300 samples: exit 2 naming the period, and no profile file.
     const fs::path dir = scratch_dir("profile_dt");
     const auto r = run_cli("profile " + q(data + "/good/quarter.json") + " -o " + q(dir / "p.csv") + " --dt 1e-300");
     EXPECT_EQ(r.status, 2) << r.err;

@@ -33,7 +33,6 @@ std::vector<Mistake> bad_numbers(const std::string& command, const std::string& 
 
 std::vector<Mistake> table() {
     std::vector<Mistake> t{
-        {"", "subcommand"},
         {"frobnicate", "frobnicate"},
         {"--bogus", "--bogus"},
         {"-x", "-x"},
@@ -149,6 +148,19 @@ std::string fill(std::string s, const std::string& key, const std::string& value
 }
 
 }  // namespace
+
+// No arguments at all: the help, not an error; and the help speaks plainly
+// (no CLI11 internals such as "INT in [1 - 4096]" or "ENUM:value in {auto->0,...}").
+TEST(CliUsage, NoArgumentsShowsTheHelpAndTheHelpSpeaksPlainly) {
+    const auto r = run_cli("");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("smooth"), std::string::npos) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const auto h = run_cli("smooth --help");
+    EXPECT_EQ(h.status, 0);
+    for (const char* leak : {" in [", "->0", "ENUM:", "OR {"}) EXPECT_EQ(h.out.find(leak), std::string::npos) << leak << "\n" << h.out;
+    EXPECT_NE(h.out.find("auto, g1, g5 or g5.2"), std::string::npos) << h.out;
+}
 
 TEST(CliUsage, EveryMistakeExitsTwoWithOneLineNamingTheFlagAndNoOutput) {
     const std::string in = TPSMOOTH_TEST_DATA "/good/quarter.json";
