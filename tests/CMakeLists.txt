@@ -12,4 +12,5 @@ target_compile_definitions(tpsmooth_tests PRIVATE
   TPSMOOTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(tpsmooth_tests tpsmooth_cli)
 tpsmooth_warnings(tpsmooth_tests)
-gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The corpus's largest programs take minutes under the sanitizers.
+gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)

@@ -128,13 +128,15 @@ public:
             }
         }
     }
-    // Distance to the nearest segment, searched within two cells (beyond: +inf).
+    // Distance to the nearest segment, searched in the neighbouring cells:
+    // exact up to the cell width (a piece is at most a cell long and filed
+    // by its midpoint), +inf or an upper bound beyond.
     double distance(const Vec3& p) const {
         double best = std::numeric_limits<double>::infinity();
         const auto c = cell_of(p);
-        for (long dx = -2; dx <= 2; ++dx)
-            for (long dy = -2; dy <= 2; ++dy)
-                for (long dz = -2; dz <= 2; ++dz) {
+        for (long dx = -1; dx <= 1; ++dx)
+            for (long dy = -1; dy <= 1; ++dy)
+                for (long dz = -1; dz <= 1; ++dz) {
                     const auto it = grid_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
                     if (it == grid_.end()) continue;
                     for (const std::size_t i : it->second) best = std::min(best, to_segment(p, segs_[i]));
