@@ -344,15 +344,17 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
 }
 
 // The input with every pass kept as programmed and run within R (each
-// wrapped as smooth_pass wraps a kept pass): what the output must beat when
-// the program's own blending leaves R.
-std::string kept_within_band(const SmoothArgs& args, const smooth::ProgramOptions& popts) {
+// wrapped as its smoothing found a kept copy would be, PassOutcome::
+// kept_blend): what the output must beat when the program's own blending
+// leaves R. `reports` are the passes' in program order.
+std::string kept_within_band(const SmoothArgs& args, const std::vector<PassReport>& reports) {
     std::ostringstream out;
     io::GcodeItemWriter writer(out, args.output.write);
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
     io::ReadOptions read = args.input.read;
     read.max_pass_moves = 0;
+    std::size_t index = 0;
     io::read_gcode(in, args.in, read, [&](io::GcodeItem&& item) {
         if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
             writer.verbatim(v->text);
@@ -362,8 +364,9 @@ std::string kept_within_band(const SmoothArgs& args, const smooth::ProgramOption
             writer.expansion_end();
         } else {
             io::Pass& pass = std::get<io::Pass>(item);
+            const PassReport& r = reports.at(index++);
             pass.write_source = true;
-            pass.source_blend = smooth::kept_blend(pass, popts);
+            pass.source_blend = r.program ? r.program->kept_blend : std::nullopt;
             writer.pass(pass);
         }
     });
@@ -474,14 +477,14 @@ int run_smooth(SmoothArgs& args) {
         // joints to the moves around them blend tighter). The output must
         // beat the program as programmed, run within R: the input itself
         // where every pass's own mode stays within R, else the input with
-        // its passes wrapped as kept passes are (kept_blend). A program the
+        // its passes wrapped as kept passes are (PassOutcome::kept_blend). A program the
         // model runs no faster is written as that, the input byte for byte.
         bool own_modes = true;
         for (const PassReport& r : reports) own_modes = own_modes && !(r.program && !r.program->own_mode_in_band);
         auto& [b, a] = *program_times;
         std::optional<std::string> kept_text;
         if (gcode_in && !own_modes) {
-            kept_text = kept_within_band(args, popts);
+            kept_text = kept_within_band(args, reports);
             within_band = program_text_time(*kept_text, args.in, read, *args.machine);
         }
         const feed::ControllerTime& baseline = within_band ? *within_band : b;

@@ -44,29 +44,27 @@ CLI::Validator at_least(double min, const std::string& why) {
         "");
 }
 
-const CLI::Validator input_file(
-    [](std::string& s) -> std::string {
-        std::error_code ec;
-        if (s == "-") {
-            return "'-' (standard input) is not read: a program is read twice (smoothed, then timed), expected the "
-                   "name of a file";
-        }
-        if (std::filesystem::is_directory(s, ec)) return fmt::format("'{}' is a directory, expected a file", s);
-        return {};
-    },
-    "FILE");
+namespace {
 
-const CLI::Validator output_file(
-    [](std::string& s) -> std::string {
-        std::error_code ec;
-        if (s == "-") {
-            return "'-' (standard output) is not written: the output goes to a file whole, then replaces it (never "
-                   "a partial one), expected the name of a file";
-        }
-        if (std::filesystem::is_directory(s, ec)) return fmt::format("'{}' is a directory, expected a file", s);
-        return {};
-    },
-    "FILE");
+// A file path that is not '-' (refused with `dash`, why) nor a folder.
+CLI::Validator file_path(std::string dash) {
+    return CLI::Validator(
+        [dash = std::move(dash)](std::string& s) -> std::string {
+            std::error_code ec;
+            if (s == "-") return dash;
+            if (std::filesystem::is_directory(s, ec)) return fmt::format("'{}' is a directory, expected a file", s);
+            return {};
+        },
+        "FILE");
+}
+
+}  // namespace
+
+const CLI::Validator input_file = file_path(
+    "'-' (standard input) is not read: a program is read twice (smoothed, then timed), expected the name of a file");
+const CLI::Validator output_file = file_path(
+    "'-' (standard output) is not written: the output goes to a file whole, then replaces it (never a partial one), "
+    "expected the name of a file");
 
 // The folder a file is to be written into exists (checked before any output is written).
 const CLI::Validator in_existing_folder(

@@ -51,6 +51,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <ostream>
 
@@ -105,8 +106,8 @@ public:
         inner_upto(path.t_min());
         const int mode = write_moves(path, feed);
         inner_upto(std::numeric_limits<double>::infinity());
-        if (line_number_) out_ << *line_number_ << '\n';
-        line_number_.reset();
+        if (!line_number_.empty()) out_ << line_number_ << '\n';
+        line_number_.clear();
         return mode;
     }
 
@@ -118,8 +119,8 @@ private:
         while (next_inner_ < inner_->size() && (*inner_)[next_inner_].t <= t + 1e-9 * (1.0 + std::abs(t))) {
             const std::string& text = (*inner_)[next_inner_++].text;
             const bool number = !text.empty() && (text.front() == 'N' || text.front() == 'n');
-            if (line_number_) out_ << *line_number_ << '\n';
-            line_number_.reset();
+            if (!line_number_.empty()) out_ << line_number_ << '\n';
+            line_number_.clear();
             if (number) {
                 line_number_ = text;
             } else {
@@ -183,8 +184,8 @@ private:
     }
 
     void line(const std::string& text) {
-        if (line_number_) out_ << *line_number_ << ' ';
-        line_number_.reset();
+        if (!line_number_.empty()) out_ << line_number_ << ' ';
+        line_number_.clear();
         out_ << text;
         if (feed_) {
             out_ << " F" << detail::format_number(*feed_, 6);
@@ -245,7 +246,7 @@ private:
     std::ostream& out_;
     const std::vector<Pass::InnerLine>* inner_ = nullptr;
     std::size_t next_inner_ = 0;
-    std::optional<std::string> line_number_;  // an N number for the next move line
+    std::string line_number_;  // an N number for the next move line (empty: none)
     bool inch_;
     const WriteOptions& options_;
     double min_move_;
@@ -348,6 +349,20 @@ protected:
         if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
         if (c == '\n' && traits_type::eq_int_type(to_->sputc('\r'), traits_type::eof())) return traits_type::eof();
         return to_->sputc(traits_type::to_char_type(c));
+    }
+    // Runs between line ends go on whole.
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        std::streamsize done = 0;
+        while (done < n) {
+            const char* nl = static_cast<const char*>(std::memchr(s + done, '\n', static_cast<std::size_t>(n - done)));
+            const std::streamsize run = nl ? nl - (s + done) : n - done;
+            if (to_->sputn(s + done, run) != run) return done;
+            done += run;
+            if (!nl) break;
+            if (traits_type::eq_int_type(overflow('\n'), traits_type::eof())) return done;
+            ++done;
+        }
+        return done;
     }
     int sync() override { return to_->pubsync(); }
 

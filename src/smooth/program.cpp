@@ -330,11 +330,6 @@ KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
 
 }  // namespace
 
-std::optional<double> kept_blend(const io::Pass& pass, const ProgramOptions& options) {
-    if (!options.controller) return std::nullopt;
-    return kept_run(pass, options).blend;
-}
-
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
     o.copy_source = o.unchanged;
@@ -343,7 +338,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     const KeptRun k = kept_run(pass, options);
     o.own_mode_in_band = k.own_mode_in_band;
     o.time_programmed = k.time_programmed;
-    o.source_blend = k.blend;
+    o.source_blend = o.kept_blend = k.blend;
     o.time_written = k.time;
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,

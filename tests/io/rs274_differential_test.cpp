@@ -18,6 +18,7 @@
 
 #include "support/random_program.hpp"
 #include "support/rs274_canon.hpp"
+#include "support/corpus.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/gcode.hpp"
@@ -31,7 +32,8 @@ namespace {
 using tpsmooth::test::Canon;
 using tpsmooth::test::Comparison;
 
-const fs::path corpus = fs::path(TPSMOOTH_SOURCE_DIR) / ".." / "shared" / "corpus" / "real";
+const fs::path corpus = tpsmooth::test::corpus_dir;
+using tpsmooth::test::corpus_programs;
 
 Canon run_rs274(const fs::path& program) {
     return tpsmooth::test::canon_of(program, tpsmooth::test::scratch_dir("rs274-diff"), corpus / "tools.tbl");
@@ -47,16 +49,6 @@ std::string listed(const std::vector<std::string>& v) {
     return out;
 }
 
-std::vector<std::string> corpus_programs() {
-    std::vector<std::string> out;
-    if (!fs::exists(corpus)) return {"missing"};
-    for (const auto& e : fs::directory_iterator(corpus)) {
-        const std::string ext = e.path().extension().string();
-        if (ext == ".ngc" || ext == ".nc") out.push_back(e.path().filename().string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
 
 class ReaderAgainstRs274 : public ::testing::TestWithParam<std::string> {};
 
@@ -83,12 +75,8 @@ TEST_P(ReaderAgainstRs274, EveryMoveWhereLinuxcncPutsIt) {
     RecordProperty("coverage", std::to_string(c.matched) + "/" + std::to_string(c.canon));
 }
 
-INSTANTIATE_TEST_SUITE_P(Real, ReaderAgainstRs274, ::testing::ValuesIn(corpus_programs()), [](const auto& info) {
-    std::string name = info.param;
-    for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return name;
-});
+INSTANTIATE_TEST_SUITE_P(Real, ReaderAgainstRs274, ::testing::ValuesIn(corpus_programs()),
+                         [](const auto& info) { return tpsmooth::test::test_name_of(info.param); });
 
 std::string generated_program(unsigned seed) {
     std::mt19937 rng(seed);

@@ -22,6 +22,7 @@
 #include "io/gcode/lexer.hpp"
 #include "support/preview_geometry.hpp"
 #include "support/rs274.hpp"
+#include "support/corpus.hpp"
 #include "support/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -29,19 +30,10 @@ using namespace tpsmooth::test;
 
 namespace {
 
-const fs::path corpus = fs::path(TPSMOOTH_SOURCE_DIR) / ".." / "shared" / "corpus" / "real";
+const fs::path corpus = tpsmooth::test::corpus_dir;
+using tpsmooth::test::corpus_programs;
 constexpr double R = 0.05;
 
-std::vector<std::string> corpus_programs() {
-    std::vector<std::string> out;
-    if (!fs::exists(corpus)) return {"missing"};
-    for (const auto& e : fs::directory_iterator(corpus)) {
-        const std::string ext = e.path().extension().string();
-        if (ext == ".ngc" || ext == ".nc") out.push_back(e.path().filename().string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> out;
@@ -180,11 +172,7 @@ TEST_P(Corpus, SmoothedWithinRAndNothingLost) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Real, Corpus, ::testing::ValuesIn(corpus_programs()), [](const auto& info) {
-    std::string name = info.param;
-    for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return name;
-});
+INSTANTIATE_TEST_SUITE_P(Real, Corpus, ::testing::ValuesIn(corpus_programs()),
+                         [](const auto& info) { return tpsmooth::test::test_name_of(info.param); });
 
 }  // namespace

@@ -60,6 +60,10 @@ struct PassOutcome {
     std::optional<double> source_blend = {};
     bool own_mode_in_band = true;  // the program's own blending for the pass stays within R
     bool swallowed = false;        // kept: R is not small against the pass's extent
+    // The blend and merge tolerance (mm) the pass's own lines are run with
+    // when kept, G64 P Q around them; std::nullopt: its own mode. Set with a
+    // controller, whether the pass is kept or not.
+    std::optional<double> kept_blend = std::nullopt;
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept
@@ -116,11 +120,6 @@ private:
 // Smooths one pass (see smooth_program); `pass` is not modified.
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options);
 
-// A pass kept as programmed, run within the band (options.controller set):
-// the blend and merge tolerance (mm) to wrap its lines in, G64 P<R/2>
-// Q<R/2>, when its own mode would leave R or runs slower than that;
-// std::nullopt: its own mode.
-std::optional<double> kept_blend(const io::Pass& pass, const ProgramOptions& options);
 
 // Smooths every pass of `program` in place (paths replaced, everything else
 // untouched) and returns one outcome per pass, in pass order. The band is

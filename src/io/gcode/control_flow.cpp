@@ -7,8 +7,6 @@
 #include "tpsmooth/error.hpp"
 
 namespace tpsmooth::io::detail {
-namespace {
-
 std::string closer_of(const std::string& opener) {
     if (opener == "sub") return "endsub";
     if (opener == "while") return "endwhile";
@@ -16,8 +14,6 @@ std::string closer_of(const std::string& opener) {
     if (opener == "if") return "endif";
     return "endrepeat";
 }
-
-}  // namespace
 
 Block::Block(std::vector<SourceLine> lines, const std::string& file) {
     lines_.reserve(lines.size());

@@ -24,6 +24,10 @@ struct SourceLine {
     int number = 0;  // 1-based line of the file
 };
 
+// The keyword that closes a block opened by `opener` (sub, while, do, if,
+// repeat): endsub, endwhile, while, endif, endrepeat.
+std::string closer_of(const std::string& opener);
+
 // Lines with the structure of their O-words resolved: where each block
 // closes and where an if's branches begin. Throws ParseError for blocks
 // that do not match (an endwhile without its while, ...).

@@ -333,8 +333,7 @@ private:
     std::map<std::string, int> unit_settings_;  // parameters a unit set that outlive it: name or #n
     // Modal state that moves the program's coordinates without motion.
     bool percent_open_ = false;    // the program opened with '%'
-    bool any_line_ = false;        // a line with text read (this one included)
-    bool any_line_before_ = false;  // ... before this one
+    bool text_before_ = false;     // a line with text came before this one
     int coordinate_system_ = 540;
     bool tool_offset_ = false;      // G43 in force
     bool compensation_ = false;     // G41/G42 in force: moves copied

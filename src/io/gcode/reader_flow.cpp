@@ -13,11 +13,10 @@ void GcodeLineReader::Reader::line(std::string_view text) {
                          options_.max_line_length));
     }
     if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    text_before_ = any_text_;
     if (!any_text_) {
         for (const char c : text) any_text_ = any_text_ || (c != ' ' && c != '\t' && c != '\r');
     }
-    any_line_before_ = any_line_before_ || any_line_;
-    any_line_ = any_text_;
     if (ended_) {
         verbatim(text);
         return;
@@ -38,8 +37,7 @@ void GcodeLineReader::Reader::line(std::string_view text) {
         }
         if (kw == "sub" || kw == "while" || kw == "do" || kw == "if" || kw == "repeat") {
             gathering_ = kw == "sub" ? Gathering::definition : Gathering::unit;
-            gather_close_ = kw == "sub" ? "endsub" : kw == "while" ? "endwhile" : kw == "do" ? "while"
-                          : kw == "if" ? "endif" : "endrepeat";
+            gather_close_ = detail::closer_of(kw);
             if (kw == "sub") verbatim(text);
             return;
         }
@@ -150,7 +148,9 @@ std::string GcodeLineReader::Reader::expanded_text(std::string_view text, const 
     for (const Word& w : line.words) {
         if (!w.computed) continue;
         if (w.runtime) unit_runtime_ = true;
-        spans.push_back({w.begin, w.end, std::string(1, w.letter) + detail::format_number(w.value, 8)});
+        std::string with(1, w.letter);
+        with += detail::format_number(w.value, 8);
+        spans.push_back({w.begin, w.end, std::move(with)});
     }
     for (const detail::Assignment& a : line.assignments) {
         if (a.value.runtime) unit_runtime_ = true;

@@ -13,7 +13,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (line.percent) {
         // LinuxCNC: a '%' alone on the first line opens the program and the
         // next one ends it; any other '%' is "Bad character '%' used".
-        if (!percent_open_ && any_line_before_) {
+        if (!percent_open_ && text_before_) {
             fail(static_cast<int>(text.find('%')) + 1,
                  "'%' with no '%' opening the program on its first line, expected both or neither (LinuxCNC stops "
                  "on it: bad character)");
