@@ -23,6 +23,7 @@ constexpr double kink_ratio = 0.1;                   // ARC_BLEND_KINK_RATIO
 constexpr double min_segment_cycles = 1.02;          // TP_MIN_SEGMENT_CYCLES
 constexpr double blend_gap_cycles = 4.0;             // ARC_BLEND_GAP_CYCLES
 constexpr std::size_t max_merged_points = 100;       // canon's naive-CAM chain
+constexpr int optimization_cutoff = 4;               // TP_OPTIMIZATION_CUTOFF
 constexpr int biarcs_per_control_point = 4;          // canon's NURBS_FEED
 constexpr double reversal_rad = 2.0 * std::numbers::pi / 180.0;
 constexpr double infinity = std::numeric_limits<double>::infinity();
@@ -33,15 +34,23 @@ struct Segment {
     Vec3 t0 = Vec3::UnitX(), t1 = Vec3::UnitX();  // unit tangents at the start and the end
     double radius = infinity;                     // arcs and blends
     bool circular = false;
+    bool blend = false;  // a blend arc: half the acceleration along it, always
     bool rapid = false;
     double target = 0.0;  // requested speed, capped by the machine along the segment
     double acc = 0.0;     // the axes' acceleration along the segment
     PathMode mode = PathMode::blend;
     double p = 0.0;
     double nominal = 0.0;  // length before blends trimmed it
-    // The joint after this segment: its speed cap (0: a stop); set while queuing.
+    // The joint after this segment: its speed cap (0: a stop), and whether the
+    // planner runs through it (TC_TERM_COND_TANGENT: a tangent joint, a kink
+    // or a blend arc; not a stop or a parabolic blend); set while queuing.
     double joint_cap = 0.0;
-    double acc_reduce = 0.0;  // kink reduction of the acceleration (LinuxCNC's kink_accel_reduce)
+    bool tangent = false;
+    double tail_length = 0.0;  // its length while it was the queue's last segment
+    // Kink reduction of the acceleration at the joint before and after this
+    // segment (LinuxCNC's kink_accel_reduce_prev and kink_accel_reduce).
+    double reduce_start = 0.0, reduce_end = 0.0;
+    double acc_reduce() const { return std::max(reduce_start, reduce_end); }
     bool parabolic = false;   // a parabolic blend at either end halves the acceleration
 };
 
@@ -103,6 +112,7 @@ public:
     void stop() {
         if (!q_.empty() && !stopped_) {
             q_.back().joint_cap = 0.0;
+            q_.back().tangent = false;
             if (q_.back().mode == PathMode::blend) q_.back().parabolic = true;
         }
         stopped_ = true;
@@ -119,6 +129,7 @@ private:
         s.p = mv.p;
         if (!q_.empty() && !stopped_) join(q_.back(), s);
         stopped_ = false;
+        s.tail_length = s.length;
         q_.push_back(s);
         if (blend_) {
             // The blend arc goes between the trimmed previous segment and `s`.
@@ -132,6 +143,7 @@ private:
     // (tpSetupTangent, tpCheckBlendArcType, tpChooseBestBlend).
     void join(Segment& p, Segment& c) {
         p.joint_cap = 0.0;
+        p.tangent = false;
         if (p.rapid != c.rapid || p.mode == PathMode::exact_path) return;
         const double cos_turn = std::clamp(p.t1.dot(c.t0), -1.0, 1.0);
         if ((p.t1 + c.t0).squaredNorm() < reversal_rad * reversal_rad) return;
@@ -144,13 +156,14 @@ private:
         if (p.circular || c.circular) step /= tangential_ratio;
         if (step < kink_ratio) {
             p.joint_cap = v;
-            p.acc_reduce = std::max(p.acc_reduce, step);
-            c.acc_reduce = std::max(c.acc_reduce, step);
+            p.tangent = true;
+            p.reduce_end = c.reduce_start = step;
             return;
         }
         const double kink_vel = v * kink_ratio / step;
-        p.acc_reduce = std::max(p.acc_reduce, kink_ratio);
-        c.acc_reduce = std::max(c.acc_reduce, kink_ratio);
+        // It stays where the kink is run through (and in G61); tpChooseBestBlend
+        // removes it for a blend arc or a parabolic blend.
+        p.reduce_end = c.reduce_start = kink_ratio;
         if (p.mode == PathMode::exact_stop) return;
 
         // Tangent blend arc (blendmath.c, blendComputeParameters).
@@ -184,11 +197,13 @@ private:
                 b.t1 = c.t0;
                 b.radius = r_plan;
                 b.circular = true;
+                b.blend = true;
                 b.target = v_plan;
                 b.acc = a_max;
                 b.mode = c.mode;
                 b.p = c.p;
                 b.joint_cap = infinity;  // tangent to c
+                b.tangent = true;
                 arc = b;
                 arc->length = s_arc;
                 arc->nominal = d_plan;  // reused below: the length each side gives up
@@ -212,9 +227,11 @@ private:
         if (arc && arc_vel >= kink_vel && arc_vel >= parabolic_vel) {
             const double d = arc->nominal;
             arc->nominal = arc->length;
+            p.reduce_end = c.reduce_start = 0.0;
             p.length -= d;
             c.length -= d;
             p.joint_cap = infinity;
+            p.tangent = true;
             // A previous line left shorter than a few servo cycles at the blend's
             // speed is absorbed into the arc (blendCheckConsume).
             if (!p.circular && p.length / std::max(arc_vel, 1e-9) < blend_gap_cycles * m_.servo_period &&
@@ -228,9 +245,11 @@ private:
         }
         if (kink_vel >= parabolic_vel) {
             p.joint_cap = kink_vel;
+            p.tangent = true;
             return;
         }
         p.joint_cap = parabolic_vel;
+        p.reduce_end = c.reduce_start = 0.0;
         p.parabolic = true;
         c.parabolic = true;
     }
@@ -384,19 +403,29 @@ ControllerTime LinuxcncTimer::finish() {
     result.dwell = state_->dwell;
     state_->merger.flush();
     std::vector<Segment> segs = state_->queue.take();
-    std::erase_if(segs, [](const Segment& s) { return !(s.length > 1e-12); });
+    // Segments a blend arc consumed stay in `segs` (length 0): each was the
+    // queue's tail once, and its look-ahead walk counts.
     const std::size_t n = segs.size();
-    result.segments = n;
-    if (n == 0) return result;
+    const auto present = [&](std::size_t k) { return segs[k].length > 1e-12; };
+    const auto speed_cap = [&](const Segment& s, double length) {
+        return std::min(s.target, length / (min_segment_cycles * machine.servo_period));
+    };
 
     // Speed and acceleration caps of each segment as the planner finalizes it.
-    std::vector<double> vmax(n), acc(n), joint(n);
+    std::vector<double> vmax(n), acc(n);
     for (std::size_t k = 0; k < n; ++k) {
         Segment& s = segs[k];
-        double v = std::min(s.target, s.length / (min_segment_cycles * machine.servo_period));
-        double a = s.acc * (1.0 - s.acc_reduce);
+        double v = speed_cap(s, s.length);
+        double a = s.acc * (1.0 - s.acc_reduce());
         if (s.parabolic) a *= 0.5;
-        if (s.circular) {
+        if (s.blend) {
+            // LinuxCNC's blend arcs keep BLEND_ACC_RATIO_TANGENTIAL whatever
+            // their speed (tcInit); arcs of the program get the ratio their
+            // speed leaves (measured: a blend arc slowing at 4000 mm/s^2 in
+            // the model took 2000 on the planner).
+            v = std::min(v, std::sqrt(normal_ratio * a * s.radius));
+            a *= tangential_ratio;
+        } else if (s.circular) {
             const double an_cut = normal_ratio * a;
             if (v * v / s.radius > an_cut) {
                 v = std::sqrt(an_cut * s.radius);
@@ -404,29 +433,67 @@ ControllerTime LinuxcncTimer::finish() {
             } else {
                 const double ratio = v * v / s.radius / a;
                 a *= std::sqrt(std::max(0.0, 1.0 - ratio * ratio));
-                a = std::max(a, tangential_ratio * s.acc * (1.0 - s.acc_reduce));
+                a = std::max(a, tangential_ratio * s.acc * (1.0 - s.acc_reduce()));
             }
         }
         vmax[k] = v;
         acc[k] = a;
     }
-    for (std::size_t k = 0; k < n; ++k)
-        joint[k] = k + 1 < n ? std::min({segs[k].joint_cap, vmax[k], vmax[k + 1]}) : 0.0;
 
-    // Backward: stop by the program's end, every stop, and within the look-ahead window.
-    std::vector<double> reach(n + 1, 0.0);  // sum of 2 a L up to each segment
-    for (std::size_t k = 0; k < n; ++k) reach[k + 1] = reach[k] + 2.0 * acc[k] * segs[k].length;
-    const auto depth = static_cast<std::size_t>(machine.lookahead);
-    for (std::size_t k = n - 1; k-- > 0;) {
-        const double next = std::sqrt(joint[k + 1] * joint[k + 1] + 2.0 * acc[k + 1] * segs[k + 1].length);
-        const std::size_t last = std::min(n, k + 1 + depth);
-        joint[k] = std::min({joint[k], next, std::sqrt(reach[last] - reach[k + 1])});
+    // LinuxCNC's look-ahead (tpRunOptimization), run as each move enters the
+    // queue: from the new, unfinished tail back, each tangent joint gets the
+    // speed from which the machine can still stop by the tail. A walk skips
+    // the first joint that is not tangent and ends at the second, after
+    // `lookahead` + 1 steps, or once more than TP_OPTIMIZATION_CUTOFF of the
+    // segments it passed were already at their limit. A joint no later walk
+    // reaches keeps its speed: a run of short moves slows down before the
+    // long move that follows it (measured: 45 chords of 0.7 mm at 263 mm/s
+    // slow to 133 mm/s six chords before a 60 mm line).
+    std::vector<double> joint(n, 0.0);
+    std::vector<char> at_max(n, 0);
+    std::vector<std::ptrdiff_t> before(n, -1);  // the segment queued before, consumed ones left out
+    std::ptrdiff_t last = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+        before[k] = last;
+        if (present(k)) last = static_cast<std::ptrdiff_t>(k);
+        if (!segs[k].tangent) joint[k] = segs[k].joint_cap;  // a stop, or half the parabolic blend's speed
     }
+    for (std::size_t t = 0; t < n; ++t) {
+        const Segment& tail = segs[t];
+        if (tail.blend || !(tail.tail_length > 1e-12)) continue;  // blend arcs are queued with the move after them
+        auto c = static_cast<std::ptrdiff_t>(t);
+        int peaks = 0;
+        bool passed_non_tangent = false;
+        for (int x = 1; x < machine.lookahead + 2; ++x) {
+            const std::ptrdiff_t p = before[static_cast<std::size_t>(c)];
+            if (p < 0) break;
+            const auto pk = static_cast<std::size_t>(p), ck = static_cast<std::size_t>(c);
+            if (!segs[pk].tangent) {
+                if (passed_non_tangent) break;
+                passed_non_tangent = true;
+                c = p;
+                continue;
+            }
+            const double limit = std::min({vmax[pk], segs[pk].joint_cap, x == 1 ? speed_cap(tail, tail.tail_length) : vmax[ck]});
+            if (x == 1) {
+                // The tail may still lose up to half its length to a blend.
+                joint[pk] = std::min(limit, std::sqrt(acc[ck] * tail.tail_length));
+            } else {
+                const double back = std::sqrt(joint[ck] * joint[ck] + 2.0 * acc[ck] * segs[ck].length);
+                if (back >= limit) at_max[pk] = 1;
+                joint[pk] = std::min(back, limit);
+            }
+            if (at_max[ck] && ++peaks > optimization_cutoff) break;
+            c = p;
+        }
+    }
+
     // Forward: what the machine can reach, and the time of each segment.
     double v0 = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-        double v1 = std::min(joint[k], std::sqrt(v0 * v0 + 2.0 * acc[k] * segs[k].length));
-        joint[k] = v1;
+        if (!present(k)) continue;
+        ++result.segments;
+        const double v1 = std::min(joint[k], std::sqrt(v0 * v0 + 2.0 * acc[k] * segs[k].length));
         result.motion += trapezoid_time(segs[k].length, v0, v1, std::max({vmax[k], v0, v1}), acc[k]);
         v0 = v1;
     }

@@ -46,6 +46,17 @@ std::vector<Move> polyline(const std::vector<Vec3>& points, double feed, PathMod
 // Rest to rest on a line, trapezoidal: accelerating at a1, braking at a2.
 double trapezoid(double L, double v, double a1, double a2) { return L / v + v / (2 * a1) + v / (2 * a2); }
 
+// Rest to rest at a over L on tangent segments of length l, cruising at v,
+// the last segment being the planner's unfinished tail: LinuxCNC's
+// look-ahead keeps half of the tail for a blend that never comes, so braking
+// ends at sqrt(a l) where the tail starts, and the tail rises to
+// sqrt(1.5 a l) before it stops.
+double tail_trapezoid(double L, double l, double v, double a) {
+    const double v1 = std::sqrt(a * l), peak = std::sqrt(1.5 * a * l);
+    const double up = v * v / (2 * a), down = (v * v - v1 * v1) / (2 * a);
+    return v / a + (L - l - up - down) / v + (v - v1) / a + (2 * peak - v1) / a;
+}
+
 }  // namespace
 
 TEST(LinuxcncModel, ExactStopLineIsTheTrapezoid) {
@@ -96,29 +107,32 @@ TEST(LinuxcncModel, DwellsAreCountedApart) {
 }
 
 TEST(LinuxcncModel, ShortSegmentsAreCappedAtOnePerServoPeriod) {
-    // 1000 collinear 0.05 mm moves (G61: tangent joints run through, no
-    // merging): each at most 0.05 mm / (1.02 ms), whatever the feed.
+    // 500 collinear 0.1 mm moves (G61: tangent joints run through, no
+    // merging): each at most 0.1 mm / (1.02 ms), whatever the feed. LinuxCNC
+    // measured 0.537 s.
     std::vector<Vec3> pts;
-    for (int i = 0; i <= 1000; ++i) pts.emplace_back(0.05 * i, 0, 0);
+    for (int i = 0; i <= 500; ++i) pts.emplace_back(0.1 * i, 0, 0);
     const ControllerTime t = linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), {});
-    const double v = 0.05 / (1.02 * 0.001);
-    EXPECT_EQ(t.segments, 1000u);
-    EXPECT_NEAR(t.motion, trapezoid(50, v, 4000, 4000), 1e-9);
+    const double v = 0.1 / (1.02 * 0.001);
+    EXPECT_EQ(t.segments, 500u);
+    EXPECT_NEAR(t.motion, tail_trapezoid(50, 0.1, v, 4000), 1e-9);
+    EXPECT_NEAR(t.motion, 0.537, 0.0015);
 }
 
 TEST(LinuxcncModel, LookAheadWindowLimitsTheSpeed) {
-    // 0.5 mm moves, a window of 5 segments: the machine must be able to stop
-    // within 2.5 mm, so it cruises at sqrt(2 A 2.5 mm) = 141.4 mm/s.
+    // 0.5 mm moves, a window of 5 segments behind the unfinished tail, half
+    // of which the planner keeps for a blend: the machine must be able to
+    // stop within 2.75 mm, so it cruises at sqrt(2 A 2.75 mm) = 148.3 mm/s.
     std::vector<Vec3> pts;
     for (int i = 0; i <= 400; ++i) pts.emplace_back(0.5 * i, 0, 0);
     Machine m;
     m.lookahead = 5;
     const double t = linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), m).motion;
-    const double cruise = std::sqrt(2 * 4000 * 2.5);
-    EXPECT_NEAR(t, 200 / cruise, 0.02 * 200 / cruise);
+    const double cruise = std::sqrt(2 * 4000 * 2.75);
+    EXPECT_NEAR(t, 200 / cruise, 0.01 * 200 / cruise);
     m.lookahead = 50;  // 25 mm: 447 mm/s, the feed binds
-    EXPECT_NEAR(linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), m).motion, trapezoid(200, 400, 4000, 4000),
-                1e-9);
+    EXPECT_NEAR(linuxcnc_time(polyline(pts, 400.0, PathMode::exact_stop), m).motion,
+                tail_trapezoid(200, 0.5, 400, 4000), 1e-9);
 }
 
 TEST(LinuxcncModel, ArcRunsAtItsCentripetalLimit) {
@@ -154,7 +168,7 @@ TEST(LinuxcncModel, G5IsThirtyTwoSegments) {
     const ControllerTime t = linuxcnc_time(moves, {});
     EXPECT_EQ(t.segments, 32u);
     const double v = 0.1 / 1.02e-3;
-    EXPECT_NEAR(t.motion, trapezoid(3.2, v, 4000, 4000), 1e-9);
+    EXPECT_NEAR(t.motion, tail_trapezoid(3.2, 0.1, v, 4000), 1e-9);
 }
 
 TEST(LinuxcncModel, CornersAgreeWithLinuxcnc) {
@@ -165,6 +179,53 @@ TEST(LinuxcncModel, CornersAgreeWithLinuxcnc) {
     EXPECT_NEAR(linuxcnc_time(square, {}).motion, 2.122, 0.02 * 2.122);
     const auto kink = polyline({{0, 0, 0}, {50, 0, 0}, {100, 1, 0}, {150, 0, 0}}, 400.0, PathMode::blend, 0.01, 0.01);
     EXPECT_NEAR(linuxcnc_time(kink, {}).motion, 0.533, 0.02 * 0.533);
+}
+
+namespace {
+
+// Chords of a circle of radius r about `center`, from angle a0 in steps of `step` (rad).
+std::vector<Vec3> chords(const Vec3& center, double r, double a0, double step, int n) {
+    std::vector<Vec3> pts;
+    for (int k = 1; k <= n; ++k)
+        pts.push_back(center + r * Vec3(std::cos(a0 + step * k), std::sin(a0 + step * k), 0));
+    return pts;
+}
+
+}  // namespace
+
+TEST(LinuxcncModel, BlendArcsLeaveTheFullAccelerationToTheLines) {
+    // 100 mm lines turning 11 to 28 degrees in G64 P0.05 at 400 mm/s: the
+    // lines brake and accelerate at the full 4000 mm/s^2, not the kink's 90 %
+    // of it. LinuxCNC measured 1.371 s (1.416 s with the kink's reduction).
+    const auto corners = polyline({{0, 0, 0}, {100, 0, 0}, {200, 20, 0}, {300, 0, 0}, {400, 30, 0}}, 400.0,
+                                  PathMode::blend, 0.05, 0.05);
+    EXPECT_NEAR(linuxcnc_time(corners, {}).motion, 1.371, 0.01 * 1.371);
+}
+
+TEST(LinuxcncModel, BlendArcsRunAtHalfTheAcceleration) {
+    // 120 chords of 0.5 mm on a 200 mm radius after a 60 mm line, in G64
+    // P0.005 Q0 at 400 mm/s, then a stop: blend arcs take in the chords and
+    // the machine brakes along them at 2000 mm/s^2, however gentle the turn.
+    // LinuxCNC measured 0.476 s (0.415 s at the full acceleration).
+    std::vector<Vec3> pts{{0, 0, 0}, {60, 0, 0}};
+    const auto arc = chords({60, 200, 0}, 200, -std::numbers::pi / 2, 0.5 / 200, 120);
+    pts.insert(pts.end(), arc.begin(), arc.end());
+    EXPECT_NEAR(linuxcnc_time(polyline(pts, 400.0, PathMode::blend, 0.005, 0.0), {}).motion, 0.476, 0.01 * 0.476);
+}
+
+TEST(LinuxcncModel, ShortMovesSlowDownBeforeALongMove) {
+    // A 60 mm line, 45 chords of 2 degrees on a 20 mm radius, a 60 mm line, in
+    // G64 P0.005 Q0 at 400 mm/s. The look-ahead walk that the last line
+    // starts stops after five segments at their limit, so the chords before
+    // keep the speeds of the walks that ended on them: LinuxCNC slows from
+    // 263 to 133 mm/s six chords before the line, and measured 0.630 s
+    // (0.604 s without the walk's cut-off).
+    std::vector<Vec3> pts{{0, 0, 0}, {60, 0, 0}};
+    const auto arc = chords({60, 20, 0}, 20, -std::numbers::pi / 2, 2 * std::numbers::pi / 180, 45);
+    pts.insert(pts.end(), arc.begin(), arc.end());
+    const double a = -std::numbers::pi / 2 + 90 * std::numbers::pi / 180;  // the last chord's angle
+    pts.push_back(pts.back() + 60 * Vec3(-std::sin(a), std::cos(a), 0));
+    EXPECT_NEAR(linuxcnc_time(polyline(pts, 400.0, PathMode::blend, 0.005, 0.0), {}).motion, 0.630, 0.01 * 0.630);
 }
 
 TEST(LinuxcncModel, PerAxisLimitsBindDiagonals) {
