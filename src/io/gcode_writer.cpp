@@ -446,8 +446,16 @@ void GcodeItemWriter::pass(const Pass& pass) {
     const bool copy = (pass.write_source || pass.keep_reason) && !pass.source_lines.empty();
     if (!(copy && !pass.source_blend)) expansion_rewritten_ = true;
     if (pass.lead_in && !pass.lead_in->empty() && !copy) verbatim(*pass.lead_in);
-    settle(false);
     if (copy) {
+        // Its own lines may move by the modal motion the pass before changed.
+        bool modal_needed = false;
+        for (const std::string& line : pass.source_lines) {
+            if (const std::optional<bool> needed = relies_on_modal_motion(line)) {
+                modal_needed = *needed;
+                break;
+            }
+        }
+        settle(modal_needed);
         if (after_pass_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
             use_blend(*pass.source_blend, *pass.source_blend, pass.gcode);
@@ -458,6 +466,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         after_pass_ = true;
         return;
     }
+    settle(false);
     if (after_pass_) *out_ << detail::pass_break_line << '\n';
     const GcodeState& state = pass.gcode;
     // A pass kept as it was but without lines of its own to copy: its moves

@@ -513,6 +513,24 @@ TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     EXPECT_EQ(write(read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nG0 Z5\nM2\n")).find("\nG1\n"), std::string::npos);
 }
 
+TEST(GcodeWriter, RestoresModalG1ForAFollowingPassCopiedAsItWas) {
+    // Given two passes meeting at a corner, the second copied as programmed:
+    // its first line moves by the modal G1.
+    Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nX20 Y11\nX21 Y20\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    ASSERT_EQ(p.passes[1].source_lines.front(), "X20 Y11");
+    p.passes[1].write_source = true;
+    // Then after the first, written as G5, a bare G1 restores the mode, and
+    // the output reads back to the same moves.
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g5});
+    const std::size_t bare = out.find("\nG1\n"), copied = out.find("\nX20 Y11\n");
+    ASSERT_NE(copied, std::string::npos) << out;
+    EXPECT_LT(bare, copied) << out;
+    const Program b = read(out);
+    ASSERT_EQ(b.passes.size(), 2u) << out;
+    EXPECT_LT((b.passes[1].path.back() - Vec3(21, 20, 0)).norm(), 1e-9);
+}
+
 TEST(GcodeWriter, ProgramWithoutItemsGetsHeaderFeedAndFooter) {
     Program p;
     p.passes.push_back(Pass{BSpline::line(Vec3(0, 0, 0), Vec3(10, 0, 0))});
