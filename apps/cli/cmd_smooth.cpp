@@ -472,7 +472,17 @@ int run_smooth(SmoothArgs& args) {
     if (args.machine && gcode_out) {
         io::ReadOptions read = args.input.read;
         read.max_pass_moves = 0;
-        program_times.emplace(program_time(args.in, read, *args.machine), program_time(args.out, read, *args.machine));
+        const feed::ControllerTime before = program_time(args.in, read, *args.machine);
+        feed::ControllerTime after;
+        try {
+            after = program_time(args.out, read, *args.machine);
+        } catch (const Error&) {
+            // An output tpsmooth cannot read back is not left behind.
+            std::error_code ignored;
+            std::filesystem::remove(args.out, ignored);
+            throw;
+        }
+        program_times.emplace(before, after);
         // Never worse: passes judged one by one can still slow the whole (the
         // joints to the moves around them blend tighter). The output must
         // beat the program as programmed, run within R: the input itself
