@@ -312,44 +312,77 @@ void queue_arc(Queue& q, const Move& mv) {
     q.arc(length, ta, tb, (r * r + pitch * pitch) / r, n, mv);
 }
 
-// Canon's naive-CAM detector: a run of G1 moves in G64 with Q > 0 goes to
-// the planner as one line while every point of it lies within Q of it.
-class LineMerger {
+// Canon's naive-CAM chain: a run of G1 moves in G64 with Q > 0 goes to the
+// planner as one line while every point of it lies within Q of that line.
+class MergeChain {
 public:
-    explicit LineMerger(Queue& q) : q_(q) {}
+    bool empty() const { return points_.empty(); }
+    const std::vector<Vec3>& points() const { return points_; }
+    const Move& move() const { return move_; }
+
+    // Whether `mv` (a G1 move in G64 with Q > 0) extends the chain: every end
+    // so far within Q of the segment from the chain's start to mv's end
+    // (emccanon.cc's linkable), at most 100 ends, not back at the start.
+    bool accepts(const Move& mv) const {
+        // A G64 line between them flushes the chain (SET_MOTION_CONTROL_MODE).
+        if (mv.feed != move_.feed || mv.q != move_.q || mv.p != move_.p || points_.size() > max_merged_points + 1 ||
+            (mv.start - points_.back()).norm() > 1e-9 || mv.end == points_.front())
+            return false;
+        for (std::size_t k = 1; k < points_.size(); ++k)
+            if (segment_distance(points_[k], points_.front(), mv.end) > mv.q) return false;
+        return true;
+    }
     void add(const Move& mv) {
-        if (mv.mode != PathMode::blend || !(mv.q > 0.0)) {
-            flush();
-            q_.line(mv.start, mv.end, mv, false);
-            return;
-        }
-        if (!points_.empty() && (mv.feed != move_.feed || mv.q != move_.q || points_.size() > max_merged_points ||
-                                 !linkable(mv.end, mv.q) || (mv.start - points_.back()).norm() > 1e-9))
-            flush();
         if (points_.empty()) points_.push_back(mv.start);
         points_.push_back(mv.end);
         move_ = mv;
     }
-    void flush() {
-        if (points_.size() >= 2) q_.line(points_.front(), points_.back(), move_, false);
-        points_.clear();
+    void clear() { points_.clear(); }
+
+    // The largest distance of its points from the line segment that replaces
+    // them; every point of either lies that close to the other (the chain is
+    // a connected path from one end of the segment to the other).
+    double deviation() const {
+        double worst = 0.0;
+        for (std::size_t k = 1; k + 1 < points_.size(); ++k)
+            worst = std::max(worst, segment_distance(points_[k], points_.front(), points_.back()));
+        return worst;
     }
 
 private:
-    bool linkable(const Vec3& end, double tol) const {
-        const Vec3 a = points_.front();
-        const Vec3 d = end - a;
-        const double len = d.norm();
-        for (std::size_t k = 1; k < points_.size(); ++k) {
-            const Vec3 w = points_[k] - a;
-            const double dist = len > 0 ? (w - w.dot(d) / (len * len) * d).norm() : w.norm();
-            if (dist > tol) return false;
-        }
-        return true;
+    static double segment_distance(const Vec3& x, const Vec3& a, const Vec3& b) {
+        const Vec3 d = b - a;
+        const double len_sq = d.squaredNorm();
+        const double t = len_sq > 0.0 ? std::clamp((x - a).dot(d) / len_sq, 0.0, 1.0) : 0.0;
+        return (x - (a + t * d)).norm();
     }
-    Queue& q_;
     std::vector<Vec3> points_;
     Move move_;
+};
+
+bool merges(const Move& mv) { return mv.kind == MoveKind::line && mv.mode == PathMode::blend && mv.q > 0.0; }
+
+// Sends G1 moves to the queue as canon does, merging chains.
+class LineMerger {
+public:
+    explicit LineMerger(Queue& q) : q_(q) {}
+    void add(const Move& mv) {
+        if (!merges(mv)) {
+            flush();
+            q_.line(mv.start, mv.end, mv, false);
+            return;
+        }
+        if (!chain_.empty() && !chain_.accepts(mv)) flush();
+        chain_.add(mv);
+    }
+    void flush() {
+        if (chain_.points().size() >= 2) q_.line(chain_.points().front(), chain_.points().back(), chain_.move(), false);
+        chain_.clear();
+    }
+
+private:
+    Queue& q_;
+    MergeChain chain_;
 };
 
 }  // namespace
@@ -395,6 +428,44 @@ ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine
     LinuxcncTimer timer(machine);
     for (const Move& m : moves) timer.add(m);
     return timer.finish();
+}
+
+struct MergeDeviation::State {
+    double q = 0.0;
+    double largest = 0.0;
+    MergeChain chain;
+    void close() {
+        largest = std::max(largest, chain.deviation());
+        chain.clear();
+    }
+};
+
+MergeDeviation::MergeDeviation(double q) : state_(std::make_unique<State>()) { state_->q = q; }
+MergeDeviation::~MergeDeviation() = default;
+MergeDeviation::MergeDeviation(MergeDeviation&&) noexcept = default;
+MergeDeviation& MergeDeviation::operator=(MergeDeviation&&) noexcept = default;
+
+void MergeDeviation::add(const Move& move) {
+    State& st = *state_;
+    Move mv = move;
+    mv.mode = PathMode::blend;
+    mv.p = 0.0;  // one G64 P Q for all the moves
+    mv.q = st.q;
+    if (mv.kind == MoveKind::arc || mv.kind == MoveKind::spline) st.largest = std::max(st.largest, st.q);
+    if (!merges(mv)) {
+        st.close();
+        return;
+    }
+    if (!st.chain.empty() && !st.chain.accepts(mv)) st.close();
+    st.chain.add(mv);
+}
+
+double MergeDeviation::largest() const { return std::max(state_->largest, state_->chain.deviation()); }
+
+double blended_deviation_bound(std::span<const Move> moves, double p, double q) {
+    MergeDeviation merged(q);
+    for (const Move& mv : moves) merged.add(mv);
+    return p + merged.largest();
 }
 
 ControllerTime LinuxcncTimer::finish() {

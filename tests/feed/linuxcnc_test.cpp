@@ -247,3 +247,50 @@ TEST(LinuxcncModel, RejectsBadLimits) {
     m.servo_period = 0;
     EXPECT_THROW(linuxcnc_time(std::vector<Move>{}, m), Error);
 }
+
+TEST(MergeDeviation, ChainIsOneLineAsFarAsItsFarthestPoint) {
+    // All four points lie within Q = 0.02 of the line from the first to the
+    // last: one chain; (1, 0.01) is |1 * 0.004 - 0.01 * 3| / |(3, 0.004)| off it.
+    MergeDeviation d(0.02);
+    for (const Move& m : polyline({{0, 0, 0}, {1, 0.01, 0}, {2, 0, 0}, {3, 0.004, 0}}, 10.0)) d.add(m);
+    EXPECT_NEAR(d.largest(), 0.026 / std::hypot(3.0, 0.004), 1e-15);
+    EXPECT_NEAR(blended_deviation_bound(polyline({{0, 0, 0}, {1, 0.01, 0}, {2, 0, 0}, {3, 0.004, 0}}, 10.0), 0.03, 0.02),
+                0.03 + 0.026 / std::hypot(3.0, 0.004), 1e-15);
+}
+
+TEST(MergeDeviation, PointsBeyondQStartANewChain) {
+    // (1, 0.03) is 0.03 from the line (0,0)-(2,0): no chain has an inner point.
+    MergeDeviation d(0.02);
+    for (const Move& m : polyline({{0, 0, 0}, {1, 0.03, 0}, {2, 0, 0}}, 10.0)) d.add(m);
+    EXPECT_EQ(d.largest(), 0.0);
+    // A change of feed flushes the chain too.
+    MergeDeviation f(0.02);
+    f.add(line({0, 0, 0}, {1, 0.01, 0}, 10.0));
+    f.add(line({1, 0.01, 0}, {2, 0, 0}, 20.0));
+    EXPECT_EQ(f.largest(), 0.0);
+}
+
+TEST(MergeDeviation, ArcsCountQWhole) {
+    Move arc;
+    arc.kind = MoveKind::arc;
+    arc.start = {1, 0, 0};
+    arc.end = {0, 1, 0};
+    arc.center = {0, 0, 0};
+    arc.sweep = std::numbers::pi / 2;
+    arc.feed = 10.0;
+    MergeDeviation d(0.02);
+    d.add(arc);
+    EXPECT_EQ(d.largest(), 0.02);
+    EXPECT_EQ(MergeDeviation(0.0).largest(), 0.0);
+}
+
+TEST(MergeDeviation, MergingMakesTheModelFasterOnServoCappedMoves) {
+    // 2000 collinear-ish 0.005 mm moves at 10 mm/s: each alone is capped at
+    // 0.005 mm / 1.02 ms = 4.9 mm/s; merged within Q they run at the feed.
+    std::vector<Vec3> pts;
+    for (int i = 0; i <= 2000; ++i) pts.push_back({0.005 * i, i % 2 ? 0.001 : 0.0, 0});
+    const double plain = linuxcnc_time(polyline(pts, 10.0, PathMode::blend, 0.01, 0.0), {}).motion;
+    const double merged = linuxcnc_time(polyline(pts, 10.0, PathMode::blend, 0.01, 0.002), {}).motion;
+    EXPECT_NEAR(plain, 10.0 / (0.005 / 1.02e-3), 0.05 * plain);
+    EXPECT_LT(merged, 0.55 * plain);
+}

@@ -15,8 +15,9 @@
 //    either segment, run at sqrt(0.866 a r_blend); G61 stops at corners,
 //    G61.1 after every move, rapids and feed moves do not blend;
 //  - arcs and blends accelerate along the path at half the limit;
-//  - look-ahead: a joint's speed is what lets the machine stop within the
-//    next 50 segments (ARC_BLEND_OPTIMIZATION_DEPTH), and what it can reach.
+//  - look-ahead as LinuxCNC runs it: each move entering the queue walks back
+//    up to 50 segments (ARC_BLEND_OPTIMIZATION_DEPTH) so that the machine can
+//    stop by the new tail, half of which counts; then a forward pass.
 // What is left out: the parabolic blend's overlap in time (taken as a joint
 // at half the parabolic blend speed), the servo period's rounding per
 // segment, spindle-synchronised motion and feed override.
@@ -67,5 +68,31 @@ private:
 };
 
 ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine);
+
+// The largest distance between G1 moves, added in program order, and the
+// lines canon merges them into in G64 with Q q (mm): each chain lies within
+// its farthest point's distance of the moves it replaces. An arc or a spline
+// counts q whole (canon may run a nearly straight one as a line within q).
+class MergeDeviation {
+public:
+    explicit MergeDeviation(double q);
+    ~MergeDeviation();
+    MergeDeviation(const MergeDeviation&) = delete;
+    MergeDeviation& operator=(const MergeDeviation&) = delete;
+    MergeDeviation(MergeDeviation&&) noexcept;
+    MergeDeviation& operator=(MergeDeviation&&) noexcept;
+
+    void add(const Move& move);
+    double largest() const;
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// How far LinuxCNC may run `moves` from their programmed path in one G64 P p
+// Q q (mm): p for the blends, each within p of the merged path, plus the
+// merge deviation (MergeDeviation).
+double blended_deviation_bound(std::span<const Move> moves, double p, double q);
 
 }  // namespace tpsmooth::feed
