@@ -343,11 +343,26 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     return reports;
 }
 
-// The input with every pass kept as programmed and run within R (each
-// wrapped as its smoothing found a kept copy would be, PassOutcome::
-// kept_blend): what the output must beat when the program's own blending
-// leaves R. `reports` are the passes' in program order.
-std::string kept_within_band(const SmoothArgs& args, const std::vector<PassReport>& reports) {
+// One G64 P Q for every pass of the input run as programmed, each pair
+// proven within R (smooth::HeldBlends).
+std::vector<feed::BlendTolerance> held_blends(const SmoothArgs& args) {
+    smooth::HeldBlends held(args.options.tolerance);
+    std::ifstream in(args.in, std::ios::binary);
+    if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
+    io::ReadOptions read = args.input.read;
+    read.max_pass_moves = 0;
+    io::read_gcode(in, args.in, read, [&](io::GcodeItem&& item) {
+        if (const auto* pass = std::get_if<io::Pass>(&item)) held.add(pass->moves);
+    });
+    return held.candidates();
+}
+
+// The input with every pass kept as programmed and run within R: each
+// wrapped as its smoothing found a kept copy would be (PassOutcome::
+// kept_blend), or all in `every`. What the output must beat when the
+// program's own blending leaves R. `reports` are the passes' in program order.
+std::string kept_within_band(const SmoothArgs& args, const std::vector<PassReport>& reports,
+                             std::optional<feed::BlendTolerance> every = std::nullopt) {
     std::ostringstream out;
     io::GcodeItemWriter writer(out, args.output.write);
     std::ifstream in(args.in, std::ios::binary);
@@ -366,7 +381,7 @@ std::string kept_within_band(const SmoothArgs& args, const std::vector<PassRepor
             io::Pass& pass = std::get<io::Pass>(item);
             const PassReport& r = reports.at(index++);
             pass.write_source = true;
-            pass.source_blend = r.program ? r.program->kept_blend : std::nullopt;
+            pass.source_blend = every ? every : r.program ? r.program->kept_blend : std::nullopt;
             writer.pass(pass);
         }
     });
@@ -469,6 +484,7 @@ int run_smooth(SmoothArgs& args) {
     std::optional<std::pair<feed::ControllerTime, feed::ControllerTime>> program_times;
     std::optional<feed::ControllerTime> within_band;  // the input run within R, where its own modes leave R
     bool kept_whole = false;
+    bool kept_wrapped = false;  // kept whole, its passes in G64 P Q within R (faster than its own modes)
     if (args.machine && gcode_out) {
         io::ReadOptions read = args.input.read;
         read.max_pass_moves = 0;
@@ -486,21 +502,33 @@ int run_smooth(SmoothArgs& args) {
         // Never worse: passes judged one by one can still slow the whole (the
         // joints to the moves around them blend tighter). The output must
         // beat the program as programmed, run within R: the input itself
-        // where every pass's own mode stays within R, else the input with
-        // its passes wrapped as kept passes are (PassOutcome::kept_blend). A program the
-        // model runs no faster is written as that, the input byte for byte.
+        // where every pass's own mode stays within R, and the input with its
+        // passes run as kept passes are (PassOutcome::kept_blend: within R,
+        // G64 P Q where that is faster). A program the model runs no faster
+        // is written as the faster of those two.
         bool own_modes = true;
         for (const PassReport& r : reports) own_modes = own_modes && !(r.program && !r.program->own_mode_in_band);
         auto& [b, a] = *program_times;
+        // The held program: each pass in its own kept wrap, or all in one
+        // G64 P Q (moves merged across the passes' joints), the fastest.
         std::optional<std::string> kept_text;
-        if (gcode_in && !own_modes) {
-            kept_text = kept_within_band(args, reports);
-            within_band = program_text_time(*kept_text, args.in, read, *args.machine);
+        std::optional<feed::ControllerTime> held;
+        std::optional<feed::BlendTolerance> held_every;
+        const auto try_held = [&](std::optional<feed::BlendTolerance> every) {
+            std::string text = kept_within_band(args, reports, every);
+            const feed::ControllerTime t = program_text_time(text, args.in, read, *args.machine);
+            if (!held || t.motion < held->motion * (1.0 - 1e-4)) held = t, kept_text = std::move(text), held_every = every;
+        };
+        if (gcode_in) {
+            try_held(std::nullopt);
+            for (const feed::BlendTolerance& every : held_blends(args)) try_held(every);
         }
-        const feed::ControllerTime& baseline = within_band ? *within_band : b;
+        if (!own_modes) within_band = held;
+        const bool held_wins = held && (!own_modes ? true : held->motion < b.motion * (1.0 - 1e-4));
+        const feed::ControllerTime& baseline = held_wins ? *held : b;
         if (gcode_in && !(a.motion < baseline.motion * (1.0 - 1e-4))) {
             io::write_file_atomically(args.out, [&](std::ostream& out) {
-                if (kept_text) {
+                if (held_wins) {
                     out << *kept_text;
                     return;
                 }
@@ -510,11 +538,14 @@ int run_smooth(SmoothArgs& args) {
             });
             a = baseline;
             kept_whole = true;
+            kept_wrapped = held_wins && own_modes;
             for (PassReport& r : reports) {
                 r.after = r.before;
                 if (r.program) {
                     r.program->unchanged = true;
                     r.program->note = "kept: the whole program is not faster on LinuxCNC";
+                    const std::optional<feed::BlendTolerance> wrap = held_every ? held_every : r.program->kept_blend;
+                    if (held_wins && wrap) r.program->note += fmt::format(" (run within G64 P{} Q{})", wrap->p, wrap->q);
                 }
             }
         }
@@ -592,7 +623,9 @@ int run_smooth(SmoothArgs& args) {
         } else {
             fmt::print("program on LinuxCNC (model, rapids included): {:.6f} -> {:.6f} s (saved {:.6f} s, {:.2f} %){}\n",
                        b.motion, a.motion, b.motion - a.motion, pct_drop(b.motion, a.motion),
-                       kept_whole ? "; not faster as a whole: written as it was" : "");
+                       !kept_whole   ? ""
+                       : kept_wrapped ? "; not faster as a whole: written as programmed, passes in G64 P Q within R"
+                                      : "; not faster as a whole: written as it was");
         }
     }
     for (const auto& [why, g] : copied.by_reason) {

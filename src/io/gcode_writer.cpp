@@ -43,7 +43,7 @@
 //   that is not such a pass (or `G64`, LinuxCNC's default, when the program
 //   set none).
 // - A pass with write_source is its own input lines, as they were (wrapped in
-//   `G64 P<source_blend> Q<source_blend>` when set).
+//   `G64 P<source_blend.p> Q<source_blend.q>` when set).
 // - Programs without items (JSON, CSV, DXF): header `G21 G90 G17 G94`,
 //   default feed F1000 (mm/min, a conservative milling feed; the file holds
 //   none), each pass reached by G0 (with a retract to 5 mm above the highest
@@ -456,18 +456,21 @@ void GcodeItemWriter::pass(const Pass& pass) {
             }
         }
         settle(modal_needed);
-        if (after_pass_) *out_ << detail::pass_break_line << '\n';
+        // After a pass copied as it was, the lines read back as they did in
+        // the input: no break is needed between the two.
+        if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
-            use_blend(*pass.source_blend, *pass.source_blend, pass.gcode);
+            use_blend(pass.source_blend->p, pass.source_blend->q, pass.gcode);
         } else {
             restore_path_mode();
         }
         for (const std::string& line : pass.source_lines) *out_ << line << '\n';
-        after_pass_ = true;
+        after_pass_ = after_copy_ = true;
         return;
     }
     settle(false);
     if (after_pass_) *out_ << detail::pass_break_line << '\n';
+    after_copy_ = false;
     const GcodeState& state = pass.gcode;
     // A pass kept as it was but without lines of its own to copy: its moves
     // exactly (G1 runs, G5 for the cubics of arcs and splines), not redrawn.
@@ -475,7 +478,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
     PassWriter writer(*out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
-        use_blend(*pass.source_blend, *pass.source_blend, state);
+        use_blend(pass.source_blend->p, pass.source_blend->q, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
         use_blend(options_.blend, 0.0, state);
     } else {

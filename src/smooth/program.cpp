@@ -303,32 +303,79 @@ namespace {
 constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
 
 // The pass as programmed, run within the band: in its own mode when that
-// stays inside R (the time it is judged against), else in G64 P<R/2>
-// Q<R/2> (corners blended and moves merged within R together). Kept, it is
-// written in whichever of the two runs faster inside R.
+// stays inside R (the time it is judged against), else in the G64 P Q that
+// runs it fastest of those proven inside R (feed::blended_deviation_bound:
+// moves merged within q, corners blended within what R leaves). Kept, it is
+// written in whichever runs faster inside R.
 struct KeptRun {
     bool own_mode_in_band = false;
     double time_programmed = 0.0;
-    std::optional<double> blend;
+    std::optional<feed::BlendTolerance> blend;
     double time = 0.0;
 };
 
-KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
-    const feed::Machine& machine = *options.controller;
+// Shares of R tried for merging, each with the largest P the bound leaves;
+// they replace P = Q = R/2 (within R whatever canon merges) only when faster.
+constexpr double merge_shares[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+constexpr double min_blend_share = 0.1;  // a P below R/10 blends too little to pay
+
+// The P that a merge deviation leaves inside R, on a 1e-6 mm step and 1e-6
+// mm under it so that the written number stays inside; none below R/10.
+std::optional<feed::BlendTolerance> blend_left(double R, double share, double merged) {
+    const double p = std::floor((R - merged) * 1e6 + 1e-6) / 1e6 - 1e-6;
+    if (p < min_blend_share * R) return std::nullopt;
+    return feed::BlendTolerance{p, share * R};
+}
+
+std::pair<feed::BlendTolerance, double> fastest_wrap(const io::Pass& pass, const ProgramOptions& options) {
     const double R = options.smooth.tolerance;
-    std::vector<feed::Move> wrapped = pass.moves;
-    for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = m.q = 0.5 * R;
-    const double t_wrapped = feed::linuxcnc_time(wrapped, machine).motion;
+    const auto time_in = [&](const feed::BlendTolerance& b) {
+        std::vector<feed::Move> wrapped = pass.moves;
+        for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = b.p, m.q = b.q;
+        return feed::linuxcnc_time(wrapped, *options.controller).motion;
+    };
+    feed::BlendTolerance best{0.5 * R, 0.5 * R};
+    double best_time = time_in(best);
+    for (const double share : merge_shares) {
+        const auto b = blend_left(R, share, feed::blended_deviation_bound(pass.moves, 0.0, share * R));
+        if (!b || *b == best) continue;
+        const double t = time_in(*b);
+        if (t < best_time * faster) best = *b, best_time = t;
+    }
+    return {best, best_time};
+}
+
+KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
+    const double R = options.smooth.tolerance;
+    const auto [blend, t_wrapped] = fastest_wrap(pass, options);
     KeptRun k;
     k.own_mode_in_band = own_blending(pass.gcode) <= R;
-    k.time_programmed = k.own_mode_in_band ? feed::linuxcnc_time(pass.moves, machine).motion : t_wrapped;
+    k.time_programmed =
+        k.own_mode_in_band ? feed::linuxcnc_time(pass.moves, *options.controller).motion : t_wrapped;
     const bool wrap = !k.own_mode_in_band || t_wrapped < k.time_programmed * faster;
-    if (wrap) k.blend = 0.5 * R;
+    if (wrap) k.blend = blend;
     k.time = wrap ? t_wrapped : k.time_programmed;
     return k;
 }
 
 }  // namespace
+
+HeldBlends::HeldBlends(double tolerance) : tolerance_(tolerance) {
+    for (const double share : merge_shares) merged_.emplace_back(share * tolerance);
+}
+
+void HeldBlends::add(std::span<const feed::Move> moves) {
+    for (feed::MergeDeviation& m : merged_)
+        for (const feed::Move& mv : moves) m.add(mv);
+}
+
+std::vector<feed::BlendTolerance> HeldBlends::candidates() const {
+    std::vector<feed::BlendTolerance> out{{0.5 * tolerance_, 0.5 * tolerance_}};
+    for (std::size_t i = 0; i < merged_.size(); ++i)
+        if (const auto b = blend_left(tolerance_, merge_shares[i], merged_[i].largest()); b && *b != out.front())
+            out.push_back(*b);
+    return out;
+}
 
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
@@ -353,7 +400,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     }
     o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
                          o.time_written,
-                         o.source_blend ? fmt::format(" within G64 P{0} Q{0}", *o.source_blend) : "");
+                         o.source_blend ? fmt::format(" within G64 P{} Q{}", o.source_blend->p, o.source_blend->q) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
     o.unchanged = true;
     o.copy_source = true;

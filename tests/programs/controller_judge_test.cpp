@@ -8,6 +8,9 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "support/programs.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/io/gcode.hpp"
@@ -74,7 +77,8 @@ TEST(ControllerJudge, KeptPassRunsWithinTheBandWhenItsOwnModeWouldNot) {
     ASSERT_EQ(j.outcomes.size(), 1u);
     ASSERT_TRUE(j.outcomes[0].copy_source);
     ASSERT_TRUE(j.outcomes[0].source_blend);
-    EXPECT_DOUBLE_EQ(*j.outcomes[0].source_blend, R / 2);
+    EXPECT_DOUBLE_EQ(j.outcomes[0].source_blend->p, R / 2);
+    EXPECT_DOUBLE_EQ(j.outcomes[0].source_blend->q, R / 2);
     std::string expected = in;
     expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.025 Q0.025\n");
     expected.insert(expected.find("G0 Z5\n"), "G64\n");
@@ -137,15 +141,54 @@ TEST(ControllerJudge, LongG1LegsAreSmoothedFromACubicCloseToThem) {
     EXPECT_LE(worst, out.deviation_programmed + 1e-9);
 }
 
-TEST(ControllerJudge, ProgramNotFasterAsAWholeIsWrittenAsItWas) {
-    // 03_raster_3d at F1500 (feed-bound): its smoothed passes, each judged
-    // faster alone, made the whole program slower on LinuxCNC (8.304 s against
-    // 8.299 s measured, the model 8.303 against 8.298).
+TEST(ControllerJudge, ProgramNotFasterAsAWholeIsWrittenAsProgrammed) {
     namespace fs = std::filesystem;
     const fs::path dir = test::scratch_dir("judge-whole");
-    const std::string in = TPSMOOTH_SOURCE_DIR "/examples/programs/03_raster_3d.ngc";
-    const auto r = test::run_cli("smooth '" + in + "' -o '" + (dir / "out.ngc").string() + "' -R 0.05");
-    ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.out.find("not faster as a whole: written as it was"), std::string::npos) << r.out;
-    EXPECT_EQ(test::slurp(dir / "out.ngc"), test::slurp(in));
+    {
+        // 03_raster_3d at F1500 (feed-bound): its smoothed passes, each judged
+        // faster alone, make the whole program slower on LinuxCNC (8.304 s
+        // against 8.299 s measured); its moves run as programmed in one G64 P
+        // Q within R are faster (the model: 8.26 s against 8.30 s).
+        const std::string in = TPSMOOTH_SOURCE_DIR "/examples/programs/03_raster_3d.ngc";
+        const auto r = test::run_cli("smooth '" + in + "' -o '" + (dir / "out.ngc").string() + "' -R 0.05 --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_TRUE(j.at("program_time").at("kept_whole").get<bool>());
+        EXPECT_LT(j.at("program_time").at("after").get<double>(), j.at("program_time").at("before").get<double>());
+        const std::string out = test::slurp(dir / "out.ngc");
+        EXPECT_NE(out.find("\nG64 P0.049999 Q0\n"), std::string::npos) << out;
+        EXPECT_EQ(test::without_path_modes(out), test::without_path_modes(test::slurp(in)));
+    }
+    {
+        // In G61 a straight run brakes at the full acceleration; G64 would
+        // halve it: no blend is faster, and the file is copied as it was.
+        const fs::path in = dir / "g61.ngc";
+        std::ofstream(in) << wave("G61", "6000", "0");
+        const auto r = test::run_cli("smooth '" + in.string() + "' -o '" + (dir / "out61.ngc").string() + "' -R 0.05");
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find("not faster as a whole: written as it was"), std::string::npos) << r.out;
+        EXPECT_EQ(test::slurp(dir / "out61.ngc"), test::slurp(in));
+    }
+}
+
+TEST(ControllerJudge, HeldBlendsLeaveToPWhatMergingDoesNotTake) {
+    // Ripples of 0.02 mm: merging within Q below 0.02 takes nothing, so P is
+    // R (less the 1e-6 written margin); within Q of 0.025 mm and more each
+    // chain ends on the axis and its ripples are 0.02 off it, leaving P 0.03.
+    std::string text = "G21 G90 G17\nG64\nG0 X0 Y0 Z0\nG1 X0 Y0 F600\n";
+    for (int i = 1; i <= 50; ++i) text += "X" + std::to_string(0.5 * i) + (i % 2 ? " Y0.02\n" : " Y0\n");
+    text += "G0 Z5\nM2\n";  // one chain of 51 ends from (0, 0) to (25, 0)
+    const io::Program p = io::read_gcode(text, "t.ngc");
+    smooth::HeldBlends held(R);
+    for (const io::Pass& pass : p.passes) held.add(pass.moves);
+    const std::vector<feed::BlendTolerance> expected{
+        {0.025, 0.025}, {0.049999, 0.0}, {0.049999, 0.0125}, {0.029999, 0.025}, {0.029999, 0.0375}, {0.029999, 0.05}};
+    const std::vector<feed::BlendTolerance> got = held.candidates();
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_NEAR(got[i].p, expected[i].p, 1e-12) << i;
+        EXPECT_NEAR(got[i].q, expected[i].q, 1e-12) << i;
+        const double bound = feed::blended_deviation_bound(p.passes[0].moves, got[i].p, got[i].q);
+        EXPECT_LE(bound, R) << i;
+    }
 }

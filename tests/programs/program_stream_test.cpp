@@ -63,6 +63,9 @@ TEST(ProgramStream, CliWritesWhatTheWholeProgramFunctionsWrite) {
             // the input itself, byte for byte.
             if (r.out.find("not faster as a whole: written as it was") != std::string::npos) {
                 EXPECT_EQ(test::slurp(out), test::slurp(file));
+            } else if (r.out.find("not faster as a whole: written as programmed") != std::string::npos) {
+                // The input's lines, with G64 P Q around its passes.
+                EXPECT_EQ(test::without_path_modes(test::slurp(out)), test::without_path_modes(test::slurp(file)));
             } else {
                 EXPECT_EQ(test::slurp(out), smoothed_whole(file, 0.05, w));
             }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,16 @@ inline std::vector<Vec3> programmed_points(const io::Pass& pass) {
         for (int j = 0; j < m; ++j) out.push_back(s.eval(k[i] + (k[i + 1] - k[i]) * j / m));
     }
     out.push_back(s.eval(s.t_max()));
+    return out;
+}
+
+// The lines of a program without its G64 lines: what a program copied as
+// programmed, its passes wrapped in G64 P Q, shares with its input.
+inline std::string without_path_modes(const std::string& text) {
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line))
+        if (line.rfind("G64", 0) != 0) out += line + "\n";
     return out;
 }
 

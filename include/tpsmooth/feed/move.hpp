@@ -14,6 +14,13 @@ namespace tpsmooth::feed {
 // G64 (blend within P), G61 (exact stop at corners), G61.1 (stop after every move).
 enum class PathMode { blend, exact_stop, exact_path };
 
+// G64 P p Q q: corners blended within p, runs of G1 moves merged within q (mm).
+struct BlendTolerance {
+    double p = 0.0;
+    double q = 0.0;
+    bool operator==(const BlendTolerance&) const = default;
+};
+
 enum class MoveKind {
     rapid,   // G0: at the machine's maximum velocity
     line,    // G1

@@ -98,6 +98,7 @@ private:
     std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
     std::vector<std::string> held_;   // lines after the pass, not yet decided
     bool after_pass_ = false;         // only absorbed lines since the last pass
+    bool after_copy_ = false;         // the last pass was written as its own lines
     std::optional<std::string> path_mode_set_;      // the G64 P Q0 written for the passes, in force
     std::optional<std::string> path_mode_restore_;  // the program's own mode, to write back
 };

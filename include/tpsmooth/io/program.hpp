@@ -71,10 +71,10 @@ struct Pass {
     // Why the pass must be written as programmed, if it must: the line after
     // it relies on its motion mode (G2, G3, G5...), which a rewrite changes.
     std::optional<std::string> keep_reason;
-    // With write_source: the blend and merge tolerance (mm) to run the
-    // copied lines with (G64 P Q around them), where the program's own mode
-    // would take them out of the band; std::nullopt: the program's own mode.
-    std::optional<double> source_blend;
+    // With write_source: the blend and merge tolerances to run the copied
+    // lines with (G64 P Q around them), where the program's own mode would
+    // take them out of the band or runs slower; std::nullopt: its own mode.
+    std::optional<feed::BlendTolerance> source_blend;
 };
 
 // A line outside the passes (header, comments, tool changes, rapids, ...),

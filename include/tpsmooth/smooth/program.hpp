@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -54,16 +55,16 @@ struct PassOutcome {
     double tolerance_used = 0.0;  // R handed to the smoother, mm (0 when unchanged)
     bool unchanged = false;       // kept: no tolerance left, or not faster on the controller
     bool copy_source = false;     // unchanged: write the pass's own input lines
-    // With copy_source and a controller: run them in G64 P<this> Q<this>
-    // (mm), because the program's own blending would leave R or runs slower
-    // (io::Pass::source_blend).
-    std::optional<double> source_blend = {};
+    // With copy_source and a controller: run them in G64 P Q with these
+    // tolerances, because the program's own blending would leave R or runs
+    // slower (io::Pass::source_blend).
+    std::optional<feed::BlendTolerance> source_blend = {};
     bool own_mode_in_band = true;  // the program's own blending for the pass stays within R
     bool swallowed = false;        // kept: R is not small against the pass's extent
     // The blend and merge tolerance (mm) the pass's own lines are run with
     // when kept, G64 P Q around them; std::nullopt: its own mode. Set with a
     // controller, whether the pass is kept or not.
-    std::optional<double> kept_blend = std::nullopt;
+    std::optional<feed::BlendTolerance> kept_blend = std::nullopt;
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept
@@ -115,6 +116,22 @@ private:
     std::deque<std::shared_ptr<Task>> order_;
     std::size_t window_, budget_;
     std::size_t in_flight_ = 0, bytes_ = 0;
+};
+
+// The G64 P Q pairs tried for running passes as programmed within R, one
+// pair for all the passes, added in program order (canon may merge moves
+// across their joints): for each share of R that moves may be merged within
+// (Q), the largest P that leaves the bound of feed::blended_deviation_bound
+// inside R.
+class HeldBlends {
+public:
+    explicit HeldBlends(double tolerance);
+    void add(std::span<const feed::Move> moves);
+    std::vector<feed::BlendTolerance> candidates() const;
+
+private:
+    double tolerance_;
+    std::vector<feed::MergeDeviation> merged_;  // one per share
 };
 
 // Smooths one pass (see smooth_program); `pass` is not modified.
