@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <array>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
@@ -312,6 +313,26 @@ void queue_arc(Queue& q, const Move& mv) {
     q.arc(length, ta, tb, (r * r + pitch * pitch) / r, n, mv);
 }
 
+// Canon runs a G17 arc in G64 with Q > 0 whose chord lies within Q of it
+// (r (1 - cos(sweep / 2)) < Q) as two G1 moves through its middle, which
+// then chain like any other (emccanon.cc's ARC_FEED).
+std::optional<std::array<Move, 2>> arc_as_lines(const Move& mv) {
+    if (mv.kind != MoveKind::arc || mv.mode != PathMode::blend || !(mv.q > 0.0)) return std::nullopt;
+    const Vec3 n = mv.axis.normalized();
+    if (std::abs(std::abs(n.z()) - 1.0) > 1e-12) return std::nullopt;
+    const Vec3 rel = mv.start - mv.center;
+    const Vec3 radial = rel - rel.dot(n) * n;
+    const double r = radial.norm();
+    if (!(r * (1.0 - std::cos(0.5 * mv.sweep)) < mv.q)) return std::nullopt;
+    const double half = 0.5 * mv.sweep;
+    Vec3 mid = mv.center + std::cos(half) * radial + std::sin(half) * n.cross(radial);
+    mid.z() = 0.5 * (mv.start.z() + mv.end.z());
+    std::array<Move, 2> lines{mv, mv};
+    for (Move& l : lines) l.kind = MoveKind::line;
+    lines[0].end = lines[1].start = mid;
+    return lines;
+}
+
 // Canon's naive-CAM chain: a run of G1 moves in G64 with Q > 0 goes to the
 // planner as one line while every point of it lies within Q of that line.
 class MergeChain {
@@ -413,6 +434,10 @@ LinuxcncTimer::~LinuxcncTimer() = default;
 void LinuxcncTimer::add(const Move& mv) {
     Queue& queue = state_->queue;
     LineMerger& merger = state_->merger;
+    if (const auto lines = arc_as_lines(mv)) {
+        for (const Move& l : *lines) merger.add(l);
+        return;
+    }
     if (mv.kind != MoveKind::line) merger.flush();
     switch (mv.kind) {
         case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
@@ -451,7 +476,16 @@ void MergeDeviation::add(const Move& move) {
     mv.mode = PathMode::blend;
     mv.p = 0.0;  // one G64 P Q for all the moves
     mv.q = st.q;
-    if (mv.kind == MoveKind::arc || mv.kind == MoveKind::spline) st.largest = std::max(st.largest, st.q);
+    // A converted arc bulges from its two lines by r (1 - cos(sweep / 4)),
+    // under Q / 4; splines run as biarcs, each arc maybe converted: 2 Q.
+    if (mv.kind == MoveKind::spline) st.largest = std::max(st.largest, 2.0 * st.q);
+    if (const auto lines = arc_as_lines(mv)) {
+        const Vec3 rel = mv.start - mv.center;
+        const double r = (rel - rel.dot(mv.axis.normalized()) * mv.axis.normalized()).norm();
+        st.largest = std::max(st.largest, st.q + r * (1.0 - std::cos(0.25 * mv.sweep)));
+        for (const Move& l : *lines) add(l);
+        return;
+    }
     if (!merges(mv)) {
         st.close();
         return;

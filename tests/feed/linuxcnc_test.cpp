@@ -4,13 +4,17 @@
 // 4000 mm/s^2 on every axis, 1 ms servo period).
 #include <gtest/gtest.h>
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/linuxcnc.hpp"
+#include "tpsmooth/io/gcode.hpp"
 
 using namespace tpsmooth;
 using namespace tpsmooth::feed;
@@ -270,18 +274,56 @@ TEST(MergeDeviation, PointsBeyondQStartANewChain) {
     EXPECT_EQ(f.largest(), 0.0);
 }
 
-TEST(MergeDeviation, ArcsCountQWhole) {
-    Move arc;
-    arc.kind = MoveKind::arc;
-    arc.start = {1, 0, 0};
-    arc.end = {0, 1, 0};
-    arc.center = {0, 0, 0};
-    arc.sweep = std::numbers::pi / 2;
-    arc.feed = 10.0;
-    MergeDeviation d(0.02);
-    d.add(arc);
-    EXPECT_EQ(d.largest(), 0.02);
+// An arc of `sweep` rad on radius r about +Z from angle a0, at `feed` mm/s in G64 P Q.
+Move arc_at(double r, double a0, double sweep, double feed, double p, double q) {
+    Move m;
+    m.kind = MoveKind::arc;
+    m.start = {r * std::cos(a0), r * std::sin(a0), 0};
+    m.end = {r * std::cos(a0 + sweep), r * std::sin(a0 + sweep), 0};
+    m.center = Vec3::Zero();
+    m.sweep = sweep;
+    m.feed = feed;
+    m.p = p;
+    m.q = q;
+    return m;
+}
+
+TEST(MergeDeviation, ArcsCanonRunsAsLinesCountQAndTheirBulge) {
+    constexpr double deg = std::numbers::pi / 180;
+    // A quarter circle of radius 1: its chord is 0.29 mm off, beyond Q, and
+    // it runs as the arc it is.
+    MergeDeviation big(0.02);
+    big.add(arc_at(1, 0, 90 * deg, 10, 0.01, 0.02));
+    EXPECT_EQ(big.largest(), 0.0);
+    // 1 degree on radius 20: chord 0.00076 mm off, run as two lines through
+    // its middle, chained within Q; the arc bulges 20 (1 - cos 0.25 deg) from them.
+    MergeDeviation small(0.02);
+    small.add(arc_at(20, 0, 1 * deg, 10, 0.01, 0.02));
+    EXPECT_NEAR(small.largest(), 0.02 + 20 * (1 - std::cos(0.25 * deg)), 1e-15);
     EXPECT_EQ(MergeDeviation(0.0).largest(), 0.0);
+}
+
+TEST(LinuxcncModel, ArcsWithinQRunAsCanonsChains) {
+    // 180 G3 arcs of 1 degree on radius 20 at F60 in G64 P0.01 Q0.01 (every
+    // joint tangent, no blend arcs): LinuxCNC's motion log of this program
+    // shows 54 SET_LINE moves (two rapids and 52 chains), no SET_CIRCLE.
+    std::string text = "G21 G90 G17\nG64 P0.01 Q0.01\nG0 X20 Y0 Z0\nG1 X20 Y0 F60\n";
+    for (int i = 1; i <= 180; ++i) {
+        const double a = i * std::numbers::pi / 180, a0 = (i - 1) * std::numbers::pi / 180;
+        text += fmt::format("G3 X{:.6f} Y{:.6f} I{:.6f} J{:.6f}\n", 20 * std::cos(a), 20 * std::sin(a),
+                            -20 * std::cos(a0), -20 * std::sin(a0));
+    }
+    text += "G0 Z5\nM2\n";
+    const auto segments = [](const std::string& program) {
+        std::vector<Move> moves;
+        io::ReadOptions read;
+        read.on_move = [&](const Move& m) { moves.push_back(m); };
+        io::read_gcode(program, "arcs.ngc", read);
+        return linuxcnc_time(moves, {}).segments;
+    };
+    EXPECT_EQ(segments(text), 54u);
+    text.replace(text.find("Q0.01"), 5, "Q0");
+    EXPECT_EQ(segments(text), 182u);  // Q0: the rapids and the arcs as they are
 }
 
 TEST(MergeDeviation, MergingMakesTheModelFasterOnServoCappedMoves) {

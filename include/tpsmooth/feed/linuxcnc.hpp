@@ -3,7 +3,8 @@
 // program's moves take on the controller. Trapezoidal (no jerk limit), per
 // segment:
 //  - the interpreter's canon first merges runs of short G1 moves within G64 Q
-//    into one line (its "naive CAM" detector) and turns each G5/G5.2 into
+//    into one line (its "naive CAM" detector; a G17 arc whose chord is within
+//    Q becomes two such moves) and turns each G5/G5.2 into
 //    biarcs (4 per control point), each arc a segment of its own;
 //  - a segment's speed is at most its requested feed, the machine's maximum
 //    along its direction (per axis), the arc's centripetal limit
@@ -71,8 +72,9 @@ ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine
 
 // The largest distance between G1 moves, added in program order, and the
 // lines canon merges them into in G64 with Q q (mm): each chain lies within
-// its farthest point's distance of the moves it replaces. An arc or a spline
-// counts q whole (canon may run a nearly straight one as a line within q).
+// its farthest point's distance of the moves it replaces. An arc canon runs
+// as two lines (its chord within q) counts q and its bulge from them; a
+// spline 2 q (its biarcs may be run so).
 class MergeDeviation {
 public:
     explicit MergeDeviation(double q);
