@@ -315,8 +315,9 @@ struct KeptRun {
 };
 
 // Shares of R tried for merging, each with the largest P the bound leaves;
-// they replace P = Q = R/2 (within R whatever canon merges) only when faster.
-constexpr double merge_shares[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+// the first that fits is the plain choice, the others replace it only when
+// faster.
+constexpr double merge_shares[] = {0.5, 0.0, 0.25, 0.75, 1.0};
 constexpr double min_blend_share = 0.1;  // a P below R/10 blends too little to pay
 
 // The P that a merge deviation leaves inside R, on a 1e-6 mm step and 1e-6
@@ -334,15 +335,18 @@ std::pair<feed::BlendTolerance, double> fastest_wrap(const io::Pass& pass, const
         for (feed::Move& m : wrapped) m.mode = feed::PathMode::blend, m.p = b.p, m.q = b.q;
         return feed::linuxcnc_time(wrapped, *options.controller).motion;
     };
-    feed::BlendTolerance best{0.5 * R, 0.5 * R};
-    double best_time = time_in(best);
+    std::optional<feed::BlendTolerance> best;
+    double best_time = 0.0;
     for (const double share : merge_shares) {
-        const auto b = blend_left(R, share, feed::blended_deviation_bound(pass.moves, 0.0, share * R));
-        if (!b || *b == best) continue;
+        // Q whole at least: a neighbouring pass in the same G64 P Q may chain
+        // with this one (no G64 line between them ends the run).
+        const double merged = std::max(share * R, feed::blended_deviation_bound(pass.moves, 0.0, share * R));
+        const auto b = blend_left(R, share, merged);
+        if (!b) continue;
         const double t = time_in(*b);
-        if (t < best_time * faster) best = *b, best_time = t;
+        if (!best || t < best_time * faster) best = *b, best_time = t;
     }
-    return {best, best_time};
+    return {*best, best_time};  // Q = 0 always fits: P = R
 }
 
 KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
@@ -370,10 +374,9 @@ void HeldBlends::add(std::span<const feed::Move> moves) {
 }
 
 std::vector<feed::BlendTolerance> HeldBlends::candidates() const {
-    std::vector<feed::BlendTolerance> out{{0.5 * tolerance_, 0.5 * tolerance_}};
+    std::vector<feed::BlendTolerance> out;
     for (std::size_t i = 0; i < merged_.size(); ++i)
-        if (const auto b = blend_left(tolerance_, merge_shares[i], merged_[i].largest()); b && *b != out.front())
-            out.push_back(*b);
+        if (const auto b = blend_left(tolerance_, merge_shares[i], merged_[i].largest())) out.push_back(*b);
     return out;
 }
 

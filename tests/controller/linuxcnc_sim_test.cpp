@@ -2,7 +2,8 @@
 // shared/tools/linuxcnc, 400 mm/s and 4000 mm/s^2 on every axis): a noisy
 // contour programmed at the machine's feed, smoothed at R = 0.05 mm, must run
 // faster on LinuxCNC than the original, within R of the programmed path as
-// run, and both times within 5 % of what tpsmooth predicts.
+// run, and both times within 5 % of what tpsmooth predicts; a feed-bound
+// program held as programmed in one G64 P Q likewise.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -82,6 +83,27 @@ TEST(LinuxcncSimulator, SmoothedContourRunsFasterWithinTheBandAndAsPredicted) {
     // The same prediction from smooth's summary and from analyze of each file.
     EXPECT_NEAR(program_time.at("before").get<double>(), predicted(in), 1e-9);
     EXPECT_NEAR(program_time.at("after").get<double>(), predicted(out), 1e-9);
+    EXPECT_NEAR(predicted(in), before.time, 0.05 * before.time);
+    EXPECT_NEAR(predicted(out), after.time, 0.05 * after.time);
+}
+
+TEST(LinuxcncSimulator, ProgramHeldInOneBlendRunsFasterWithinTheBandAndAsPredicted) {
+    // 03_raster_3d at F1500 is feed-bound: smoothing its passes does not make
+    // it faster, its moves run as programmed in one G64 P Q within R do.
+    ASSERT_TRUE(fs::exists(tools / "lcnc_sim_time.py")) << tools;
+    const fs::path dir = scratch_dir("linuxcnc-sim-held");
+    const fs::path in = fs::path(TPSMOOTH_SOURCE_DIR) / "examples/programs/03_raster_3d.ngc";
+    const fs::path out = dir / "held.ngc";
+    constexpr double R = 0.05;
+    const auto r = run_cli("smooth '" + in.string() + "' -o '" + out.string() + "' -R 0.05 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto program_time = nlohmann::json::parse(r.out).at("program_time");
+    EXPECT_TRUE(program_time.at("kept_whole").get<bool>());
+
+    const AsRun before = simulate(in, in, dir);
+    const AsRun after = simulate(out, in, dir);
+    EXPECT_LT(after.time, before.time);
+    EXPECT_LE(after.deviation, R);
     EXPECT_NEAR(predicted(in), before.time, 0.05 * before.time);
     EXPECT_NEAR(predicted(out), after.time, 0.05 * after.time);
 }

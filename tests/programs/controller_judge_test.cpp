@@ -70,17 +70,19 @@ TEST(ControllerJudge, PassNotFasterKeepsItsOwnLinesByteForByte) {
 }
 
 TEST(ControllerJudge, KeptPassRunsWithinTheBandWhenItsOwnModeWouldNot) {
-    // Plain G64 blends without bound: the kept lines run in G64 P<R/2> Q<R/2>,
+    // Plain G64 blends without bound: the kept lines run in G64 P Q within R
+    // (Q = R/2 and P the rest less a 1e-6 mm margin: nothing is faster at
+    // 1 mm/s),
     // the program's mode written back after them.
     const std::string in = wave("G64", "60", "0");  // at 1 mm/s nothing to gain
     const Judged j = judged(in);
     ASSERT_EQ(j.outcomes.size(), 1u);
     ASSERT_TRUE(j.outcomes[0].copy_source);
     ASSERT_TRUE(j.outcomes[0].source_blend);
-    EXPECT_DOUBLE_EQ(j.outcomes[0].source_blend->p, R / 2);
+    EXPECT_DOUBLE_EQ(j.outcomes[0].source_blend->p, R / 2 - 1e-6);  // 1e-6 mm inside the band
     EXPECT_DOUBLE_EQ(j.outcomes[0].source_blend->q, R / 2);
     std::string expected = in;
-    expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.025 Q0.025\n");
+    expected.insert(expected.find("(ripples)\n") + 10, "G64 P0.024999 Q0.025\n");
     expected.insert(expected.find("G0 Z5\n"), "G64\n");
     EXPECT_EQ(j.text, expected);
 }
@@ -182,7 +184,7 @@ TEST(ControllerJudge, HeldBlendsLeaveToPWhatMergingDoesNotTake) {
     smooth::HeldBlends held(R);
     for (const io::Pass& pass : p.passes) held.add(pass.moves);
     const std::vector<feed::BlendTolerance> expected{
-        {0.025, 0.025}, {0.049999, 0.0}, {0.049999, 0.0125}, {0.029999, 0.025}, {0.029999, 0.0375}, {0.029999, 0.05}};
+        {0.029999, 0.025}, {0.049999, 0.0}, {0.049999, 0.0125}, {0.029999, 0.0375}, {0.029999, 0.05}};
     const std::vector<feed::BlendTolerance> got = held.candidates();
     ASSERT_EQ(got.size(), expected.size());
     for (std::size_t i = 0; i < got.size(); ++i) {
