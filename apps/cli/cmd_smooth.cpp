@@ -357,36 +357,47 @@ std::vector<feed::BlendTolerance> held_blends(const SmoothArgs& args) {
     return held.candidates();
 }
 
-// The input with every pass kept as programmed and run within R: each
-// wrapped as its smoothing found a kept copy would be (PassOutcome::
-// kept_blend), or all in `every`. What the output must beat when the
-// program's own blending leaves R. `reports` are the passes' in program order.
-std::string kept_within_band(const SmoothArgs& args, const std::vector<PassReport>& reports,
-                             std::optional<feed::BlendTolerance> every = std::nullopt) {
-    std::ostringstream out;
-    io::GcodeItemWriter writer(out, args.output.write);
+// The input with every pass kept as programmed and run within R, once for
+// each of `variants` (one read): each pass wrapped as its smoothing found a
+// kept copy would be (PassOutcome::kept_blend) for std::nullopt, all in the
+// one G64 P Q given otherwise. What the output must beat. `reports` are the
+// passes' in program order.
+std::vector<std::string> kept_within_band(const SmoothArgs& args, const std::vector<PassReport>& reports,
+                                          const std::vector<std::optional<feed::BlendTolerance>>& variants) {
+    std::vector<std::ostringstream> outs(variants.size());
+    std::vector<io::GcodeItemWriter> writers;
+    writers.reserve(variants.size());
+    for (std::ostringstream& out : outs) writers.emplace_back(out, args.output.write);
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
     io::ReadOptions read = args.input.read;
     read.max_pass_moves = 0;
     std::size_t index = 0;
     io::read_gcode(in, args.in, read, [&](io::GcodeItem&& item) {
-        if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
-            writer.verbatim(v->text);
-        } else if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
-            writer.expansion_begin(*e);
-        } else if (std::holds_alternative<io::ExpansionEnd>(item)) {
-            writer.expansion_end();
-        } else {
-            io::Pass& pass = std::get<io::Pass>(item);
-            const PassReport& r = reports.at(index++);
-            pass.write_source = true;
-            pass.source_blend = every ? every : r.program ? r.program->kept_blend : std::nullopt;
-            writer.pass(pass);
+        for (std::size_t k = 0; k < variants.size(); ++k) {
+            io::GcodeItemWriter& writer = writers[k];
+            if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
+                writer.verbatim(v->text);
+            } else if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
+                writer.expansion_begin(*e);
+            } else if (std::holds_alternative<io::ExpansionEnd>(item)) {
+                writer.expansion_end();
+            } else {
+                io::Pass& pass = std::get<io::Pass>(item);
+                const PassReport& r = reports.at(index);
+                pass.write_source = true;
+                pass.source_blend = variants[k] ? variants[k] : r.program ? r.program->kept_blend : std::nullopt;
+                writer.pass(pass);
+            }
         }
+        if (std::holds_alternative<io::Pass>(item)) ++index;
     });
-    writer.finish();
-    return out.str();
+    std::vector<std::string> texts;
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+        writers[k].finish();
+        texts.push_back(outs[k].str());
+    }
+    return texts;
 }
 
 int run_smooth(SmoothArgs& args) {
@@ -514,14 +525,17 @@ int run_smooth(SmoothArgs& args) {
         std::optional<std::string> kept_text;
         std::optional<feed::ControllerTime> held;
         std::optional<feed::BlendTolerance> held_every;
-        const auto try_held = [&](std::optional<feed::BlendTolerance> every) {
-            std::string text = kept_within_band(args, reports, every);
-            const feed::ControllerTime t = program_text_time(text, args.in, read, *args.machine);
-            if (!held || t.motion < held->motion * (1.0 - 1e-4)) held = t, kept_text = std::move(text), held_every = every;
-        };
         if (gcode_in) {
-            try_held(std::nullopt);
-            for (const feed::BlendTolerance& every : held_blends(args)) try_held(every);
+            std::vector<std::optional<feed::BlendTolerance>> candidates{std::nullopt};
+            for (const feed::BlendTolerance& every : held_blends(args)) candidates.push_back(every);
+            std::vector<std::string> texts = kept_within_band(args, reports, candidates);
+            for (std::size_t k = 0; k < candidates.size(); ++k) {
+                const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine);
+                if (!held || t.motion < held->motion * (1.0 - 1e-4))
+                    held = t, held_every = candidates[k], kept_text = std::move(texts[k]);
+                texts[k].clear();
+                texts[k].shrink_to_fit();
+            }
         }
         if (!own_modes) within_band = held;
         const bool held_wins = held && (!own_modes ? true : held->motion < b.motion * (1.0 - 1e-4));

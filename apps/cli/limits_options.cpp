@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/core.h>
 
@@ -83,7 +84,8 @@ feed::ControllerTime program_text_time(std::string_view text, const std::string&
                                        const feed::Machine& machine) {
     feed::LinuxcncTimer timer(machine);
     read.on_move = [&timer](const feed::Move& m) { timer.add(m); };
-    io::read_gcode(text, path, read);
+    std::istringstream in{std::string(text)};
+    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});  // streamed: no pass is held
     return timer.finish();
 }
 
