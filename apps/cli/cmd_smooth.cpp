@@ -538,7 +538,10 @@ int run_smooth(SmoothArgs& args) {
             }
         }
         if (!own_modes) within_band = held;
-        const bool held_wins = held && (!own_modes ? true : held->motion < b.motion * (1.0 - 1e-4));
+        // Over the input itself only by more than the model tells apart on
+        // G5 (02_arcs_g5 held at R 0.01: 0.01 % faster in the model, 0.05 %
+        // slower on LinuxCNC).
+        const bool held_wins = held && (!own_modes ? true : held->motion < b.motion * (1.0 - 1e-3));
         const feed::ControllerTime& baseline = held_wins ? *held : b;
         if (gcode_in && !(a.motion < baseline.motion * (1.0 - 1e-4))) {
             io::write_file_atomically(args.out, [&](std::ostream& out) {
