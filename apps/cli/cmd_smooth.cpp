@@ -343,6 +343,9 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     return reports;
 }
 
+// Programs up to this many planner segments also try every pass in one G64 P Q.
+constexpr std::size_t max_segments_for_one_blend = 200'000;
+
 // One G64 P Q for every pass of the input run as programmed, each pair
 // proven within R (smooth::HeldBlends).
 std::vector<feed::BlendTolerance> held_blends(const SmoothArgs& args) {
@@ -526,8 +529,11 @@ int run_smooth(SmoothArgs& args) {
         std::optional<feed::ControllerTime> held;
         std::optional<feed::BlendTolerance> held_every;
         if (gcode_in) {
+            // Each one-G64 variant costs two reads of the program (about 1 s
+            // for 10^6 lines): large programs try the passes' own wraps alone.
             std::vector<std::optional<feed::BlendTolerance>> candidates{std::nullopt};
-            for (const feed::BlendTolerance& every : held_blends(args)) candidates.push_back(every);
+            if (b.segments <= max_segments_for_one_blend)
+                for (const feed::BlendTolerance& every : held_blends(args)) candidates.push_back(every);
             std::vector<std::string> texts = kept_within_band(args, reports, candidates);
             for (std::size_t k = 0; k < candidates.size(); ++k) {
                 const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine);
