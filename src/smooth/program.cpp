@@ -346,7 +346,8 @@ std::pair<feed::BlendTolerance, double> fastest_wrap(const io::Pass& pass, const
         const double t = time_in(*b);
         if (!best || t < best_time * faster) best = *b, best_time = t;
     }
-    return {*best, best_time};  // Q = 0 always fits: P = R
+    if (!best) best = feed::BlendTolerance{R, 0.0}, best_time = time_in(*best);  // R under 1e-5 mm
+    return {*best, best_time};
 }
 
 KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {

@@ -194,3 +194,17 @@ TEST(ControllerJudge, HeldBlendsLeaveToPWhatMergingDoesNotTake) {
         EXPECT_LE(bound, R) << i;
     }
 }
+
+TEST(ControllerJudge, ToleranceTooSmallForTheGridRunsKeptLinesInPOfRAlone) {
+    // Under 1e-5 mm no pair on the 1e-6 mm grid fits: P = R, Q0.
+    io::Program p = io::read_gcode(wave("G64", "600"), "t.ngc");
+    smooth::ProgramOptions o;
+    o.smooth.tolerance = 1e-7;
+    o.jobs = 1;
+    o.controller = feed::Machine{};
+    const std::vector<smooth::PassOutcome> out = smooth::smooth_program(p, o);
+    ASSERT_EQ(out.size(), 1u);
+    ASSERT_TRUE(out[0].kept_blend);
+    EXPECT_EQ(out[0].kept_blend->p, 1e-7);
+    EXPECT_EQ(out[0].kept_blend->q, 0.0);
+}
