@@ -269,7 +269,8 @@ void check_not_swallowed(const SmoothArgs& args, const std::vector<PassReport>& 
 // G-code to G-code: the file is read, smoothed and written pass by pass,
 // with a bounded window of passes in flight, into the temporary output file.
 std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
-                                         report::PassCollector& visual, CopiedMoves& copied) {
+                                         report::PassCollector& visual, CopiedMoves& copied,
+                                         smooth::HeldBlends& held) {
     const bool visual_wanted = !args.report.empty() || !args.svg_dir.empty();
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
@@ -326,6 +327,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         pass->write_source = r.copy_source;
                         pass->source_blend = r.program ? r.program->source_blend : std::nullopt;
                         writer.pass(*pass);
+                        held.add(pass->moves);
                         // Written (and collected for the report): only its figures are
                         // kept (a two-point placeholder path).
                         r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
@@ -343,22 +345,10 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
     return reports;
 }
 
-// Programs up to this many planner segments also try every pass in one G64 P Q.
-constexpr std::size_t max_segments_for_one_blend = 200'000;
-
-// One G64 P Q for every pass of the input run as programmed, each pair
-// proven within R (smooth::HeldBlends).
-std::vector<feed::BlendTolerance> held_blends(const SmoothArgs& args) {
-    smooth::HeldBlends held(args.options.tolerance);
-    std::ifstream in(args.in, std::ios::binary);
-    if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
-    io::ReadOptions read = args.input.read;
-    read.max_pass_moves = 0;
-    io::read_gcode(in, args.in, read, [&](io::GcodeItem&& item) {
-        if (const auto* pass = std::get_if<io::Pass>(&item)) held.add(pass->moves);
-    });
-    return held.candidates();
-}
+// Programs with up to this many moves in passes also try every pass in one
+// G64 P Q: each such variant costs two reads of the program (about 1 s for
+// 10^6 lines).
+constexpr std::size_t max_moves_for_one_blend = 200'000;
 
 // The input with every pass kept as programmed and run within R, once for
 // each of `variants` (one read): each pass wrapped as its smoothing found a
@@ -459,8 +449,9 @@ int run_smooth(SmoothArgs& args) {
     report::PassCollector collector(visual);
     std::vector<PassReport> reports;
     CopiedMoves copied;
+    smooth::HeldBlends held_blends(args.options.tolerance, max_moves_for_one_blend);  // G-code to G-code
     if (gcode_in && gcode_out) {
-        reports = smooth_streaming(args, popts, collector, copied);
+        reports = smooth_streaming(args, popts, collector, copied, held_blends);
     } else {
         InputOptions input = args.input;
         input.read.on_copied = [&copied](std::size_t line, const std::string& why) { copied.add(line, why); };
@@ -529,11 +520,8 @@ int run_smooth(SmoothArgs& args) {
         std::optional<feed::ControllerTime> held;
         std::optional<feed::BlendTolerance> held_every;
         if (gcode_in) {
-            // Each one-G64 variant costs two reads of the program (about 1 s
-            // for 10^6 lines): large programs try the passes' own wraps alone.
             std::vector<std::optional<feed::BlendTolerance>> candidates{std::nullopt};
-            if (b.segments <= max_segments_for_one_blend)
-                for (const feed::BlendTolerance& every : held_blends(args)) candidates.push_back(every);
+            for (const feed::BlendTolerance& every : held_blends.candidates()) candidates.push_back(every);
             std::vector<std::string> texts = kept_within_band(args, reports, candidates);
             for (std::size_t k = 0; k < candidates.size(); ++k) {
                 const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine);

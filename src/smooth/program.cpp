@@ -365,17 +365,20 @@ KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
 
 }  // namespace
 
-HeldBlends::HeldBlends(double tolerance) : tolerance_(tolerance) {
+HeldBlends::HeldBlends(double tolerance, std::size_t max_moves) : tolerance_(tolerance), max_moves_(max_moves) {
     for (const double share : merge_shares) merged_.emplace_back(share * tolerance);
 }
 
 void HeldBlends::add(std::span<const feed::Move> moves) {
+    moves_ += moves.size();
+    if (moves_ > max_moves_) return;
     for (feed::MergeDeviation& m : merged_)
         for (const feed::Move& mv : moves) m.add(mv);
 }
 
 std::vector<feed::BlendTolerance> HeldBlends::candidates() const {
     std::vector<feed::BlendTolerance> out;
+    if (moves_ > max_moves_) return out;
     for (std::size_t i = 0; i < merged_.size(); ++i)
         if (const auto b = blend_left(tolerance_, merge_shares[i], merged_[i].largest())) out.push_back(*b);
     return out;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include "support/programs.hpp"
@@ -178,11 +179,16 @@ TEST(ControllerJudge, HeldBlendsLeaveToPWhatMergingDoesNotTake) {
     // R (less the 1e-6 written margin); within Q of 0.025 mm and more each
     // chain ends on the axis and its ripples are 0.02 off it, leaving P 0.03.
     std::string text = "G21 G90 G17\nG64\nG0 X0 Y0 Z0\nG1 X0 Y0 F600\n";
-    for (int i = 1; i <= 50; ++i) text += "X" + std::to_string(0.5 * i) + (i % 2 ? " Y0.02\n" : " Y0\n");
+    for (int i = 1; i <= 50; ++i) text += fmt::format("X{} Y{}\n", 0.5 * i, i % 2 ? "0.02" : "0");
     text += "G0 Z5\nM2\n";  // one chain of 51 ends from (0, 0) to (25, 0)
     const io::Program p = io::read_gcode(text, "t.ngc");
-    smooth::HeldBlends held(R);
-    for (const io::Pass& pass : p.passes) held.add(pass.moves);
+    ASSERT_EQ(p.passes.size(), 1u);
+    const std::size_t moves = p.passes[0].moves.size();
+    smooth::HeldBlends held(R, moves);
+    held.add(p.passes[0].moves);
+    smooth::HeldBlends over_budget(R, moves - 1);  // a move over its budget: no pair
+    over_budget.add(p.passes[0].moves);
+    EXPECT_TRUE(over_budget.candidates().empty());
     const std::vector<feed::BlendTolerance> expected{
         {0.029999, 0.025}, {0.049999, 0.0}, {0.049999, 0.0125}, {0.029999, 0.0375}, {0.029999, 0.05}};
     const std::vector<feed::BlendTolerance> got = held.candidates();

@@ -122,15 +122,17 @@ private:
 // pair for all the passes, added in program order (canon may merge moves
 // across their joints): for each share of R that moves may be merged within
 // (Q), the largest P that leaves the bound of feed::blended_deviation_bound
-// inside R.
+// inside R. None once more than `max_moves` were added (each pair costs the
+// caller a run of the whole program).
 class HeldBlends {
 public:
-    explicit HeldBlends(double tolerance);
+    HeldBlends(double tolerance, std::size_t max_moves);
     void add(std::span<const feed::Move> moves);
     std::vector<feed::BlendTolerance> candidates() const;
 
 private:
     double tolerance_;
+    std::size_t max_moves_, moves_ = 0;
     std::vector<feed::MergeDeviation> merged_;  // one per share
 };
 
