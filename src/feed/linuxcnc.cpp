@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -383,26 +384,35 @@ private:
 
 bool merges(const Move& mv) { return mv.kind == MoveKind::line && mv.mode == PathMode::blend && mv.q > 0.0; }
 
-// Sends G1 moves to the queue as canon does, merging chains.
+// Sends moves on as canon does: G1 moves, and arcs canon runs as two of
+// them, in chains, each handed to `emit` when it ends (a move that cannot
+// chain is a chain of its own); any other move ends the chain and is left to
+// the caller (add returns false).
 class LineMerger {
 public:
-    explicit LineMerger(Queue& q) : q_(q) {}
-    void add(const Move& mv) {
-        if (!merges(mv)) {
-            flush();
-            q_.line(mv.start, mv.end, mv, false);
-            return;
+    explicit LineMerger(std::function<void(const MergeChain&)> emit) : emit_(std::move(emit)) {}
+    bool add(const Move& mv) {
+        if (const auto lines = arc_as_lines(mv)) {
+            for (const Move& l : *lines) add(l);
+            return true;
         }
-        if (!chain_.empty() && !chain_.accepts(mv)) flush();
+        if (mv.kind != MoveKind::line) {
+            flush();
+            return false;
+        }
+        if (!chain_.empty() && (!merges(mv) || !chain_.accepts(mv))) flush();
         chain_.add(mv);
+        if (!merges(mv)) flush();
+        return true;
     }
     void flush() {
-        if (chain_.points().size() >= 2) q_.line(chain_.points().front(), chain_.points().back(), chain_.move(), false);
+        if (chain_.points().size() >= 2) emit_(chain_);
         chain_.clear();
     }
+    const MergeChain& open() const { return chain_; }
 
 private:
-    Queue& q_;
+    std::function<void(const MergeChain&)> emit_;
     MergeChain chain_;
 };
 
@@ -417,7 +427,10 @@ void validate(const Machine& m) {
 }
 
 struct LinuxcncTimer::State {
-    explicit State(const Machine& m) : machine(m), queue(machine), merger(queue) {}
+    explicit State(const Machine& m)
+        : machine(m), queue(machine), merger([this](const MergeChain& c) {
+              queue.line(c.points().front(), c.points().back(), c.move(), false);
+          }) {}
     Machine machine;
     Queue queue;
     LineMerger merger;
@@ -433,15 +446,10 @@ LinuxcncTimer::~LinuxcncTimer() = default;
 
 void LinuxcncTimer::add(const Move& mv) {
     Queue& queue = state_->queue;
-    LineMerger& merger = state_->merger;
-    if (const auto lines = arc_as_lines(mv)) {
-        for (const Move& l : *lines) merger.add(l);
-        return;
-    }
-    if (mv.kind != MoveKind::line) merger.flush();
+    if (state_->merger.add(mv)) return;
     switch (mv.kind) {
         case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
-        case MoveKind::line: merger.add(mv); break;
+        case MoveKind::line: break;  // the merger's
         case MoveKind::arc: queue_arc(queue, mv); break;
         case MoveKind::spline: queue_spline(queue, mv); break;
         case MoveKind::dwell: queue.stop(); state_->dwell += mv.seconds; break;
@@ -458,11 +466,7 @@ ControllerTime linuxcnc_time(std::span<const Move> moves, const Machine& machine
 struct MergeDeviation::State {
     double q = 0.0;
     double largest = 0.0;
-    MergeChain chain;
-    void close() {
-        largest = std::max(largest, chain.deviation());
-        chain.clear();
-    }
+    LineMerger merger{[this](const MergeChain& c) { largest = std::max(largest, c.deviation()); }};
 };
 
 MergeDeviation::MergeDeviation(double q) : state_(std::make_unique<State>()) { state_->q = q; }
@@ -479,22 +483,16 @@ void MergeDeviation::add(const Move& move) {
     // A converted arc bulges from its two lines by r (1 - cos(sweep / 4)),
     // under Q / 4; splines run as biarcs, each arc maybe converted: 2 Q.
     if (mv.kind == MoveKind::spline) st.largest = std::max(st.largest, 2.0 * st.q);
-    if (const auto lines = arc_as_lines(mv)) {
+    if (mv.kind == MoveKind::arc && arc_as_lines(mv)) {
+        const Vec3 n = mv.axis.normalized();
         const Vec3 rel = mv.start - mv.center;
-        const double r = (rel - rel.dot(mv.axis.normalized()) * mv.axis.normalized()).norm();
+        const double r = (rel - rel.dot(n) * n).norm();
         st.largest = std::max(st.largest, st.q + r * (1.0 - std::cos(0.25 * mv.sweep)));
-        for (const Move& l : *lines) add(l);
-        return;
     }
-    if (!merges(mv)) {
-        st.close();
-        return;
-    }
-    if (!st.chain.empty() && !st.chain.accepts(mv)) st.close();
-    st.chain.add(mv);
+    st.merger.add(mv);
 }
 
-double MergeDeviation::largest() const { return std::max(state_->largest, state_->chain.deviation()); }
+double MergeDeviation::largest() const { return std::max(state_->largest, state_->merger.open().deviation()); }
 
 double blended_deviation_bound(std::span<const Move> moves, double p, double q) {
     MergeDeviation merged(q);
