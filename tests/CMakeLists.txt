@@ -13,4 +13,7 @@ target_compile_definitions(tpsmooth_tests PRIVATE
 add_dependencies(tpsmooth_tests tpsmooth_cli)
 tpsmooth_warnings(tpsmooth_tests)
 # The corpus's largest programs take minutes under the sanitizers.
-gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
+gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-LinuxcncSimulator.*" PROPERTIES TIMEOUT 1500)
+# LinuxCNC's simulator runs one instance per machine at a time.
+gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "LinuxcncSimulator.*"
+                     PROPERTIES TIMEOUT 1500 RESOURCE_LOCK linuxcnc_simulator)
