@@ -20,7 +20,9 @@ struct ConvertArgs {
 int run_convert(const ConvertArgs& args) {
     check_not_overwriting_input(args.in, args.out, args.output.in_place);
     const io::Program program = load(args.in, args.input);
-    save(args.out, program, args.output);
+    OutputOptions output = args.output;
+    output.settle_style(args.out);
+    save(args.out, program, output);
     fmt::print(stderr, "{}: wrote {} pass{}\n", args.out, program.passes.size(),
                program.passes.size() == 1 ? "" : "es");
     return 0;

@@ -431,9 +431,12 @@ int run_smooth(SmoothArgs& args) {
         // blending of its joints: longer segments run faster on LinuxCNC
         // (a noisy contour at R = 0.05: 2.33 s at 0.001 mm each, 2.22 s at 0.004).
         if (!args.output.chord_given()) w.chord = std::max(io::min_chord, R / 10.0);
+        args.output.settle_style(args.out);
+        popts.path_control = args.output.linuxcnc_output(args.out);
         popts.chord = w.chord;
-        popts.chord_everywhere = w.gcode_style == io::GcodeStyle::g1 || w.gcode_style == io::GcodeStyle::automatic;
-        if (gcode_in) w.blend = popts.blend = std::max(io::min_chord, R / 10.0);
+        popts.chord_everywhere = w.gcode_style == io::GcodeStyle::g1 || w.gcode_style == io::GcodeStyle::automatic ||
+                                 w.gcode_style == io::GcodeStyle::arcs;
+        if (gcode_in && popts.path_control) w.blend = popts.blend = std::max(io::min_chord, R / 10.0);
     }
     const bool controller = args.controller.linuxcnc(gcode_in);
     if (controller && !gcode_in)
@@ -521,7 +524,8 @@ int run_smooth(SmoothArgs& args) {
         std::optional<feed::BlendTolerance> held_every;
         if (gcode_in) {
             std::vector<std::optional<feed::BlendTolerance>> candidates{std::nullopt};
-            for (const feed::BlendTolerance& every : held_blends.candidates()) candidates.push_back(every);
+            if (popts.path_control)
+                for (const feed::BlendTolerance& every : held_blends.candidates()) candidates.push_back(every);
             std::vector<std::string> texts = kept_within_band(args, reports, candidates);
             for (std::size_t k = 0; k < candidates.size(); ++k) {
                 const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine);
@@ -556,7 +560,7 @@ int run_smooth(SmoothArgs& args) {
                     r.program->unchanged = true;
                     r.program->note = "kept: the whole program is not faster on LinuxCNC";
                     const std::optional<feed::BlendTolerance> wrap = held_every ? held_every : r.program->kept_blend;
-                    if (held_wins && wrap) r.program->note += fmt::format(" (run within G64 P{} Q{})", wrap->p, wrap->q);
+                    if (held_wins && wrap) r.program->note += fmt::format(" (run within G64 P{:.6g} Q{:.6g})", wrap->p, wrap->q);
                 }
             }
         }

@@ -1,6 +1,7 @@
 #include "output.hpp"
 
 #include <filesystem>
+#include <cctype>
 #include <map>
 
 #include <fmt/core.h>
@@ -16,19 +17,45 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
     const std::map<std::string, io::GcodeStyle> styles{{"auto", io::GcodeStyle::automatic},
                                                         {"g1", io::GcodeStyle::g1},
                                                         {"g5", io::GcodeStyle::g5},
-                                                        {"g5.2", io::GcodeStyle::g5_2}};
+                                                        {"g5.2", io::GcodeStyle::g5_2},
+                                                        {"arcs", io::GcodeStyle::arcs}};
     cmd.add_option("--gcode-style", options.write.gcode_style,
                    "G-code motion: auto (the form LinuxCNC runs fastest: G1), g1, g5 (G5 for XY passes, G1 for "
-                   "3-D), g5.2 (NURBS blocks for XY passes)")
-        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case).description("auto, g1, g5 or g5.2"))
+                   "3-D), g5.2 (NURBS blocks for XY passes), arcs (G2/G3 tangent arcs within the chord for XY passes, G1 for 3-D)")
+        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case).description("auto, g1, g5, g5.2 or arcs"))
         ->type_name("STYLE");
     cmd.add_option("--chord", options.write.chord,
-                   fmt::format("Largest distance of a G1 polyline from its spline (mm, >= {})", io::min_chord))
+                   fmt::format("Largest distance of a G1 polyline or arc drawing from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)
         ->check(at_least(io::min_chord, "mm, 1 nm: the finest chord"))
         ->capture_default_str();
     options.chord_option = cmd.get_option_no_throw("--chord");
+    cmd.add_option("--controller", options.controller,
+                   "The controller the G-code is for: linuxcnc (G1, G5 and G64 P Q as LinuxCNC 2.9 runs them "
+                   "fastest; the default for .ngc), grbl or generic (G0-G3 only, G2/G3 arcs by default, no "
+                   "path-control words; the default for other G-code extensions)")
+        ->check(CLI::IsMember({"linuxcnc", "grbl", "generic"}).description(""))
+        ->type_name("NAME");
     cmd.add_flag("--in-place", options.in_place, "Allow the output to replace the input file");
+}
+
+std::string OutputOptions::controller_for(const std::string& path) const {
+    if (!controller.empty()) return controller;
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".ngc" ? "linuxcnc" : "generic";
+}
+
+void OutputOptions::settle_style(const std::string& path) {
+    if (io::format_for(path, format, "--to") != io::Format::gcode || linuxcnc_output(path)) return;
+    const io::GcodeStyle s = write.gcode_style;
+    if (s == io::GcodeStyle::g5 || s == io::GcodeStyle::g5_2) {
+        throw Error(fmt::format("error: --gcode-style {} writes G5 curves, which a {} controller cannot run (Grbl, "
+                                "Fanuc, Haas and Mach3 have none), expected g1 or arcs (or --controller linuxcnc)",
+                                s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
+    }
+    if (s == io::GcodeStyle::automatic) write.gcode_style = io::GcodeStyle::arcs;
+    write.blend = 0.0;
 }
 
 void check_not_overwriting_input(const std::string& in, const std::string& out, bool in_place) {

@@ -14,8 +14,19 @@ struct OutputOptions {
     std::optional<std::string> format;  // --to: overrides the extension
     io::WriteOptions write;
     bool in_place = false;
+    // --controller linuxcnc|grbl|generic; empty: linuxcnc for .ngc, generic for other G-code.
+    std::string controller;
     const CLI::Option* chord_option = nullptr;  // --chord, to tell whether it was given
     bool chord_given() const { return chord_option != nullptr && chord_option->count() > 0; }
+
+    // The controller a G-code output `path` is written for.
+    std::string controller_for(const std::string& path) const;
+    // Whether the output may carry LinuxCNC's own words (G64 P Q, G5, G5.2).
+    bool linuxcnc_output(const std::string& path) const { return controller_for(path) == "linuxcnc"; }
+    // Settles the style for the controller: arcs (G2/G3 and G1) unless one
+    // was asked, for controllers other than LinuxCNC; throws Error for a G5
+    // style there.
+    void settle_style(const std::string& path);
 };
 
 void add_output_options(CLI::App& cmd, OutputOptions& options);

@@ -163,7 +163,7 @@ def main():
     ap.add_argument("--vel", type=float, default=400.0)
     ap.add_argument("--acc", type=float, default=4000.0)
     ap.add_argument("--tolerances", type=float, nargs="+", default=[0.01, 0.05])
-    ap.add_argument("--styles", nargs="+", default=["auto", "g5"])
+    ap.add_argument("--styles", nargs="+", default=["auto", "g5", "arcs"])
     ap.add_argument("--peer-fractions", type=float, nargs="+", default=[1.0, 0.8, 0.6, 0.4, 0.2])
     ap.add_argument("--max-seconds", type=float, default=60.0, help="skip programs the model says take longer")
     ap.add_argument("--timeout", type=float, default=200.0)

@@ -58,6 +58,7 @@
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
+#include "io/arc_drawing.hpp"
 #include "io/g1_drawing.hpp"
 #include "io/gcode/lexer.hpp"
 #include "tpsmooth/io/gcode.hpp"
@@ -131,6 +132,7 @@ private:
 
     int write_moves(const BSpline& path, std::optional<double> feed) {
         feed_ = feed;
+        if (options_.gcode_style == GcodeStyle::arcs && path.is_planar()) return write_arcs(path);
         const bool curves = options_.gcode_style == GcodeStyle::g5 || options_.gcode_style == GcodeStyle::g5_2;
         const bool planar = path.is_planar() && curves;
         if (!planar) return write_polyline(path);
@@ -195,10 +197,7 @@ private:
     }
 
     int write_polyline(const BSpline& path) {
-        if (!(options_.chord >= min_chord) || !std::isfinite(options_.chord)) {
-            throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
-                                    options_.chord, min_chord));
-        }
+        check_chord();
         // Z only where it changes (after the first move): a pass at one depth
         // reads as the plane it is.
         std::optional<std::string> z;
@@ -213,6 +212,40 @@ private:
             inner_upto(t);
         });
         return 10;
+    }
+
+    // Arcs and lines within the chord, rounding included (io/arc_drawing):
+    // each arc's I J from the end the controller is at, as written.
+    int write_arcs(const BSpline& path) {
+        check_chord();
+        const int decimals = detail::arc_decimals(options_.chord, inch_);
+        const double fit = options_.chord - detail::arc_rounding_bound(decimals, inch_);
+        const double scale = inch_ ? 1.0 / mm_per_inch : 1.0;
+        const auto rounded = [&](double mm) { return detail::format_number(mm * scale, decimals); };
+        Vec3 at = path.front() * scale;  // program units
+        int mode = 10;
+        detail::arc_drawing(path, fit, [&](const detail::ArcMove& m) {
+            const std::string x = rounded(m.end.x()), y = rounded(m.end.y());
+            if (m.arc) {
+                const std::string i = detail::format_number(m.center.x() * scale - at.x(), decimals);
+                const std::string j = detail::format_number(m.center.y() * scale - at.y(), decimals);
+                mode = m.ccw ? 30 : 20;
+                line(fmt::format("G{} X{} Y{} I{} J{}", mode / 10, x, y, i, j));
+            } else {
+                mode = 10;
+                line(fmt::format("G1 X{} Y{}", x, y));
+            }
+            at.x() = std::stod(x), at.y() = std::stod(y);
+            inner_upto(m.t);
+        });
+        return mode;
+    }
+
+    void check_chord() const {
+        if (!(options_.chord >= min_chord) || !std::isfinite(options_.chord)) {
+            throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
+                                    options_.chord, min_chord));
+        }
     }
 
     static bool uniform_knots(const BSpline& s) {
@@ -548,6 +581,11 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
     base.mode = feed::PathMode::blend;
     base.p = options.blend;
     base.q = 0.0;
+    if (!(options.blend > 0.0) && !pass.moves.empty()) {  // not wrapped: the program's own mode
+        base.mode = pass.moves.front().mode;
+        base.p = pass.moves.front().p;
+        base.q = pass.moves.front().q;
+    }
     const bool curves = (options.gcode_style == GcodeStyle::g5 || options.gcode_style == GcodeStyle::g5_2) &&
                         path.is_planar() && path.degree() > 1;
     if (curves) {
@@ -560,6 +598,25 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
             m.degree = path.degree();
             moves.push_back(std::move(m));
         }
+        return moves;
+    }
+    if (options.gcode_style == GcodeStyle::arcs && path.is_planar()) {
+        const bool inch = pass.gcode.inch;
+        const double fit = options.chord - detail::arc_rounding_bound(detail::arc_decimals(options.chord, inch), inch);
+        Vec3 at = path.front();
+        detail::arc_drawing(path, fit, [&](const detail::ArcMove& a) {
+            feed::Move m = base;
+            m.kind = a.arc ? feed::MoveKind::arc : feed::MoveKind::line;
+            m.start = at;
+            m.end = a.end;
+            if (a.arc) {
+                m.center = a.center;
+                m.axis = a.ccw ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ());
+                m.sweep = a.sweep;
+            }
+            at = m.end;
+            moves.push_back(std::move(m));
+        });
         return moves;
     }
     Vec3 at = path.front();

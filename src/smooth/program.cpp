@@ -284,16 +284,17 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
                                reduced, interp));
 }
 
-// The blending the program asks of LinuxCNC for the pass, mm: G64 P p Q q
-// blends corners within p and merges moves within q, the larger taken as
-// the user's own tolerance (measured as run: P0.01 Q0.01 0.0098 mm on a
-// pcb2gcode program, 0.0104 mm on a noisy contour; P0.05 Q0.05 0.057 mm);
-// plain G64 has no bound; G61 and G61.1 none.
-double own_blending(const io::GcodeState& s) {
+// How far LinuxCNC may run the pass from its programmed path in the
+// program's own path-control mode, mm: G64 P p Q q as feed::blended_deviation_bound
+// (corners within p of the moves merged within q: P0.01 Q0.01 ran a noisy
+// contour 0.0104 mm off), plain G64 without bound, G61 and G61.1 none.
+double own_blending(const io::Pass& pass) {
+    const io::GcodeState& s = pass.gcode;
     if (s.path_mode != feed::PathMode::blend) return 0.0;
     if (!(s.blend_p > 0.0)) return std::numeric_limits<double>::infinity();
+    const double scale = s.inch ? 25.4 : 1.0;
     const double q = s.blend_q >= 0.0 ? s.blend_q : s.blend_p;
-    return std::max(s.blend_p, q) * (s.inch ? 25.4 : 1.0);
+    return feed::blended_deviation_bound(pass.moves, s.blend_p * scale, q * scale);
 }
 
 }  // namespace
@@ -352,9 +353,13 @@ std::pair<feed::BlendTolerance, double> fastest_wrap(const io::Pass& pass, const
 
 KeptRun kept_run(const io::Pass& pass, const ProgramOptions& options) {
     const double R = options.smooth.tolerance;
-    const auto [blend, t_wrapped] = fastest_wrap(pass, options);
     KeptRun k;
-    k.own_mode_in_band = own_blending(pass.gcode) <= R;
+    k.own_mode_in_band = own_blending(pass) <= R;
+    if (!options.path_control) {
+        k.time = k.time_programmed = feed::linuxcnc_time(pass.moves, *options.controller).motion;
+        return k;
+    }
+    const auto [blend, t_wrapped] = fastest_wrap(pass, options);
     k.time_programmed =
         k.own_mode_in_band ? feed::linuxcnc_time(pass.moves, *options.controller).motion : t_wrapped;
     const bool wrap = !k.own_mode_in_band || t_wrapped < k.time_programmed * faster;
@@ -407,7 +412,7 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     }
     o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
                          o.time_written,
-                         o.source_blend ? fmt::format(" within G64 P{} Q{}", o.source_blend->p, o.source_blend->q) : "");
+                         o.source_blend ? fmt::format(" within G64 P{:.6g} Q{:.6g}", o.source_blend->p, o.source_blend->q) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
     o.unchanged = true;
     o.copy_source = true;

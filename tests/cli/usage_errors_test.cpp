@@ -63,6 +63,7 @@ std::vector<Mistake> table() {
         {"convert {in}", "OUT"},
         {"convert", "IN"},
         {"convert {in} {out} --gcode-style g7", "--gcode-style"},
+        {"convert {in} {out} --controller fanuc", "--controller"},
         {"convert {in} {out} --to xyz", "--to"},
         {"convert {in} {out} --format xyz", "--format"},
         {"convert {in} {out} --bogus", "--bogus"},
@@ -159,7 +160,7 @@ TEST(CliUsage, NoArgumentsShowsTheHelpAndTheHelpSpeaksPlainly) {
     const auto h = run_cli("smooth --help");
     EXPECT_EQ(h.status, 0);
     for (const char* leak : {" in [", "->0", "ENUM:", "OR {"}) EXPECT_EQ(h.out.find(leak), std::string::npos) << leak << "\n" << h.out;
-    EXPECT_NE(h.out.find("auto, g1, g5 or g5.2"), std::string::npos) << h.out;
+    EXPECT_NE(h.out.find("auto, g1, g5, g5.2 or arcs"), std::string::npos) << h.out;
 }
 
 TEST(CliUsage, EveryMistakeExitsTwoWithOneLineNamingTheFlagAndNoOutput) {

@@ -77,7 +77,7 @@ TEST(Rs274, BundledExamplesAndTheirRewritesAreAccepted) {
         const std::string text = tpsmooth::test::slurp(file);
         check_accepted(text, file + " (as bundled)");
         const Program p = read_gcode(text, file);
-        for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5, GcodeStyle::g5_2}) {
+        for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5, GcodeStyle::g5_2, GcodeStyle::arcs}) {
             check_accepted(written(p, WriteOptions{.gcode_style = style}),
                            file + " style " + std::to_string(static_cast<int>(style)));
         }
@@ -143,7 +143,7 @@ TEST(Rs274, GeneratedProgramsAreAccepted) {
                              "G1 X1 Y0\nZ0.5\nG90\nG0 X0 Y0\nM2\n";
     const Program a = read_gcode(inch, "inch.ngc");
     ASSERT_GE(a.passes.size(), 1u);
-    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2, GcodeStyle::arcs}) {
         check_accepted(written(a, WriteOptions{.gcode_style = style}), "inch incremental");
     }
     // Programs without G-code state: a 2-D cubic, a 3-D cubic, a degree-5
@@ -154,7 +154,7 @@ TEST(Rs274, GeneratedProgramsAreAccepted) {
     paths.passes.push_back(Pass{BSpline(5, {0, 0, 0, 0, 0, 0, 0.3, 1, 1, 1, 1, 1, 1},
                                         {{0, 20, 0}, {2, 24, 0}, {4, 20, 0}, {6, 24, 0}, {8, 20, 0}, {10, 24, 0}, {12, 20, 0}}, 2)});
     paths.passes.push_back(Pass{BSpline(1, {0, 0, 1, 2, 2}, {{0, 30, 0}, {10, 30, 0}, {10, 40, 0}}, 2)});
-    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2}) {
+    for (const GcodeStyle style : {GcodeStyle::automatic, GcodeStyle::g1, GcodeStyle::g5_2, GcodeStyle::arcs}) {
         check_accepted(written(paths, WriteOptions{.gcode_style = style}), "paths");
     }
 }

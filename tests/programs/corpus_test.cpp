@@ -1,16 +1,20 @@
 // Real programs of public projects (shared/corpus/real, read from there):
 // every one LinuxCNC's rs274 accepts (with the corpus's tool table) is
-// smoothed at R = 0.05 mm with exit 0; rs274 accepts the output; LinuxCNC's
+// smoothed at R = 0.05 mm, in the default style and as arcs, with exit 0; rs274 accepts the output; LinuxCNC's
 // own geometry of the output lies within R of the input's and the input's
 // within R of the output's (nothing shrinks or collapses); every comment of
 // the input is in the output; every line outside the replaced passes comes
-// out as it went in, in order. Every program rs274 refuses is refused with
+// out as it went in, in order; every arc written passes Grbl's radius
+// check. Every program rs274 refuses is refused with
 // exit 2 at the line rs274 names, and nothing is written.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -27,6 +31,7 @@
 
 namespace fs = std::filesystem;
 using namespace tpsmooth::test;
+using tpsmooth::Vec3;
 
 namespace {
 
@@ -92,16 +97,52 @@ std::multiset<std::string> comments_of(const std::vector<std::string>& lines) {
     return out;
 }
 
-class Corpus : public ::testing::TestWithParam<std::string> {};
+// |start radius - end radius| of every arc (A row) of a preview dump, in
+// the plane whose radii agree best (as feed_segments reads them).
+std::vector<double> arc_radius_mismatches(const std::string& dump) {
+    std::vector<double> out;
+    std::istringstream in(dump);
+    Vec3 at = Vec3::Zero();
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream row(line);
+        std::string tag;
+        long number = 0;
+        row >> tag >> number;
+        std::vector<double> v;
+        for (double x; row >> x;) v.push_back(x);
+        if ((tag == "T" || tag == "L") && v.size() >= 3) {
+            at = Vec3(v[0], v[1], v[2]);
+        } else if (tag == "A" && v.size() >= 6) {
+            static constexpr int planes[3][3] = {{0, 1, 2}, {2, 0, 1}, {1, 2, 0}};
+            int plane = 0;
+            double best = std::numeric_limits<double>::infinity();
+            for (int k = 0; k < 3; ++k) {
+                const int* p = planes[k];
+                const double mismatch =
+                    std::abs(std::hypot(at[p[0]] - v[2], at[p[1]] - v[3]) - std::hypot(v[0] - v[2], v[1] - v[3]));
+                if (mismatch < best) best = mismatch, plane = k;
+            }
+            out.push_back(best);
+            const int* p = planes[plane];
+            at[p[0]] = v[0], at[p[1]] = v[1], at[p[2]] = v[5];
+        }
+    }
+    return out;
+}
+
+// A corpus program and the --gcode-style it is written in.
+class Corpus : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 
 TEST_P(Corpus, SmoothedWithinRAndNothingLost) {
     ASSERT_TRUE(fs::exists(corpus)) << corpus << ": the shared corpus of real programs is missing";
-    const fs::path in = corpus / GetParam();
-    const fs::path work = scratch_dir("corpus-" + GetParam());
+    const auto& [name, style] = GetParam();
+    const fs::path in = corpus / name;
+    const fs::path work = scratch_dir("corpus-" + name + "-" + style);
     const Rs274Run original = rs274_on(in, work);
     const fs::path out = work / ("smoothed" + in.extension().string());
     const fs::path json = work / "report.json";
-    const CliResult r = smooth_cli("smooth '" + in.string() + "' -o '" + out.string() + "' -R 0.05 --json");
+    const CliResult r =
+        smooth_cli("smooth '" + in.string() + "' -o '" + out.string() + "' -R 0.05 --json --gcode-style " + style);
     { std::ofstream(json) << r.out; }
 
     if (original.status != 0) {
@@ -143,6 +184,13 @@ TEST_P(Corpus, SmoothedWithinRAndNothingLost) {
     // distance between samples; 1e-6 mm for the dump's 9 digits.
     EXPECT_LE(largest_distance(seg_out, grid_in, R / 10), R + 1e-6) << "output leaves the band";
     EXPECT_LE(largest_distance(seg_in, grid_out, R / 10), R + 1e-6) << "input not covered: a pass shrank";
+    if (style == "arcs") {
+        // Every arc tpsmooth wrote passes Grbl's radius check (ends' radii
+        // within 0.005 mm), so LinuxCNC's too (0.028 mm by default).
+        const auto in_arcs = arc_radius_mismatches(dump_in), out_arcs = arc_radius_mismatches(dump_out);
+        const double in_worst = in_arcs.empty() ? 0.0 : *std::max_element(in_arcs.begin(), in_arcs.end());
+        for (const double d : out_arcs) EXPECT_LE(d, std::max(0.005, in_worst));
+    }
 
     // Every comment kept.
     const std::vector<std::string> in_lines = lines_of(slurp(in)), out_lines = lines_of(slurp(out));
@@ -172,7 +220,11 @@ TEST_P(Corpus, SmoothedWithinRAndNothingLost) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Real, Corpus, ::testing::ValuesIn(corpus_programs()),
-                         [](const auto& info) { return tpsmooth::test::test_name_of(info.param); });
+INSTANTIATE_TEST_SUITE_P(Real, Corpus,
+                         ::testing::Combine(::testing::ValuesIn(corpus_programs()), ::testing::Values("auto", "arcs")),
+                         [](const auto& info) {
+                             return tpsmooth::test::test_name_of(std::get<0>(info.param)) + "_" +
+                                    std::get<1>(info.param);
+                         });
 
 }  // namespace

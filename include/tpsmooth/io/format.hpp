@@ -42,12 +42,13 @@ enum class GcodeStyle {
     g1,         // G1 polylines everywhere
     g5,         // G5 for XY passes (cubic; other degrees G5.2), G1 for 3-D passes
     g5_2,       // G5.2 NURBS blocks for XY passes
+    arcs,       // G2/G3 arcs and G1 lines for XY passes (tangent biarcs within `chord`), G1 for 3-D passes
 };
 
 struct WriteOptions {
     GcodeStyle gcode_style = GcodeStyle::automatic;
     bool crlf = false;  // G-code: lines end with CR LF (as the program read had them)
-    double chord = 0.001;  // mm: largest distance of a G1 polyline from its spline, >= min_chord
+    double chord = 0.001;  // mm: largest distance of a G1 polyline or arc drawing from its spline, >= min_chord
     // mm: a rewritten pass is wrapped in `G64 P<blend> Q0` (the controller
     // blends its joints within it and merges none of its moves), the
     // program's own path-control mode restored after it; 0: not wrapped.

@@ -57,8 +57,9 @@ void read_gcode(std::istream& in, const std::string& file_name, const ReadOption
                 const std::function<void(std::size_t)>& bytes_read = {}, std::size_t chunk_bytes = 1 << 20);
 
 // The moves the writer gives the controller for `path` written as `pass`
-// (its feed and units, options' style, chord and blend), for the controller
-// time model (feed/linuxcnc.hpp).
+// (its feed and units, options' style, chord and blend: in G64 P<blend> Q0,
+// or in the program's own mode when blend is 0), for the controller time
+// model (feed/linuxcnc.hpp).
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options);
 
 // The length up to which the writer merges the G1 moves of `pass` (WriteOptions::servo_period), mm.

@@ -33,6 +33,10 @@ struct ProgramOptions {
     // The controller's corner blending (G64 P) the writer allows around a
     // rewritten pass (io::WriteOptions::blend), mm: it counts against R too.
     double blend = 0.0;
+    // Whether the writer may put LinuxCNC's path-control words (G64 P Q)
+    // around a pass, rewritten or kept; false: every pass runs in the
+    // program's own mode (a controller other than LinuxCNC).
+    bool path_control = true;
     // The controller that judges (G-code output): a pass is replaced only
     // when this model of its planner runs the written moves (`style`, `chord`,
     // `blend`) faster than the pass as programmed; otherwise it keeps its own

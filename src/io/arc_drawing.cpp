@@ -1,0 +1,321 @@
+#include "io/arc_drawing.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "tpsmooth/error.hpp"
+
+namespace tpsmooth::io::detail {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr int max_halvings = 12;      // of one piece, while its bound is loose
+constexpr double corner_rad = 1e-7;   // a spline joint turning more is a corner of the drawing
+constexpr int search_steps = 7;       // bisections of the longest move that fits
+
+double cross(const Vec3& a, const Vec3& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+Vec3 flat(const Vec3& v) { return {v.x(), v.y(), 0.0}; }
+
+double binomial(int n, int k) {
+    double r = 1.0;
+    for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+    return r;
+}
+
+// Bound of one piece's distance from the move's carrier (circle or line) and
+// from its z, halving while it exceeds target.
+double piece_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth) {
+    const int n = b.degree();
+    double radial = 0.0;
+    if (m.arc) {
+        const double r = (start - m.center).head<2>().norm();
+        // |B(u) - c|^2 - r^2 in the Bernstein basis of degree 2n.
+        double lo = inf, hi = -inf;
+        for (int k = 0; k <= 2 * n; ++k) {
+            double h = 0.0;
+            for (int i = std::max(0, k - n); i <= std::min(n, k); ++i) {
+                const Vec3 a = flat(b.points[static_cast<std::size_t>(i)] - m.center);
+                const Vec3 c = flat(b.points[static_cast<std::size_t>(k - i)] - m.center);
+                h += binomial(n, i) * binomial(n, k - i) * (a.dot(c) - r * r);
+            }
+            h /= binomial(2 * n, k);
+            lo = std::min(lo, h), hi = std::max(hi, h);
+        }
+        // |rho - r| = |g| / (rho + r) for rho^2 = r^2 + g.
+        const auto off = [r](double g) { return r * r + g < 0.0 ? r : std::abs(g) / (std::sqrt(r * r + g) + r); };
+        radial = std::max(off(lo), off(hi));
+    } else {
+        const Vec3 d = flat(m.end - start).normalized();
+        for (const Vec3& p : b.points) radial = std::max(radial, std::abs(cross(d, flat(p - start))));
+    }
+    double dz = 0.0;
+    for (const Vec3& p : b.points) dz = std::max(dz, std::abs(p.z() - start.z()));
+    const double bound = std::hypot(radial, dz);
+    if (bound <= target || depth >= max_halvings) return bound;
+    const auto [left, right] = b.split(0.5);
+    const double first = piece_bound(left, start, m, target, depth + 1);
+    if (first > target) return first;
+    return std::max(first, piece_bound(right, start, m, target, depth + 1));
+}
+
+// The spline as its Bezier segments, with evaluation and trimming by parameter.
+class Segments {
+public:
+    explicit Segments(const BSpline& path) : segments_(path.to_bezier()) {}
+
+    const std::vector<Bezier>& all() const { return segments_; }
+
+    Vec3 point(double t) const {
+        const Bezier& b = segments_[index(t, true)];
+        return b.eval(local(b, t));
+    }
+
+    // Unit tangent in the XY plane at t, from the segment after t (ahead) or
+    // before it.
+    Vec3 tangent(double t, bool ahead) const {
+        const Bezier& b = segments_[index(t, ahead)];
+        const double u = local(b, t);
+        Vec3 d;
+        if (u <= 0.0) {
+            d = polygon_direction(b.points, true);
+        } else if (u >= 1.0) {
+            d = polygon_direction(b.points, false);
+        } else {
+            const auto [left, right] = b.split(u);
+            d = polygon_direction(right.points, true);
+        }
+        d = flat(d);
+        const double len = d.norm();
+        return len > 0.0 ? Vec3(d / len) : Vec3::Zero();
+    }
+
+    // The pieces of the spline between t0 and t1, in order.
+    std::vector<Bezier> between(double t0, double t1) const {
+        std::vector<Bezier> out;
+        for (std::size_t k = index(t0, true); k < segments_.size() && segments_[k].t0 < t1; ++k) {
+            Bezier b = segments_[k];
+            if (t1 < b.t1) b = b.split(local(b, t1)).first;
+            if (t0 > b.t0) b = b.split(local(b, t0)).second;
+            out.push_back(std::move(b));
+        }
+        return out;
+    }
+
+private:
+    // The segment holding t: the one starting at t when `ahead`, else the one ending there.
+    std::size_t index(double t, bool ahead) const {
+        const auto it = ahead ? std::upper_bound(segments_.begin(), segments_.end(), t,
+                                                 [](double v, const Bezier& b) { return v < b.t1; })
+                              : std::lower_bound(segments_.begin(), segments_.end(), t,
+                                                 [](const Bezier& b, double v) { return b.t1 < v; });
+        const auto k = static_cast<std::size_t>(it - segments_.begin());
+        return std::min(k, segments_.size() - 1);
+    }
+    static double local(const Bezier& b, double t) { return std::clamp((t - b.t0) / (b.t1 - b.t0), 0.0, 1.0); }
+
+    std::vector<Bezier> segments_;
+};
+
+// The arc (or line) from a tangent T at `a` to `b`; nullopt when it would turn half a circle or more.
+std::optional<ArcMove> arc_through(const Vec3& a, const Vec3& tangent, const Vec3& b) {
+    const Vec3 chord = flat(b - a);
+    const double len2 = chord.squaredNorm();
+    if (!(len2 > 0.0)) return std::nullopt;
+    const double side = cross(tangent, chord), along = tangent.dot(chord);
+    if (!(along > 0.0)) return std::nullopt;
+    ArcMove m;
+    m.end = b;
+    const double k = 2.0 * side / len2;  // signed curvature, counter-clockwise positive
+    if (std::abs(k) * max_arc_radius <= 1.0) return m;
+    m.arc = true;
+    m.ccw = k > 0.0;
+    m.center = a + Vec3(-tangent.y(), tangent.x(), 0.0) / k;
+    m.center.z() = a.z();
+    m.sweep = 2.0 * std::atan2(std::abs(side), along);
+    return m;
+}
+
+class Drawing {
+public:
+    Drawing(const BSpline& path, double tolerance) : segments_(path), tolerance_(tolerance), z_(path.front().z()) {}
+
+    void draw(const std::function<void(const ArcMove&)>& emit) {
+        const auto& segs = segments_.all();
+        std::vector<double> breaks{segs.front().t0};
+        for (std::size_t k = 0; k + 1 < segs.size(); ++k) {
+            const Vec3 before = segments_.tangent(segs[k].t1, false), after = segments_.tangent(segs[k].t1, true);
+            if (std::abs(std::atan2(cross(before, after), before.dot(after))) > corner_rad) breaks.push_back(segs[k].t1);
+        }
+        breaks.push_back(segs.back().t1);
+        for (std::size_t k = 0; k + 1 < breaks.size(); ++k) section(breaks[k], breaks[k + 1], emit);
+    }
+
+private:
+    Vec3 at(double t) const {
+        Vec3 p = segments_.point(t);
+        p.z() = z_;
+        return p;
+    }
+
+    // The moves from ta to tb (a biarc, or one line), each proven within the tolerance; empty when not.
+    std::vector<ArcMove> fit(double ta, double tb) const {
+        const Vec3 p0 = at(ta), p1 = at(tb);
+        const Vec3 t0 = segments_.tangent(ta, true), t1 = segments_.tangent(tb, false);
+        if (t0.isZero() || t1.isZero()) return {};
+        // The biarc whose two tangent lengths are equal (d): the joint is the
+        // middle of the segment between p0 + d t0 and p1 - d t1, of length 2d.
+        const Vec3 v = flat(p1 - p0), s = t0 + t1;
+        const double b = v.dot(s), c = v.dot(v), a = 2.0 * (t0.dot(t1) - 1.0);
+        const double root = b * b - a * c;
+        if (!(root >= 0.0) || !(b + std::sqrt(root) > 0.0)) return {};
+        const double d = c / (b + std::sqrt(root));
+        const Vec3 q0 = p0 + d * t0, q1 = p1 - d * t1;
+        const Vec3 joint = 0.5 * (q0 + q1);
+        const Vec3 joint_tangent = (q1 - q0).norm() > 0.0 ? Vec3((q1 - q0).normalized()) : t0;
+        const std::optional<ArcMove> first = arc_through(p0, t0, joint);
+        std::optional<ArcMove> second = arc_through(p1, -t1, joint);  // drawn backwards from p1
+        if (!first || !second) return {};
+        second->end = p1;
+        second->ccw = !second->ccw;
+        // Where the spline crosses the normal at the joint: the first move's part of it ends there.
+        const auto side = [&](double t) { return flat(segments_.point(t) - joint).dot(joint_tangent); };
+        double lo = ta, hi = tb;
+        if (!(side(lo) < 0.0 && side(hi) > 0.0)) return {};
+        for (int i = 0; i < 80 && hi - lo > 0.0; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            if (mid <= lo || mid >= hi) break;
+            (side(mid) < 0.0 ? lo : hi) = mid;
+        }
+        const double tj = 0.5 * (lo + hi);
+        std::vector<ArcMove> moves{*first, *second};
+        moves[0].t = tj, moves[1].t = tb;
+        // Both straight: one line, if it is as close.
+        if (!moves[0].arc && !moves[1].arc) {
+            ArcMove line = moves[1];
+            if (proven(p0, line, ta, tb)) return {line};
+        }
+        if (!proven(p0, moves[0], ta, tj) || !proven(joint, moves[1], tj, tb)) return {};
+        return moves;
+    }
+
+    bool proven(const Vec3& start, const ArcMove& m, double t0, double t1) const {
+        const std::vector<Bezier> pieces = segments_.between(t0, t1);
+        if (pieces.empty()) return false;
+        return move_to_spline_bound(start, m, pieces, tolerance_) <= tolerance_;
+    }
+
+    // The moves from a to b: from each end reached, the longest fit, found by
+    // growing from the last length while it fits, shrinking while it does
+    // not, then bisecting between.
+    void section(double a, double b, const std::function<void(const ArcMove&)>& emit) {
+        double ta = a;
+        while (ta < b) {
+            double cand = std::min(b, ta + guess_);
+            std::vector<ArcMove> best = fit(ta, cand);
+            double ok = ta, bad = b;
+            if (!best.empty()) {
+                ok = cand;
+                while (ok < b) {
+                    cand = std::min(b, ta + 2.0 * (ok - ta));
+                    std::vector<ArcMove> m = fit(ta, cand);
+                    if (m.empty()) {
+                        bad = cand;
+                        break;
+                    }
+                    ok = cand, best = std::move(m);
+                }
+            } else {
+                bad = cand;
+                for (int i = 0; i < 200 && best.empty(); ++i) {
+                    cand = ta + 0.5 * (bad - ta);
+                    if (!(cand > ta)) break;
+                    std::vector<ArcMove> m = fit(ta, cand);
+                    if (m.empty()) bad = cand;
+                    else ok = cand, best = std::move(m);
+                }
+                if (best.empty()) throw Error("error: no arc or line fits the spline within the chord");
+            }
+            for (int i = 0; i < search_steps && ok < b; ++i) {
+                cand = 0.5 * (ok + bad);
+                std::vector<ArcMove> m = fit(ta, cand);
+                if (m.empty()) bad = cand;
+                else ok = cand, best = std::move(m);
+            }
+            guess_ = ok - ta;
+            for (const ArcMove& m : best) emit(m);
+            ta = ok;
+        }
+    }
+
+    Segments segments_;
+    double tolerance_;
+    double z_;
+    double guess_ = inf;
+};
+
+}  // namespace
+
+double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<const Bezier> pieces, double target) {
+    if (pieces.empty()) return inf;
+    // Points of the move between its end and the projection of the pieces'
+    // end onto its circle (line) are within the gap between the two plus
+    // the distance of that end from its projection.
+    const auto gap = [&](const Vec3& end, const Vec3& p) {
+        Vec3 q;
+        if (move.arc) {
+            const Vec3 u = flat(p - move.center);
+            const double r = flat(start - move.center).norm();
+            if (!(u.norm() > 0.0)) return inf;
+            q = move.center + u * (r / u.norm());
+        } else {
+            const Vec3 d = flat(move.end - start).normalized();
+            q = start + d * d.dot(flat(p - start));
+        }
+        q.z() = start.z();
+        return (end - q).norm() + (p - q).norm();
+    };
+    const double slop = std::max(gap(start, pieces.front().points.front()), gap(move.end, pieces.back().points.back()));
+    if (slop > target) return inf;
+    if (move.arc) {
+        // Shorter than a turn less the sweep at radius r - target: the
+        // pieces cannot wind around the centre, so their projection covers
+        // the arc and nothing else.
+        const double r = (start - move.center).head<2>().norm();
+        if (!(r > 2.0 * target)) return inf;
+        double length = 0.0;
+        for (const Bezier& b : pieces)
+            for (std::size_t k = 1; k < b.points.size(); ++k) length += flat(b.points[k] - b.points[k - 1]).norm();
+        if (!(length < (r - target) * (2.0 * std::numbers::pi - move.sweep))) return inf;
+    } else if (!(flat(move.end - start).norm() > 0.0)) {
+        return inf;
+    }
+    double bound = slop;
+    for (const Bezier& b : pieces) {
+        bound = std::max(bound, piece_bound(b, start, move, target, 0));
+        if (bound > target) return inf;
+    }
+    return bound;
+}
+
+void arc_drawing(const BSpline& path, double tolerance, const std::function<void(const ArcMove&)>& move) {
+    Drawing(path, tolerance).draw(move);
+}
+
+int arc_decimals(double chord, bool inch) {
+    int d = inch ? 5 : 4;
+    while (d < 9 && arc_rounding_bound(d, inch) > 0.25 * chord) ++d;
+    return d;
+}
+
+double arc_rounding_bound(int decimals, bool inch) {
+    const double delta = std::pow(10.0, -decimals) / std::numbers::sqrt2 * (inch ? 25.4 : 1.0);
+    return 5.0 * delta;
+}
+
+}  // namespace tpsmooth::io::detail

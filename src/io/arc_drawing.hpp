@@ -1,0 +1,57 @@
+#pragma once
+// How the G-code writer draws a planar spline as G2/G3 arcs and G1 lines
+// (--gcode-style arcs): tangent biarcs fitted to the spline, each proven
+// within a tolerance of it. Internal to io.
+
+#include <functional>
+#include <span>
+
+#include "tpsmooth/bspline/bezier.hpp"
+#include "tpsmooth/bspline/bspline.hpp"
+
+namespace tpsmooth::io::detail {
+
+// One move of an arc drawing in the XY plane at the spline's z, from where
+// the move before it ended (the spline's start for the first).
+struct ArcMove {
+    Vec3 end = Vec3::Zero();
+    bool arc = false;             // false: a line
+    Vec3 center = Vec3::Zero();   // arcs
+    bool ccw = true;              // arcs: counter-clockwise seen from +Z (G3), else G2
+    double sweep = 0.0;           // arcs: radians, in (0, pi)
+    double t = 0.0;               // parameter of the spline where the move ends
+};
+
+// Arcs of a larger radius (mm) are drawn as lines.
+inline constexpr double max_arc_radius = 5000.0;
+
+// An upper bound (mm) of the distance from any point of `move` (from
+// `start`) to the part of the spline made of `pieces` (in parameter order,
+// consecutive), proven: the distance of the pieces from the move's circle
+// (or line) bounded by the Bernstein coefficients of |B(u) - c|^2 (of the
+// cross product for a line), halving where the bound is loose; every point
+// of the move is the radial projection of a point of the pieces, since they
+// run from within `slop` of its start to within `slop` of its end without
+// winding around the centre (their control polygons are shorter than a
+// turn). Infinity when that cannot be shown within `target`.
+double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<const Bezier> pieces, double target);
+
+// Draws a spline of constant z as arcs and lines, each within `tolerance`
+// of the spline (move_to_spline_bound), calling `move` with each in order:
+// tangent biarcs between points of the spline, each as long as the bound
+// allows; tangent discontinuities of the spline are ends of moves, so the
+// drawing turns only where the spline does.
+void arc_drawing(const BSpline& path, double tolerance, const std::function<void(const ArcMove&)>& move);
+
+// Decimals an arc drawing is written with: 4 in mm, 5 in inches, more while
+// rounding (arc_rounding_bound) would take over a quarter of `chord` (mm).
+int arc_decimals(double chord, bool inch);
+// How far rounding every coordinate of an arc drawing (ends and centres) to
+// `decimals` moves the path the controller runs, mm: each end within
+// delta = 10^-decimals / sqrt(2) (in program units) of its value and each
+// centre too, so an arc's radius from the written centre varies by at most
+// 2 delta, its points lie within 3 delta of the exact circle, and its ends
+// within 2 delta beyond the exact arc's: 5 delta.
+double arc_rounding_bound(int decimals, bool inch);
+
+}  // namespace tpsmooth::io::detail
