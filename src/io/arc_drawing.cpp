@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tpsmooth/error.hpp"
+#include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io::detail {
 namespace {
@@ -303,8 +304,37 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
     return bound;
 }
 
-void arc_drawing(const BSpline& path, double tolerance, const std::function<void(const ArcMove&)>& move) {
-    Drawing(path, tolerance).draw(move);
+int arc_plane(const BSpline& path) {
+    if (path.is_planar()) return 170;
+    const auto constant = [&](int k) {
+        const double v = path.control_points().front()[k];
+        return std::all_of(path.control_points().begin(), path.control_points().end(),
+                           [&](const Vec3& p) { return std::abs(p[k] - v) <= tol::planar_z; });
+    };
+    if (constant(1)) return 180;
+    if (constant(0)) return 190;
+    return 0;
+}
+
+void arc_drawing(const BSpline& path, int plane, double tolerance, const std::function<void(const ArcMove&)>& move) {
+    if (plane == 170) {
+        Drawing(path, tolerance).draw(move);
+        return;
+    }
+    // The plane's first axis, second axis and normal as x, y, z.
+    const bool g18 = plane == 180;
+    const auto in = [g18](const Vec3& p) { return g18 ? Vec3(p.z(), p.x(), p.y()) : Vec3(p.y(), p.z(), p.x()); };
+    const auto out = [g18](const Vec3& q) { return g18 ? Vec3(q.y(), q.z(), q.x()) : Vec3(q.z(), q.x(), q.y()); };
+    std::vector<Vec3> points;
+    points.reserve(path.size());
+    for (const Vec3& p : path.control_points()) points.push_back(in(p));
+    const BSpline flat_path(path.degree(), path.knots(), std::move(points), 3);
+    Drawing(flat_path, tolerance).draw([&](const ArcMove& m) {
+        ArcMove o = m;
+        o.end = out(m.end);
+        o.center = out(m.center);
+        move(o);
+    });
 }
 
 int arc_decimals(double chord, bool inch) {

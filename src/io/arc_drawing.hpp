@@ -17,7 +17,7 @@ struct ArcMove {
     Vec3 end = Vec3::Zero();
     bool arc = false;             // false: a line
     Vec3 center = Vec3::Zero();   // arcs
-    bool ccw = true;              // arcs: counter-clockwise seen from +Z (G3), else G2
+    bool ccw = true;              // arcs: counter-clockwise seen from the plane's normal (G3), else G2
     double sweep = 0.0;           // arcs: radians, in (0, pi)
     double t = 0.0;               // parameter of the spline where the move ends
 };
@@ -36,12 +36,18 @@ inline constexpr double max_arc_radius = 5000.0;
 // turn). Infinity when that cannot be shown within `target`.
 double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<const Bezier> pieces, double target);
 
-// Draws a spline of constant z as arcs and lines, each within `tolerance`
-// of the spline (move_to_spline_bound), calling `move` with each in order:
-// tangent biarcs between points of the spline, each as long as the bound
-// allows; tangent discontinuities of the spline are ends of moves, so the
-// drawing turns only where the spline does.
-void arc_drawing(const BSpline& path, double tolerance, const std::function<void(const ArcMove&)>& move);
+// The plane an arc drawing of `path` lies in: 170 (G17) where z is
+// constant (BSpline::is_planar), else 180 (G18) where y is, 190 (G19)
+// where x is, 0 for none.
+int arc_plane(const BSpline& path);
+
+// Draws a spline that lies in `plane` (arc_plane) as arcs and lines, each
+// within `tolerance` of the spline (move_to_spline_bound), calling `move`
+// with each in order: tangent biarcs between points of the spline, each as
+// long as the bound allows; tangent discontinuities of the spline are ends
+// of moves, so the drawing turns only where the spline does. G18 draws in
+// (Z, X), G19 in (Y, Z): right-handed about the normal, as G2/G3 turn.
+void arc_drawing(const BSpline& path, int plane, double tolerance, const std::function<void(const ArcMove&)>& move);
 
 // Decimals an arc drawing is written with: 4 in mm, 5 in inches, more while
 // rounding (arc_rounding_bound) would take over a quarter of `chord` (mm).

@@ -102,6 +102,11 @@ public:
         next_inner_ = 0;
     }
 
+    // The plane the pass's arcs are drawn in (detail::arc_plane); 0: no arcs.
+    int arcs_plane(const BSpline& path) const {
+        return options_.gcode_style == GcodeStyle::arcs ? detail::arc_plane(path) : 0;
+    }
+
     // The motion of a pass; returns the motion mode the output is left in.
     int write(const BSpline& path, std::optional<double> feed) {
         inner_upto(path.t_min());
@@ -132,7 +137,7 @@ private:
 
     int write_moves(const BSpline& path, std::optional<double> feed) {
         feed_ = feed;
-        if (options_.gcode_style == GcodeStyle::arcs && path.is_planar()) return write_arcs(path);
+        if (options_.gcode_style == GcodeStyle::arcs && detail::arc_plane(path) != 0) return write_arcs(path);
         const bool curves = options_.gcode_style == GcodeStyle::g5 || options_.gcode_style == GcodeStyle::g5_2;
         const bool planar = path.is_planar() && curves;
         if (!planar) return write_polyline(path);
@@ -218,24 +223,28 @@ private:
     // each arc's I J from the end the controller is at, as written.
     int write_arcs(const BSpline& path) {
         check_chord();
+        const int plane = detail::arc_plane(path);
         const int decimals = detail::arc_decimals(options_.chord, inch_);
         const double fit = options_.chord - detail::arc_rounding_bound(decimals, inch_);
         const double scale = inch_ ? 1.0 / mm_per_inch : 1.0;
         const auto rounded = [&](double mm) { return detail::format_number(mm * scale, decimals); };
-        Vec3 at = path.front() * scale;  // program units
+        // The plane's two axes, by index, and the letters of their ends and centre offsets.
+        const int a = plane == 190 ? 1 : 0, b = plane == 170 ? 1 : 2;
+        const char end_a = "XYZ"[a], end_b = "XYZ"[b], off_a = "IJK"[a], off_b = "IJK"[b];
+        Vec3 at = path.front() * scale;  // program units, as written
         int mode = 10;
-        detail::arc_drawing(path, fit, [&](const detail::ArcMove& m) {
-            const std::string x = rounded(m.end.x()), y = rounded(m.end.y());
+        detail::arc_drawing(path, plane, fit, [&](const detail::ArcMove& m) {
+            const std::string u = rounded(m.end[a]), v = rounded(m.end[b]);
             if (m.arc) {
-                const std::string i = detail::format_number(m.center.x() * scale - at.x(), decimals);
-                const std::string j = detail::format_number(m.center.y() * scale - at.y(), decimals);
+                const std::string i = detail::format_number(m.center[a] * scale - at[a], decimals);
+                const std::string j = detail::format_number(m.center[b] * scale - at[b], decimals);
                 mode = m.ccw ? 30 : 20;
-                line(fmt::format("G{} X{} Y{} I{} J{}", mode / 10, x, y, i, j));
+                line(fmt::format("G{} {}{} {}{} {}{} {}{}", mode / 10, end_a, u, end_b, v, off_a, i, off_b, j));
             } else {
                 mode = 10;
-                line(fmt::format("G1 X{} Y{}", x, y));
+                line(fmt::format("G1 {}{} {}{}", end_a, u, end_b, v));
             }
-            at.x() = std::stod(x), at.y() = std::stod(y);
+            at[a] = std::stod(u), at[b] = std::stod(v);
             inner_upto(m.t);
         });
         return mode;
@@ -288,13 +297,15 @@ private:
 
 // Whether a verbatim line after a pass moves by the modal motion mode (axis
 // words and no motion word): true, false when it sets or ends the motion
-// mode (or is not G-code we read), std::nullopt when it does not tell.
+// mode, std::nullopt when it does not tell. A line the lexer cannot take
+// (an axis word of an expression, `Y[#<s>*2]`) may move: true, so the
+// program's mode is written back (a bare G1 is a zero-length move).
 std::optional<bool> relies_on_modal_motion(const std::string& text) {
     detail::LexedLine line;
     try {
         line = detail::lex_line(text, "", 0);
     } catch (const ParseError&) {
-        return false;  // not G-code we read: not ours to judge
+        return true;
     }
     bool axes = false;
     bool consumed = false;
@@ -518,8 +529,11 @@ void GcodeItemWriter::pass(const Pass& pass) {
         restore_path_mode();
     }
     if (state.incremental) *out_ << "G90\n";
-    // A G1 pass read in the G18/G19 plane may be written as G5, which is G17 only.
-    if (state.plane != 170) *out_ << "G17\n";
+    // A G1 pass read in the G18/G19 plane may be written as G5, which is G17
+    // only; arcs are written in the plane the pass lies in.
+    const int arcs_plane = writer.arcs_plane(pass.path);
+    const int plane = arcs_plane != 0 ? arcs_plane : 170;
+    if (state.plane != plane) *out_ << "G" << plane / 10 << "\n";
     std::optional<double> feed;
     if (state.feed_word_in_pass && state.feed) feed = state.feed;
     if ((pass.path.front() - state.start_position).norm() > start_gap) {
@@ -530,7 +544,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     }
     writer.keep_inner(&pass.inner_lines);
     const int mode = writer.write(pass.path, feed);
-    if (state.plane != 170) *out_ << "G" << state.plane / 10 << "\n";
+    if (state.plane != plane) *out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) *out_ << "G91\n";
     const int after = state.motion_after;
     if (after != mode && (after == 0 || after == 10)) restore_ = after;
@@ -600,18 +614,19 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
         }
         return moves;
     }
-    if (options.gcode_style == GcodeStyle::arcs && path.is_planar()) {
+    if (const int plane = detail::arc_plane(path); options.gcode_style == GcodeStyle::arcs && plane != 0) {
         const bool inch = pass.gcode.inch;
         const double fit = options.chord - detail::arc_rounding_bound(detail::arc_decimals(options.chord, inch), inch);
         Vec3 at = path.front();
-        detail::arc_drawing(path, fit, [&](const detail::ArcMove& a) {
+        const Vec3 normal = plane == 170 ? Vec3::UnitZ() : plane == 180 ? Vec3::UnitY() : Vec3::UnitX();
+        detail::arc_drawing(path, plane, fit, [&](const detail::ArcMove& a) {
             feed::Move m = base;
             m.kind = a.arc ? feed::MoveKind::arc : feed::MoveKind::line;
             m.start = at;
             m.end = a.end;
             if (a.arc) {
                 m.center = a.center;
-                m.axis = a.ccw ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ());
+                m.axis = a.ccw ? normal : Vec3(-normal);
                 m.sweep = a.sweep;
             }
             at = m.end;

@@ -176,6 +176,24 @@ double swallow_extent(const BSpline& path) {
     return (hi - lo).norm();
 }
 
+// The smoothed path with every axis that is constant in the programmed one
+// (a pass at one depth, a raster line in one XZ plane) set back to the
+// programmed value exactly, so that the pass stays in its plane (the
+// smoother moves such an axis by rounding, 1e-7 mm). Returns how far any
+// control point moved: by the convex hull property, the most the path did.
+double keep_planes(BSpline& path, const BSpline& programmed) {
+    std::vector<Vec3> points = path.control_points();
+    const std::vector<Vec3>& prog = programmed.control_points();
+    double moved = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        const double v = prog.front()[k];
+        if (!std::all_of(prog.begin(), prog.end(), [&](const Vec3& p) { return p[k] == v; })) continue;
+        for (Vec3& p : points) moved = std::max(moved, std::abs(p[k] - v)), p[k] = v;
+    }
+    if (moved > 0.0) path = BSpline(path.degree(), path.knots(), std::move(points), path.dimension());
+    return moved;
+}
+
 SmoothResult kept(const BSpline& path, const std::string& note) {
     return SmoothResult{path, 0, 0.0, 0.0, 0.0, 0.0, false, note};
 }
@@ -258,10 +276,11 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     // Certified distance of a smoothed path from the programmed one: directly
     // (common basis, same parameters), and through the interpolant (triangle
     // inequality); the smaller bound is still a proof.
-    auto certify = [&](const SmoothResult& r) {
-        if (!programmed) return r.deviation_certified;
+    auto certify = [&](SmoothResult& r) {
+        const double moved = keep_planes(r.path, programmed ? *programmed : pass.path);
+        if (!programmed) return r.deviation_certified + moved;
         const double direct = deviation_bound(r.path, *programmed).certified;
-        const double via = r.reverted ? interp : r.deviation_certified + interp;
+        const double via = r.reverted ? interp : r.deviation_certified + interp + moved;
         return std::min(direct, via);
     };
 

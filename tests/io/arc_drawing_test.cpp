@@ -23,7 +23,7 @@ constexpr double pi = std::numbers::pi;
 
 std::vector<ArcMove> draw(const BSpline& s, double tolerance) {
     std::vector<ArcMove> moves;
-    io::detail::arc_drawing(s, tolerance, [&](const ArcMove& m) { moves.push_back(m); });
+    io::detail::arc_drawing(s, io::detail::arc_plane(s), tolerance, [&](const ArcMove& m) { moves.push_back(m); });
     return moves;
 }
 
@@ -196,6 +196,25 @@ TEST(ArcDrawing, RandomSplinesAreDrawnWithinTheTolerance) {
         const BSpline s = interpolate_cubic(pts, 2);
         const auto moves = draw(s, 0.002);
         EXPECT_LE(sampled_distance(s, moves), 0.002 * (1.0 + 1e-9));
+    }
+}
+
+TEST(ArcDrawing, PassInAnXzPlaneIsTheXyDrawingTurned) {
+    // The same spline with (x, y, z) -> (y, z, x): in G18's (Z, X) axes it
+    // is the XY spline, so its drawing is the XY drawing turned, exactly.
+    const BSpline xy = wavy_quarter();
+    std::vector<Vec3> turned;
+    for (const Vec3& p : xy.control_points()) turned.emplace_back(p.y(), p.z(), p.x());
+    const BSpline xz(xy.degree(), xy.knots(), turned, 3);
+    ASSERT_EQ(io::detail::arc_plane(xy), 170);
+    ASSERT_EQ(io::detail::arc_plane(xz), 180);
+    const auto a = draw(xy, 0.002), b = draw(xz, 0.002);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(b[k].end, Vec3(a[k].end.y(), a[k].end.z(), a[k].end.x()));
+        EXPECT_EQ(b[k].arc, a[k].arc);
+        EXPECT_EQ(b[k].ccw, a[k].ccw);
+        EXPECT_EQ(b[k].sweep, a[k].sweep);
     }
 }
 

@@ -319,8 +319,9 @@ TEST(ProgramSmooth, ParallelForRethrowsTheLowestIndex) {
 
 // Given a program and the optimal method, when no curvature rounds are asked
 // for, then each pass is the energy stage alone (the same bits as
-// smooth_path with curvature_rounds = 0), and an explicit count reaches the
-// smoother (the same bits as smooth_path with that count).
+// smooth_path with curvature_rounds = 0, its depth set back to the programmed
+// one), and an explicit count reaches the smoother (the same bits as
+// smooth_path with that count).
 TEST(ProgramSmooth, CurvatureRoundsDefaultToTheEnergyStage) {
     const std::string file = TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc";
     const io::Program read = io::read_gcode(tpsmooth::test::slurp(file), file);
@@ -337,7 +338,16 @@ TEST(ProgramSmooth, CurvatureRoundsDefaultToTheEnergyStage) {
         direct.fix_ends = true;
         direct.curvature_rounds = rounds.value_or(0);
         const smooth::SmoothResult want = smooth::smooth_path(pass.path, smooth::Method::optimal, direct);
-        EXPECT_EQ(got.result.path.control_points(), want.path.control_points()) << rounds.value_or(0);
+        // The same bits in x and y; z, constant in the program, exactly the programmed depth.
+        const auto& g = got.result.path.control_points();
+        const auto& w = want.path.control_points();
+        ASSERT_EQ(g.size(), w.size());
+        const double depth = pass.path.front().z();
+        for (std::size_t k = 0; k < g.size(); ++k) {
+            EXPECT_EQ(g[k].head<2>(), w[k].head<2>()) << k << " rounds " << rounds.value_or(0);
+            EXPECT_EQ(g[k].z(), depth) << k;
+            EXPECT_NEAR(w[k].z(), depth, 1e-6) << k;
+        }
         EXPECT_EQ(got.result.iterations, want.iterations);
     }
 }
