@@ -148,6 +148,7 @@ public:
 
     void draw(const std::function<void(const ArcMove&)>& emit) {
         const auto& segs = segments_.all();
+        if (segs.empty()) return;
         std::vector<double> breaks{segs.front().t0};
         for (std::size_t k = 0; k + 1 < segs.size(); ++k) {
             const Vec3 before = segments_.tangent(segs[k].t1, false), after = segments_.tangent(segs[k].t1, true);
