@@ -55,7 +55,6 @@ void OutputOptions::settle_style(const std::string& path) {
                                 s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
     }
     if (s == io::GcodeStyle::automatic) write.gcode_style = io::GcodeStyle::arcs;
-    write.blend = 0.0;
 }
 
 void check_not_overwriting_input(const std::string& in, const std::string& out, bool in_place) {

@@ -25,7 +25,7 @@ struct OutputOptions {
     bool linuxcnc_output(const std::string& path) const { return controller_for(path) == "linuxcnc"; }
     // Settles the style for the controller: arcs (G2/G3 and G1) unless one
     // was asked, for controllers other than LinuxCNC; throws Error for a G5
-    // style there.
+    // style there. (Their outputs get no G64 either: write.blend stays 0.)
     void settle_style(const std::string& path);
 };
 

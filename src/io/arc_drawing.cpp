@@ -344,6 +344,10 @@ int arc_decimals(double chord, bool inch) {
     return d;
 }
 
+double arc_fit_tolerance(double chord, bool inch) {
+    return chord - arc_rounding_bound(arc_decimals(chord, inch), inch);
+}
+
 double arc_rounding_bound(int decimals, bool inch) {
     const double delta = std::pow(10.0, -decimals) / std::numbers::sqrt2 * (inch ? 25.4 : 1.0);
     return 5.0 * delta;

@@ -59,5 +59,8 @@ int arc_decimals(double chord, bool inch);
 // 2 delta, its points lie within 3 delta of the exact circle, and its ends
 // within 2 delta beyond the exact arc's: 5 delta.
 double arc_rounding_bound(int decimals, bool inch);
+// What of `chord` (mm) is left for the drawing itself once rounding to
+// arc_decimals is counted.
+double arc_fit_tolerance(double chord, bool inch);
 
 }  // namespace tpsmooth::io::detail

@@ -225,7 +225,7 @@ private:
         check_chord();
         const int plane = detail::arc_plane(path);
         const int decimals = detail::arc_decimals(options_.chord, inch_);
-        const double fit = options_.chord - detail::arc_rounding_bound(decimals, inch_);
+        const double fit = detail::arc_fit_tolerance(options_.chord, inch_);
         const double scale = inch_ ? 1.0 / mm_per_inch : 1.0;
         const auto rounded = [&](double mm) { return detail::format_number(mm * scale, decimals); };
         // The plane's two axes, by index, and the letters of their ends and centre offsets.
@@ -615,8 +615,7 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
         return moves;
     }
     if (const int plane = detail::arc_plane(path); options.gcode_style == GcodeStyle::arcs && plane != 0) {
-        const bool inch = pass.gcode.inch;
-        const double fit = options.chord - detail::arc_rounding_bound(detail::arc_decimals(options.chord, inch), inch);
+        const double fit = detail::arc_fit_tolerance(options.chord, pass.gcode.inch);
         Vec3 at = path.front();
         const Vec3 normal = plane == 170 ? Vec3::UnitZ() : plane == 180 ? Vec3::UnitY() : Vec3::UnitX();
         detail::arc_drawing(path, plane, fit, [&](const detail::ArcMove& a) {

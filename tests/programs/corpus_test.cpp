@@ -97,36 +97,15 @@ std::multiset<std::string> comments_of(const std::vector<std::string>& lines) {
     return out;
 }
 
-// |start radius - end radius| of every arc (A row) of a preview dump, in
-// the plane whose radii agree best (as feed_segments reads them).
+// |start radius - end radius| of every arc of a preview dump.
 std::vector<double> arc_radius_mismatches(const std::string& dump) {
     std::vector<double> out;
-    std::istringstream in(dump);
-    Vec3 at = Vec3::Zero();
-    for (std::string line; std::getline(in, line);) {
-        std::istringstream row(line);
-        std::string tag;
-        long number = 0;
-        row >> tag >> number;
-        std::vector<double> v;
-        for (double x; row >> x;) v.push_back(x);
-        if ((tag == "T" || tag == "L") && v.size() >= 3) {
-            at = Vec3(v[0], v[1], v[2]);
-        } else if (tag == "A" && v.size() >= 6) {
-            static constexpr int planes[3][3] = {{0, 1, 2}, {2, 0, 1}, {1, 2, 0}};
-            int plane = 0;
-            double best = std::numeric_limits<double>::infinity();
-            for (int k = 0; k < 3; ++k) {
-                const int* p = planes[k];
-                const double mismatch =
-                    std::abs(std::hypot(at[p[0]] - v[2], at[p[1]] - v[3]) - std::hypot(v[0] - v[2], v[1] - v[3]));
-                if (mismatch < best) best = mismatch, plane = k;
-            }
-            out.push_back(best);
-            const int* p = planes[plane];
-            at[p[0]] = v[0], at[p[1]] = v[1], at[p[2]] = v[5];
-        }
-    }
+    for_each_dump_move(dump, [&](const DumpMove& m) {
+        if (m.tag != "A") return;
+        const auto& p = m.plane;
+        const auto& v = m.v;
+        out.push_back(std::abs(std::hypot(m.start[p[0]] - v[2], m.start[p[1]] - v[3]) - std::hypot(v[0] - v[2], v[1] - v[3])));
+    });
     return out;
 }
 

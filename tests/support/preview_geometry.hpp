@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <regex>
@@ -30,66 +31,89 @@ struct Segment {
     Vec3 a, b;
 };
 
-// The feed moves (lines, and arcs as chords within 1e-4 mm) of the preview
-// dump's rows; rapids only move the start of the next feed.
-inline std::vector<Segment> feed_segments(const std::string& dump) {
-    std::vector<Segment> out;
+// One T (rapid), L (line) or A (arc) row of a preview dump, from where the
+// row before it ended. An arc's values are first, second, centre_first,
+// centre_second, turns, axis_end in the order of `plane` (first, second,
+// normal axis): the plane whose start and end radii agree.
+struct DumpMove {
+    std::string tag;
+    Vec3 start = Vec3::Zero();
+    Vec3 end = Vec3::Zero();
+    std::vector<double> v;
+    std::array<int, 3> plane{0, 1, 2};
+};
+
+// Calls `move` with every T, L and A row of a dump, in order.
+inline void for_each_dump_move(const std::string& dump, const std::function<void(const DumpMove&)>& move) {
     std::istringstream in(dump);
     Vec3 at = Vec3::Zero();
     for (std::string line; std::getline(in, line);) {
         std::istringstream row(line);
-        std::string tag;
+        DumpMove m;
         long number = 0;
-        row >> tag >> number;
-        std::vector<double> v;
-        for (double x; row >> x;) v.push_back(x);
-        if ((tag == "T" || tag == "L") && v.size() >= 3) {
-            const Vec3 end(v[0], v[1], v[2]);
-            if (tag == "L") out.push_back({at, end});
-            at = end;
-        } else if (tag == "A" && v.size() >= 6) {
-            // A first second centre_first centre_second turns axis_end, in the
-            // plane's order: the plane is the one whose start and end radii agree.
+        row >> m.tag >> number;
+        for (double x; row >> x;) m.v.push_back(x);
+        const auto& v = m.v;
+        m.start = at;
+        if ((m.tag == "T" || m.tag == "L") && v.size() >= 3) {
+            m.end = Vec3(v[0], v[1], v[2]);
+        } else if (m.tag == "A" && v.size() >= 6) {
             static constexpr std::array<std::array<int, 3>, 3> planes{{{0, 1, 2}, {2, 0, 1}, {1, 2, 0}}};
-            std::array<int, 3> best = planes[0];
             double best_err = std::numeric_limits<double>::infinity();
             for (const auto& p : planes) {
                 const double r0 = std::hypot(at[p[0]] - v[2], at[p[1]] - v[3]);
                 const double r1 = std::hypot(v[0] - v[2], v[1] - v[3]);
                 const double err = std::abs(r0 - r1) / std::max(r1, 1e-9);
-                if (err < best_err - 1e-9) best_err = err, best = p;
+                if (err < best_err - 1e-9) best_err = err, m.plane = p;
             }
-            const double u0 = at[best[0]] - v[2], w0 = at[best[1]] - v[3];
-            const double r = std::hypot(u0, w0);
-            const double a0 = std::atan2(w0, u0);
-            const double a1 = std::atan2(v[1] - v[3], v[0] - v[2]);
-            const int turns = static_cast<int>(v[4]);
-            double sweep = a1 - a0;
-            const double two_pi = 2 * std::numbers::pi;
-            if (turns > 0) {
-                while (sweep <= 1e-12) sweep += two_pi;
-                sweep += (turns - 1) * two_pi;
-            } else {
-                while (sweep >= -1e-12) sweep -= two_pi;
-                sweep += (turns + 1) * two_pi;
-            }
-            const double step = r > 1e-4 ? 2.0 * std::acos(std::max(-1.0, 1.0 - 1e-4 / r)) : two_pi;
-            const int n = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / step)));
-            const double h0 = at[best[2]], h1 = v[5];
-            Vec3 prev = at;
-            for (int k = 1; k <= n; ++k) {
-                const double t = static_cast<double>(k) / n;
-                Vec3 q;
-                q[best[0]] = v[2] + r * std::cos(a0 + t * sweep);
-                q[best[1]] = v[3] + r * std::sin(a0 + t * sweep);
-                q[best[2]] = h0 + t * (h1 - h0);
-                if (k == n) q[best[0]] = v[0], q[best[1]] = v[1], q[best[2]] = h1;
-                out.push_back({prev, q});
-                prev = q;
-            }
-            at = prev;
+            m.end[m.plane[0]] = v[0], m.end[m.plane[1]] = v[1], m.end[m.plane[2]] = v[5];
+        } else {
+            continue;
         }
+        move(m);
+        at = m.end;
     }
+}
+
+// The feed moves (lines, and arcs as chords within 1e-4 mm) of the preview
+// dump's rows; rapids only move the start of the next feed.
+inline std::vector<Segment> feed_segments(const std::string& dump) {
+    std::vector<Segment> out;
+    for_each_dump_move(dump, [&](const DumpMove& m) {
+        if (m.tag == "L") out.push_back({m.start, m.end});
+        if (m.tag != "A") return;
+        const auto& v = m.v;
+        const auto& best = m.plane;
+        const Vec3& at = m.start;
+        const double u0 = at[best[0]] - v[2], w0 = at[best[1]] - v[3];
+        const double r = std::hypot(u0, w0);
+        const double a0 = std::atan2(w0, u0);
+        const double a1 = std::atan2(v[1] - v[3], v[0] - v[2]);
+        const int turns = static_cast<int>(v[4]);
+        double sweep = a1 - a0;
+        const double two_pi = 2 * std::numbers::pi;
+        if (turns > 0) {
+            while (sweep <= 1e-12) sweep += two_pi;
+            sweep += (turns - 1) * two_pi;
+        } else {
+            while (sweep >= -1e-12) sweep -= two_pi;
+            sweep += (turns + 1) * two_pi;
+        }
+        const double step = r > 1e-4 ? 2.0 * std::acos(std::max(-1.0, 1.0 - 1e-4 / r)) : two_pi;
+        const int n = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / step)));
+        const double h0 = at[best[2]], h1 = v[5];
+        Vec3 prev = at;
+        for (int k = 1; k <= n; ++k) {
+            const double t = static_cast<double>(k) / n;
+            Vec3 q;
+            q[best[0]] = v[2] + r * std::cos(a0 + t * sweep);
+            q[best[1]] = v[3] + r * std::sin(a0 + t * sweep);
+            q[best[2]] = h0 + t * (h1 - h0);
+            if (k == n) q = m.end;
+            out.push_back({prev, q});
+            prev = q;
+        }
+    });
     return out;
 }
 

@@ -24,9 +24,10 @@ namespace tpsmooth::smooth {
 struct ProgramOptions {
     Method method = Method::optimal;  // keeps end points: joints between passes stay put
     SmoothOptions smooth;             // smooth.tolerance = R (mm); fix_ends defaults to true here
-    // Chord error (mm) of the G1 polylines the writer will make of a smoothed
-    // spline; it counts against R for every pass written as G1: non-planar
-    // passes always, planar ones too when `chord_everywhere` (--gcode-style g1).
+    // Chord error (mm) of the G1 polylines or arcs the writer will make of a
+    // smoothed spline; it counts against R for every pass so drawn: non-planar
+    // passes always, planar ones too when `chord_everywhere` (--gcode-style
+    // auto, g1 or arcs).
     // 0: R/10, as the command line.
     double chord = 0.0;
     bool chord_everywhere = false;
