@@ -88,7 +88,9 @@ public:
         s.rapid = rapid;
         const double vmax = std::min(along(d, m_.axis_velocity), m_.max_velocity);
         s.target = rapid ? vmax : std::min(mv.feed, vmax);
-        s.acc = std::min(along(d, m_.axis_acceleration), m_.max_acceleration);
+        // The axes' limits along the line, not [TRAJ]'s: LinuxCNC 2.9 runs a
+        // 45-degree line at sqrt(2) times the axes' acceleration (measured).
+        s.acc = along(d, m_.axis_acceleration);
         add(s, mv);
     }
 
@@ -226,7 +228,10 @@ private:
         }
         const double parabolic_vel = 0.5 * parabolic;
         const double arc_vel = arc ? arc->target : 0.0;
-        if (arc && arc_vel >= kink_vel && arc_vel >= parabolic_vel) {
+        // The arc wherever it runs the kink faster: LinuxCNC took it over the
+        // parabolic blend this estimates faster at 135 and 150 degrees (its
+        // legs kept their whole acceleration: measured, 30 mm legs at 400 mm/s).
+        if (arc && arc_vel >= kink_vel) {
             const double d = arc->nominal;
             arc->nominal = arc->length;
             p.reduce_end = c.reduce_start = 0.0;

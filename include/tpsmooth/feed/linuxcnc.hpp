@@ -7,13 +7,15 @@
 //    Q becomes two such moves) and turns each G5/G5.2 into
 //    biarcs (4 per control point), each arc a segment of its own;
 //  - a segment's speed is at most its requested feed, the machine's maximum
-//    along its direction (per axis), the arc's centripetal limit
+//    along its direction (per axis, and [TRAJ]'s; its acceleration the axes'
+//    alone), the arc's centripetal limit
 //    sqrt(0.866 a r) and length / (1.02 servo period) (one segment a cycle);
 //  - joints: nearly tangent ones (the acceleration step of turning at speed
 //    below 10 % of the axes' limit) are run through, the axes' acceleration
 //    reduced by that step; corners in G64 get a tangent blend arc within P
 //    (or a quarter of the shorter segment when P is 0), at most half of
-//    either segment, run at sqrt(0.866 a r_blend); G61 stops at corners,
+//    either segment, run at sqrt(0.866 a r_blend), wherever faster than the
+//    kink (else a parabolic blend); G61 stops at corners,
 //    G61.1 after every move, rapids and feed moves do not blend;
 //  - arcs and blends accelerate along the path at half the limit;
 //  - look-ahead as LinuxCNC runs it: each move entering the queue walks back
