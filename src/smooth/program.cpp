@@ -322,6 +322,19 @@ namespace {
 
 constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
 
+// The paper's rules tried beside the optimal method: a few rounds always, and
+// as many as `limit` (as --method paper runs them) on passes where that is
+// cheap. Neither dominates: on real programs each was faster on some passes.
+// Their cost grows with the pass (1.1 s for 1260 G1 moves in full).
+constexpr int paper_short_rounds = 20;
+constexpr std::size_t paper_full_max_points = 600;
+std::vector<int> paper_rounds(const io::Pass& pass, int limit) {
+    std::vector<int> rounds{std::min(limit, paper_short_rounds)};
+    if (limit > paper_short_rounds && pass.path.size() <= paper_full_max_points) rounds.push_back(limit);
+    return rounds;
+}
+constexpr const char* paper_note = "the paper's rules: faster on LinuxCNC than the optimal method";
+
 // The pass as programmed, run within the band: in its own mode when that
 // stays inside R (the time it is judged against), else in the G64 P Q that
 // runs it fastest of those proven inside R (feed::blended_deviation_bound:
@@ -421,7 +434,35 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
                              .servo_period = options.servo_period};
-    const double smoothed = feed::linuxcnc_time(io::written_moves(o.result.path, pass, w), machine).motion;
+    const auto time_of = [&](const BSpline& path) {
+        return feed::linuxcnc_time(io::written_moves(path, pass, w), machine).motion;
+    };
+    double smoothed = time_of(o.result.path);
+    // The time is the objective: where the paper's rules smooth a planar pass
+    // into moves the controller runs faster, their result is taken instead.
+    if (options.method == Method::optimal && pass.path.is_planar()) {
+        for (const int rounds : paper_rounds(pass, options.smooth.max_iterations)) {
+            ProgramOptions paper = options;
+            paper.method = Method::paper;
+            paper.smooth.max_iterations = rounds;
+            PassOutcome alt = smooth_in_band(pass, paper);
+            if (alt.unchanged) continue;
+            double t = 0.0;
+            try {
+                t = time_of(alt.result.path);
+            } catch (const Error&) {
+                continue;  // not drawn in the output's style within the chord: not a candidate
+            }
+            if (!(t < smoothed)) continue;
+            o.result = std::move(alt.result);
+            o.interpolation_deviation = alt.interpolation_deviation;
+            o.deviation_programmed = alt.deviation_programmed;
+            o.allowance = alt.allowance;
+            o.tolerance_used = alt.tolerance_used;
+            o.note = alt.note.empty() ? paper_note : alt.note + "; " + paper_note;
+            smoothed = t;
+        }
+    }
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).
     if (smoothed < o.time_written * faster) {

@@ -11,9 +11,11 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "support/corpus.hpp"
 #include "support/programs.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/band/difference.hpp"
+#include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/smooth/program.hpp"
 
@@ -213,4 +215,40 @@ TEST(ControllerJudge, ToleranceTooSmallForTheGridRunsKeptLinesInPOfRAlone) {
     ASSERT_TRUE(out[0].kept_blend);
     EXPECT_EQ(out[0].kept_blend->p, 1e-7);
     EXPECT_EQ(out[0].kept_blend->q, 0.0);
+}
+
+// The time is the smoother's objective: on every pass, what the optimal
+// method writes runs no slower on the LinuxCNC model than what the paper's
+// rules write (each judged against the pass as programmed).
+TEST(ControllerJudge, OptimalMethodRunsNoSlowerThanThePapersOnEveryPass) {
+    for (const std::string& file :
+         {(test::corpus_dir / "lcnc-systems-g5.1-engrave.ngc").string(),
+          std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/01_contour_2d.ngc"),
+          std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc"),
+          std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/05_pocket_finish_2d.ngc")}) {
+        SCOPED_TRACE(file);
+        const io::Program program = io::read_gcode(io::read_file(file), file);
+        smooth::ProgramOptions o;
+        o.smooth.tolerance = R;
+        o.jobs = 1;
+        o.chord = o.blend = R / 10;
+        o.chord_everywhere = true;
+        o.controller = feed::Machine{};
+        smooth::ProgramOptions paper = o;
+        paper.method = smooth::Method::paper;
+        io::Program a = program, b = program;
+        const auto optimal_outcomes = smooth::smooth_program(a, o);
+        const auto paper_outcomes = smooth::smooth_program(b, paper);
+        ASSERT_EQ(optimal_outcomes.size(), paper_outcomes.size());
+        double optimal_total = 0.0, paper_total = 0.0;
+        for (std::size_t i = 0; i < optimal_outcomes.size(); ++i) {
+            if (!program.passes[i].path.is_planar()) continue;
+            if (optimal_outcomes[i].time_written > paper_outcomes[i].time_written) ADD_FAILURE() << "pass " << i << " " << optimal_outcomes[i].time_written << " " << paper_outcomes[i].time_written;
+            EXPECT_LE(optimal_outcomes[i].deviation_programmed + o.chord + o.blend, R) << "pass " << i;
+            optimal_total += optimal_outcomes[i].time_written;
+            paper_total += paper_outcomes[i].time_written;
+        }
+        EXPECT_GT(optimal_total, 0.0);
+        EXPECT_LE(optimal_total, paper_total);
+    }
 }
