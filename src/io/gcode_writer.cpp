@@ -61,6 +61,7 @@
 #include "io/arc_drawing.hpp"
 #include "io/g1_drawing.hpp"
 #include "io/gcode/lexer.hpp"
+#include "io/gcode/parameters.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -300,13 +301,22 @@ private:
 // mode, std::nullopt when it does not tell. A line the lexer cannot take
 // (an axis word of an expression, `Y[#<s>*2]`) may move: true, so the
 // program's mode is written back (a bare G1 is a zero-length move).
-std::optional<bool> relies_on_modal_motion(const std::string& text) {
-    detail::LexedLine line;
+// The words of a line, its parameters and expressions read as if none were
+// set (their values do not matter here, their letters do); none when the
+// lexer cannot take it even so (a named parameter never set).
+std::optional<detail::LexedLine> words_of(const std::string& text) {
+    static const detail::Parameters unset;
     try {
-        line = detail::lex_line(text, "", 0);
+        return detail::lex_line(text, "", 0, &unset);
     } catch (const ParseError&) {
-        return true;
+        return std::nullopt;
     }
+}
+
+std::optional<bool> relies_on_modal_motion(const std::string& text) {
+    const std::optional<detail::LexedLine> lexed = words_of(text);
+    if (!lexed) return true;
+    const detail::LexedLine& line = *lexed;
     bool axes = false;
     bool consumed = false;
     for (const auto& w : line.words) {
@@ -458,11 +468,41 @@ void GcodeItemWriter::restore_path_mode() {
     path_mode_set_.reset();
 }
 
-void GcodeItemWriter::settle(bool modal_needed) {
-    if (restore_ && modal_needed) *out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
+// The line with the motion word `code` (G2, G3, G5, G5.1) written into it,
+// after its block delete and N number: the line moves as it did in the input
+// after a rewritten pass that left another motion mode in force.
+// A line the lexer cannot take gets it in front only when no G appears in
+// it outside comments (it cannot have a motion word of its own).
+std::string with_motion_word(const std::string& text, const std::string& code) {
+    const std::optional<detail::LexedLine> lexed = words_of(text);
+    if (!lexed) {
+        bool g = false;
+        int depth = 0;
+        for (const char c : text) {
+            if (c == ';' && depth == 0) break;
+            depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+            g = g || (depth == 0 && (c == 'G' || c == 'g'));
+        }
+        return g ? text : code + " " + text;
+    }
+    const detail::LexedLine& line = *lexed;
+    std::size_t at = 0;
+    if (!line.words.empty()) at = line.words.front().letter == 'N' ? line.words.front().end : line.words.front().begin;
+    const std::string head = text.substr(0, at), rest = text.substr(at);
+    return head + (head.empty() || head.back() == ' ' ? "" : " ") + code + (rest.empty() || rest.front() == ' ' ? "" : " ") +
+           rest;
+}
+
+std::string GcodeItemWriter::settle(bool modal_needed) {
+    std::string word;
+    if (restore_ && modal_needed) {
+        if (*restore_ == 0 || *restore_ == 10) *out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
+        else word = *restore_ == 51 ? "G5.1" : fmt::format("G{}", *restore_ / 10);
+    }
     restore_.reset();
     for (const std::string& line : held_) *out_ << line << '\n';
     held_.clear();
+    return word;
 }
 
 void GcodeItemWriter::verbatim(const std::string& text) {
@@ -480,7 +520,10 @@ void GcodeItemWriter::verbatim(const std::string& text) {
             held_.push_back(text);
             return;
         }
-        settle(*needed);
+        if (const std::string word = settle(*needed); !word.empty()) {
+            *out_ << with_motion_word(text, word) << '\n';
+            return;
+        }
     }
     *out_ << text << '\n';
 }
@@ -493,13 +536,15 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (copy) {
         // Its own lines may move by the modal motion the pass before changed.
         bool modal_needed = false;
-        for (const std::string& line : pass.source_lines) {
-            if (const std::optional<bool> needed = relies_on_modal_motion(line)) {
+        std::size_t relying = pass.source_lines.size();
+        for (std::size_t k = 0; k < pass.source_lines.size(); ++k) {
+            if (const std::optional<bool> needed = relies_on_modal_motion(pass.source_lines[k])) {
                 modal_needed = *needed;
+                relying = k;
                 break;
             }
         }
-        settle(modal_needed);
+        const std::string word = settle(modal_needed);
         // After a pass copied as it was, the lines read back as they did in
         // the input: no break is needed between the two.
         if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
@@ -508,7 +553,9 @@ void GcodeItemWriter::pass(const Pass& pass) {
         } else {
             restore_path_mode();
         }
-        for (const std::string& line : pass.source_lines) *out_ << line << '\n';
+        for (std::size_t k = 0; k < pass.source_lines.size(); ++k)
+            *out_ << (k == relying && !word.empty() ? with_motion_word(pass.source_lines[k], word) : pass.source_lines[k])
+                  << '\n';
         after_pass_ = after_copy_ = true;
         return;
     }
@@ -547,7 +594,8 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (state.plane != plane) *out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) *out_ << "G91\n";
     const int after = state.motion_after;
-    if (after != mode && (after == 0 || after == 10)) restore_ = after;
+    if (after != mode && (after == 0 || after == 10 || after == 20 || after == 30 || after == 50 || after == 51))
+        restore_ = after;
     after_pass_ = true;
 }
 

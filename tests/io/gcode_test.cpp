@@ -531,6 +531,39 @@ TEST(GcodeWriter, RestoresModalG1ForAFollowingPassCopiedAsItWas) {
     EXPECT_LT((b.passes[1].path.back() - Vec3(21, 20, 0)).norm(), 1e-9);
 }
 
+TEST(GcodeWriter, WritesTheModalArcIntoAFollowingPassCopiedAsItWas) {
+    // Given two passes of G2 arcs meeting at a corner, the second opening
+    // with a line that moves by the modal G2: the first keeps its own lines
+    // (no bare word restores an arc's mode, so it may not be rewritten).
+    const Program adjacent = read("G21 G90\nG0 X0 Y0 Z0\nG2 X10 Y0 R20 F100\nX20 Y0 R20\nX20 Y-10 R20\nM2\n");
+    ASSERT_EQ(adjacent.passes.size(), 2u);
+    ASSERT_TRUE(adjacent.passes[0].keep_reason);
+    EXPECT_NE(adjacent.passes[0].keep_reason->find("line 5"), std::string::npos);
+    // Given such passes with a line between them (the first pass was
+    // written before the second's first line was read), the second copied
+    // as programmed.
+    Program p = read("G21 G90\nG0 X0 Y0 Z0\nG2 X10 Y0 R20 F100\nX20 Y0 R20\nM8\nX20 Y-10 R20\nX10 Y-20 R20\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    ASSERT_FALSE(p.passes[0].keep_reason);
+    ASSERT_EQ(p.passes[1].source_lines.front(), "X20 Y-10 R20");
+    p.passes[1].write_source = true;
+    // Then after the first, written as G1, the copied line carries its G2,
+    // and the output reads back to the same arcs.
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g1, .chord = 0.001});
+    EXPECT_NE(out.find("\nM8\nG2 X20 Y-10 R20\nX10 Y-20 R20\n"), std::string::npos) << out;
+    const Program b = read(out);
+    ASSERT_EQ(b.passes.size(), 2u) << out;
+    ASSERT_EQ(b.passes[1].moves.size(), 2u);
+    EXPECT_EQ(b.passes[1].moves[0].kind, tpsmooth::feed::MoveKind::arc);
+    EXPECT_LT((b.passes[1].path.back() - Vec3(10, -20, 0)).norm(), 1e-9);
+    // After a line number the word comes after it.
+    Program q = read("G21 G90\nG0 X0 Y0 Z0\nG2 X10 Y0 R20 F100\nX20 Y0 R20\nM8\nN7 X20 Y-10 R20\nX10 Y-20 R20\nM2\n");
+    ASSERT_EQ(q.passes.size(), 2u);
+    q.passes[1].write_source = true;
+    const std::string numbered = write(q, WriteOptions{.gcode_style = GcodeStyle::g1, .chord = 0.001});
+    EXPECT_NE(numbered.find("\nN7 G2 X20 Y-10 R20\n"), std::string::npos) << numbered;
+}
+
 TEST(GcodeWriter, ProgramWithoutItemsGetsHeaderFeedAndFooter) {
     Program p;
     p.passes.push_back(Pass{BSpline::line(Vec3(0, 0, 0), Vec3(10, 0, 0))});

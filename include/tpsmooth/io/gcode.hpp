@@ -84,7 +84,8 @@ public:
     void finish();
 
 private:
-    void settle(bool modal_needed);
+    // Writes the held lines; returns the motion word the next line needs written into it (G2, G3, G5, G5.1), if any.
+    std::string settle(bool modal_needed);
     void restore_path_mode();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
@@ -96,7 +97,7 @@ private:
     std::optional<ExpansionBegin> expansion_;  // inside one: written to expanded_ first
     std::ostringstream expanded_;
     bool expansion_rewritten_ = false;
-    std::optional<int> restore_;      // motion mode to restore with a bare G0/G1 if a held line needs it
+    std::optional<int> restore_;      // the input's motion mode (G code x 10) a held line may need written back
     std::vector<std::string> held_;   // lines after the pass, not yet decided
     bool after_pass_ = false;         // only absorbed lines since the last pass
     bool after_copy_ = false;         // the last pass was written as its own lines

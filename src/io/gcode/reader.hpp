@@ -318,6 +318,7 @@ private:
     std::optional<std::string> lead_in_; // what the next run's first line keeps of itself
     bool next_run_cut_ = false;          // the next run starts inside a line
     std::optional<feed::Move> line_move_;  // the motion of the line being read
+    bool line_motion_word_ = false;        // the line being read has a motion word of its own
     feed::PathMode path_mode_ = feed::PathMode::blend;
     double blend_p_ = -1.0;  // G64 P and Q as written (program units); < 0: not given
     double blend_q_ = -1.0;

@@ -446,6 +446,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
     };
     motion_ = mode;
+    line_motion_word_ = motion_word != nullptr;
     const bool start_known = unknown_since_ == std::array<int, 3>{0, 0, 0};
     bool runtime_words = false;
     for (const Word& x : line.words) runtime_words = runtime_words || (x.runtime && x.letter != 'F');

@@ -395,7 +395,13 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         return;
     }
     if (run_.open && !run_.pieces.empty() && run_.last_direction && turns.start) {
-        if (turning_angle_deg(*run_.last_direction, *turns.start) > options_.break_angle_deg) close_run(true);
+        if (turning_angle_deg(*run_.last_direction, *turns.start) > options_.break_angle_deg) {
+            // The line opening the next pass moves by this pass's modal G2,
+            // G3 or G5: copied as it is, it needs this pass's last motion word.
+            if (!line_motion_word_ && motion_ != mode_line)
+                run_.keep_reason = fmt::format("kept: line {} after it relies on its modal {}", line_number_, g_name(motion_));
+            close_run(true);
+        }
     }
     if (!run_.open) {
         run_.open = true;
