@@ -39,6 +39,7 @@
 #include "tpsmooth/io/atomic_file.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/report/html.hpp"
+#include "tpsmooth/smooth/corner_rounding.hpp"
 #include "tpsmooth/smooth/optimal.hpp"
 #include "tpsmooth/smooth/program.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
@@ -63,6 +64,7 @@ struct SmoothArgs {
     std::optional<feed::Machine> machine;  // set when the linuxcnc planner judges the passes
     std::string report;   // --report FILE.html
     std::string svg_dir;  // --svg DIR
+    bool keep_corners = false;  // --keep-corners
 };
 
 nlohmann::json metrics_json(const analysis::PathMetrics& m) {
@@ -270,7 +272,7 @@ void check_not_swallowed(const SmoothArgs& args, const std::vector<PassReport>& 
 // with a bounded window of passes in flight, into the temporary output file.
 std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::ProgramOptions& popts,
                                          report::PassCollector& visual, CopiedMoves& copied,
-                                         smooth::HeldBlends& held) {
+                                         smooth::HeldBlends& held, std::size_t& corners_rounded) {
     const bool visual_wanted = !args.report.empty() || !args.svg_dir.empty();
     std::ifstream in(args.in, std::ios::binary);
     if (!in) throw IoError(args.in, fmt::format("cannot open ({})", std::strerror(errno)));
@@ -292,9 +294,7 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
         // first error for any number of threads.
         smooth::OrderedPipeline pipeline(args.jobs, std::max(16, 2 * args.jobs), budget);
         std::size_t passes = 0;
-        io::read_gcode(
-            in, args.in, read,
-            [&](io::GcodeItem&& item) {
+        const auto smooth_item = [&](io::GcodeItem&& item) {
                 if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
                     pipeline.submit({}, [&writer, text = std::move(v->text)] { writer.verbatim(text); });
                     return;
@@ -307,8 +307,12 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                     pipeline.submit({}, [&writer] { writer.expansion_end(); });
                     return;
                 }
-                const std::size_t index = passes++;
                 auto pass = std::make_shared<io::Pass>(std::move(std::get<io::Pass>(item)));
+                if (pass->corner) {  // an arc made here: written as it is
+                    pipeline.submit({}, [&writer, pass] { writer.pass(*pass); });
+                    return;
+                }
+                const std::size_t index = passes++;
                 auto report = std::make_shared<std::optional<PassReport>>();
                 const std::size_t pass_end_bytes = read_bytes;  // where the pass ends in the file
                 const std::size_t moves = pass->programmed ? pass->programmed->size() : pass->path.size();
@@ -322,12 +326,15 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                     },
                     [&, pass, report, index, pass_end_bytes] {
                         PassReport& r = **report;
+                        if (pass->cut_short && r.program && r.program->unchanged) {
+                            r.program->unchanged = false;  // its lines are replaced by its moves to the arc
+                            r.program->note = "cut short at the corner rounded after it; " + r.program->note;
+                        }
                         if (visual_wanted) add_visual(visual, index, *pass, r, args.options.tolerance);
                         pass->path = r.result.path;
                         pass->write_source = r.copy_source;
                         pass->source_blend = r.program ? r.program->source_blend : std::nullopt;
                         writer.pass(*pass);
-                        held.add(pass->moves);
                         // Written (and collected for the report): only its figures are
                         // kept (a two-point placeholder path).
                         r.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
@@ -335,8 +342,26 @@ std::vector<PassReport> smooth_streaming(const SmoothArgs& args, const smooth::P
                         progress.stream(reports.size(), pass_end_bytes, file_bytes);
                     },
                     moves * bytes_per_move);
+        };
+        // Corners between G1 passes rounded by an arc where the model runs it
+        // faster (a LinuxCNC model judges: G-code to G-code always has one).
+        std::optional<smooth::CornerRounder> corners;
+        if (!args.keep_corners && popts.controller) {
+            corners.emplace(smooth::CornerOptions{.tolerance = args.options.tolerance, .blend = popts.blend,
+                                                  .path_control = popts.path_control, .machine = *popts.controller},
+                            smooth_item);
+        }
+        io::read_gcode(
+            in, args.in, read,
+            [&](io::GcodeItem&& item) {
+                // The blends tried for the program held whole are the input's own moves'.
+                if (const auto* p = std::get_if<io::Pass>(&item)) held.add(p->moves);
+                if (corners) corners->push(std::move(item));
+                else smooth_item(std::move(item));
             },
             [&](std::size_t bytes) { read_bytes = bytes; });
+        if (corners) corners->finish();
+        corners_rounded = corners ? corners->rounded() : 0;
         pipeline.finish();
         check_not_swallowed(args, reports);
         writer.finish();
@@ -453,8 +478,9 @@ int run_smooth(SmoothArgs& args) {
     std::vector<PassReport> reports;
     CopiedMoves copied;
     smooth::HeldBlends held_blends(args.options.tolerance, max_moves_for_one_blend);  // G-code to G-code
+    std::size_t corners_rounded = 0;
     if (gcode_in && gcode_out) {
-        reports = smooth_streaming(args, popts, collector, copied, held_blends);
+        reports = smooth_streaming(args, popts, collector, copied, held_blends, corners_rounded);
     } else {
         InputOptions input = args.input;
         input.read.on_copied = [&copied](std::size_t line, const std::string& why) { copied.add(line, why); };
@@ -493,13 +519,14 @@ int run_smooth(SmoothArgs& args) {
     std::optional<feed::ControllerTime> within_band;  // the input run within R, where its own modes leave R
     bool kept_whole = false;
     bool kept_wrapped = false;  // kept whole, its passes in G64 P Q within R (faster than its own modes)
+    std::size_t lines_before = 0, lines_after = 0;  // lines that move the machine, input and output
     if (args.machine && gcode_out) {
         io::ReadOptions read = args.input.read;
         read.max_pass_moves = 0;
-        const feed::ControllerTime before = program_time(args.in, read, *args.machine);
+        const feed::ControllerTime before = program_time(args.in, read, *args.machine, &lines_before);
         feed::ControllerTime after;
         try {
-            after = program_time(args.out, read, *args.machine);
+            after = program_time(args.out, read, *args.machine, &lines_after);
         } catch (const Error&) {
             // An output tpsmooth cannot read back is not left behind.
             std::error_code ignored;
@@ -552,7 +579,9 @@ int run_smooth(SmoothArgs& args) {
                 out << in.rdbuf();
             });
             a = baseline;
+            lines_after = held_wins ? motion_lines_of(*kept_text, args.in, read) : lines_before;
             kept_whole = true;
+            corners_rounded = 0;
             kept_wrapped = held_wins && own_modes;
             for (PassReport& r : reports) {
                 r.after = r.before;
@@ -569,7 +598,8 @@ int run_smooth(SmoothArgs& args) {
         const auto& [b, a] = *program_times;
         nlohmann::json j{{"before", b.motion}, {"after", a.motion}, {"dwell", b.dwell},
                          {"segments_before", b.segments}, {"segments_after", a.segments},
-                         {"kept_whole", kept_whole}};
+                         {"kept_whole", kept_whole}, {"corners_rounded", corners_rounded},
+                         {"motion_lines_before", lines_before}, {"motion_lines_after", lines_after}};
         if (within_band) j["within_band"] = within_band->motion;
         return j;
     };
@@ -643,6 +673,13 @@ int run_smooth(SmoothArgs& args) {
                                       : "; not faster as a whole: written as it was");
         }
     }
+    if (program_times) {
+        fmt::print("motion lines: {} -> {} ({:.3g} of the input's){}\n", lines_before, lines_after,
+                   lines_before > 0 ? static_cast<double>(lines_after) / static_cast<double>(lines_before) : 1.0,
+                   corners_rounded > 0 ? fmt::format("; {} corner{} rounded by an arc", corners_rounded,
+                                                     corners_rounded == 1 ? "" : "s")
+                                       : "");
+    }
     for (const auto& [why, g] : copied.by_reason) {
         fmt::print("copied as programmed: {} {}, lines {}-{}\n", g.moves, why, g.first_line, g.last_line);
     }
@@ -698,6 +735,9 @@ void register_smooth(CLI::App& app, Action& action) {
         ->check(CLI::Range(0, 1000).description(""))
         ->capture_default_str();
     cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
+    cmd->add_flag("--keep-corners", args->keep_corners,
+                  "G-code: keep the corners between G1 passes for the controller to blend (by default each is "
+                  "rounded by the largest tangent arc within R where the controller runs that faster)");
     cmd->add_option("--report", args->report, "Also write a self-contained HTML report (plots) to this file")
         ->check(in_existing_folder);
     cmd->add_option("--svg", args->svg_dir, "Also write the report's plots as SVG files into this folder")

@@ -1,5 +1,6 @@
 #include "limits_options.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -71,13 +72,43 @@ void add_controller_options(CLI::App& cmd, ControllerOptions& options) {
     options.accel = cmd.get_option_no_throw("--accel");
 }
 
-feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine) {
+namespace {
+
+// Counts the distinct program lines of the moves it is given (dwells and
+// queue stops aside).
+struct MotionLines {
+    std::vector<bool> seen;
+    std::size_t count = 0;
+    void add(const feed::Move& m) {
+        if (m.kind == feed::MoveKind::dwell || m.kind == feed::MoveKind::stop || m.line == 0) return;
+        if (m.line >= seen.size()) seen.resize(std::max(m.line + 1, 2 * seen.size()), false);
+        if (!seen[m.line]) seen[m.line] = true, ++count;
+    }
+};
+
+}  // namespace
+
+feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
+                                  std::size_t* motion_lines) {
     feed::LinuxcncTimer timer(machine);
-    read.on_move = [&timer](const feed::Move& m) { timer.add(m); };
+    MotionLines lines;
+    read.on_move = [&](const feed::Move& m) {
+        timer.add(m);
+        if (motion_lines) lines.add(m);
+    };
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
     io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
+    if (motion_lines) *motion_lines = lines.count;
     return timer.finish();
+}
+
+std::size_t motion_lines_of(std::string_view text, const std::string& path, io::ReadOptions read) {
+    MotionLines lines;
+    read.on_move = [&](const feed::Move& m) { lines.add(m); };
+    std::istringstream in{std::string(text)};
+    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
+    return lines.count;
 }
 
 feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,

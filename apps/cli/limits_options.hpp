@@ -2,7 +2,9 @@
 // The feed planner's flags, shared by every command that plans motion:
 // --feed --accel --jerk (mm, s; the paper's defaults) and --resolution.
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -37,7 +39,11 @@ struct ControllerOptions {
 void add_controller_options(CLI::App& cmd, ControllerOptions& options);
 
 // The model's time of a whole G-code file (streamed: only the planner's segments are held).
-feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine);
+// `motion_lines`: where to put the number of program lines that move the machine.
+feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
+                                  std::size_t* motion_lines = nullptr);
+// The number of lines of a program's text that move the machine.
+std::size_t motion_lines_of(std::string_view text, const std::string& path, io::ReadOptions read);
 // The same of a program's text (`path` names it in errors).
 feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
                                        const feed::Machine& machine);

@@ -13,6 +13,9 @@
 06_ballend_raster_3d.ngc a ball-end finishing raster over the surface
                          z = -2 + 0.8 sin(x/9) cos(y/7): parallel passes along
                          X at 1.5 mm stepover, 0.5 mm G1 steps, small Z steps.
+07_pocket_corners_2d.ngc clearing a 40 x 30 mm pocket from the wall inwards:
+                         seven rectangles 2 mm apart, each wall one G1 move,
+                         square (90 deg) corners, at F6000 (100 mm/s).
 
 The files are committed; rerun this script only to change them. Numbers are
 written with 4 decimals (CAM style); the noise comes from random.Random(5).
@@ -87,6 +90,16 @@ def pocket():
     return header("tpsmooth example 5: pocket finishing pass 50 x 30 mm, 1 mm CAM fillets as 6 chords", lines) + footer()
 
 
+def square_pocket():
+    lines = ["G0 X0 Y0 Z5", "G1 Z-1 F300", "G1 X0 Y0 F6000"]
+    for k in range(7):
+        x0, y0, x1, y1 = 2 * k, 2 * k, 40 - 2 * k, 30 - 2 * k
+        if k > 0:
+            lines.append(f"X{x0} Y{y0}")  # the step inwards, in line with the next wall
+        lines += [f"X{x1} Y{y0}", f"X{x1} Y{y1}", f"X{x0} Y{y1}", f"X{x0} Y{y0 + 2 if k < 6 else y0}"]
+    return header("tpsmooth example 7: clearing a 40 x 30 mm pocket, square corners, 2 mm stepover", lines) + footer()
+
+
 def raster():
     z = lambda x, y: -2 + 0.8 * math.sin(x / 9) * math.cos(y / 7)
     lines = ["G0 X0 Y0 Z5", f"G1 Z{fmt(z(0, 0))} F300"]
@@ -114,7 +127,7 @@ def raster():
 def main():
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent
     for name, lines in (("04_noisy_contour_2d.ngc", noisy_contour()), ("05_pocket_finish_2d.ngc", pocket()),
-                        ("06_ballend_raster_3d.ngc", raster())):
+                        ("06_ballend_raster_3d.ngc", raster()), ("07_pocket_corners_2d.ngc", square_pocket())):
         (out / name).write_text("\n".join(lines) + "\n")
         print(f"{out / name}: {len(lines)} lines")
 

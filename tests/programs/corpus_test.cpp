@@ -158,11 +158,13 @@ TEST_P(Corpus, SmoothedWithinRAndNothingLost) {
     ASSERT_FALSE(dump_out.empty()) << "preview of the output failed";
     const auto seg_in = feed_segments(dump_in);
     const auto seg_out = feed_segments(dump_out);
-    const SegmentGrid grid_in(seg_in, 2 * R), grid_out(seg_out, 2 * R);
+    const SegmentGrid grid_in(seg_in, 2 * R);
     // Sampled R/10 apart, a sample's distance is within R/20 of the
     // distance between samples; 1e-6 mm for the dump's 9 digits.
     EXPECT_LE(largest_distance(seg_out, grid_in, R / 10), R + 1e-6) << "output leaves the band";
-    EXPECT_LE(largest_distance(seg_in, grid_out, R / 10), R + 1e-6) << "input not covered: a pass shrank";
+    // Every point of the input within R of the output, but near a corner
+    // rounded within R (its tip is R / cos(turn/2) from the arc).
+    EXPECT_LE(uncovered_beyond_rounding(seg_in, seg_out, R, R / 10), 1e-6) << "input not covered: a pass shrank";
     if (style == "arcs") {
         // Every arc tpsmooth wrote passes Grbl's radius check (ends' radii
         // within 0.005 mm), so LinuxCNC's too (0.028 mm by default).

@@ -141,7 +141,8 @@ TEST(ProgramSmooth, SameOutputForAnyNumberOfJobs) {
         const std::string a = written(one);
         EXPECT_EQ(written(two), a);
         EXPECT_EQ(written(three), a);
-        if (file.find("01_contour") == std::string::npos) {
+        // Straight walls and arcs alone: nothing to smooth.
+        if (file.find("01_contour") == std::string::npos && file.find("07_pocket") == std::string::npos) {
             EXPECT_NE(a, written(original)) << "smoothing changed nothing: the comparison would be empty";
         }
     }

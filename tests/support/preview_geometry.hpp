@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -200,6 +201,55 @@ inline double largest_distance(const std::vector<Segment>& from, const SegmentGr
         const double len = (s.b - s.a).norm();
         const int n = std::max(1, static_cast<int>(std::ceil(len / spacing)));
         for (int k = 0; k <= n; ++k) worst = std::max(worst, to.distance(s.a + (s.b - s.a) * (static_cast<double>(k) / n)));
+    }
+    return worst;
+}
+
+// The largest distance from `from` (sampled `spacing` apart) to `to` beyond
+// what R allows, where a corner of `from` (a joint turning by more than
+// `min_turn`) may have been rounded within R: the arc tangent to both legs
+// within R of them leaves the corner's tip R / cos(turn/2) away, and points
+// of the legs within R tan(turn/2) / (1 - cos(turn/2)) of the tip less.
+// 0 when every point is covered so.
+inline double uncovered_beyond_rounding(const std::vector<Segment>& from, const std::vector<Segment>& to, double R,
+                                        double spacing, double min_turn_deg = 30.0) {
+    struct Tip {
+        Vec3 at;
+        double reach;    // how far along the legs the rounding goes
+        double allowed;  // the distance allowed at the tip
+    };
+    std::vector<Tip> tips;
+    for (std::size_t i = 0; i + 1 < from.size(); ++i) {
+        const Segment& a = from[i];
+        const Segment& b = from[i + 1];
+        if ((a.b - b.a).norm() > 1e-9) continue;
+        const Vec3 da = a.b - a.a, db = b.b - b.a;
+        if (da.norm() == 0.0 || db.norm() == 0.0) continue;
+        const double turn = std::acos(std::clamp(da.normalized().dot(db.normalized()), -1.0, 1.0));
+        if (turn * 180.0 / std::numbers::pi <= min_turn_deg) continue;
+        const double c = std::cos(turn / 2.0);
+        tips.push_back({a.b, R * std::tan(turn / 2.0) / (1.0 - c) + 1e-6, R / c});
+    }
+    const SegmentGrid near(to, 2 * R);
+    std::optional<SegmentGrid> far;
+    double worst = 0.0;
+    for (const Segment& s : from) {
+        const double len = (s.b - s.a).norm();
+        const int n = std::max(1, static_cast<int>(std::ceil(len / spacing)));
+        for (int k = 0; k <= n; ++k) {
+            const Vec3 p = s.a + (s.b - s.a) * (static_cast<double>(k) / n);
+            double d = near.distance(p);
+            if (d <= R) continue;
+            double allowed = R;
+            double widest = 0.0;
+            for (const Tip& t : tips) {
+                if ((p - t.at).norm() <= t.reach) allowed = std::max(allowed, t.allowed);
+                widest = std::max(widest, t.allowed);
+            }
+            if (!far) far.emplace(to, std::max(2 * R, widest));
+            d = std::min(d, far->distance(p));
+            worst = std::max(worst, d - allowed);
+        }
     }
     return worst;
 }

@@ -20,7 +20,7 @@ struct GcodeState {
     bool inch = false;         // G20 active (coordinates in the file are inches)
     bool incremental = false;  // G91 active
     int plane = 170;           // G17 (170), G18 (180) or G19 (190) active: G5 needs G17
-    int motion_after = 1;      // motion mode the source had after the pass (0, 1, 2, 3, 5...)
+    int motion_after = 1;      // motion mode the source had after the pass, G code x 10 (0, 10, 20, 30, 50...)
     std::optional<double> feed;  // F in force, in program units per minute
     Vec3 start_position = Vec3::Zero();  // absolute position before the pass, mm
     bool feed_word_in_pass = false;  // the pass's first move carried an F word
@@ -75,6 +75,13 @@ struct Pass {
     // lines with (G64 P Q around them), where the program's own mode would
     // take them out of the band or runs slower; std::nullopt: its own mode.
     std::optional<feed::BlendTolerance> source_blend;
+    // Made by tpsmooth, not read: the arcs that round the corner between the
+    // passes around it (smooth/corner_rounding.hpp), written as its
+    // source_lines and never smoothed.
+    bool corner = false;
+    // Its last leg was cut short for such an arc after it: its own lines no
+    // longer all run as they did, even when it is kept.
+    bool cut_short = false;
 };
 
 // A line outside the passes (header, comments, tool changes, rapids, ...),
