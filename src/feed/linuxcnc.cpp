@@ -173,7 +173,12 @@ private:
         // Tangent blend arc (blendmath.c, blendComputeParameters).
         const double theta = std::acos(-cos_turn) / 2.0;  // half the angle between the segments
         const double phi = std::numbers::pi - 2.0 * theta;
-        const double a_max = std::min(p.acc, c.acc);
+        // A blend arc is an arc: the in-plane axes' limit binds it as it binds
+        // the program's arcs (120 chords on a 200 mm radius braking along their
+        // blends: 0.476 s on LinuxCNC, 0.471 s at the lines' own limits).
+        const Vec3 normal = p.t1.cross(c.t0);
+        const double a_max = std::min({p.acc, c.acc, normal.norm() > 1e-12 ? in_plane(normal.normalized(), m_.axis_acceleration)
+                                                                           : m_.axis_acceleration.minCoeff()});
         const double a_n = normal_ratio * a_max;
         std::optional<Segment> arc;
         const double tol_p = p.p > 0 ? p.p : 0.25 * p.nominal;

@@ -240,8 +240,12 @@ TEST(LinuxcncModel, PerAxisLimitsBindDiagonals) {
     m.max_velocity = 120;
     const std::vector<Move> diag{line({0, 0, 0}, {100, 100, 0}, 1000.0, PathMode::exact_stop)};
     const double L = 100 * std::sqrt(2.0);
-    // The axes would allow 4000 sqrt(2) mm/s^2 along it; [TRAJ]'s 4000 binds.
-    EXPECT_NEAR(linuxcnc_time(diag, m).motion, trapezoid(L, 120, 4000, 4000), 1e-9);
+    // The axes allow 4000 sqrt(2) mm/s^2 along it, and LinuxCNC 2.9 takes
+    // that: [TRAJ]'s acceleration does not bind a line (on its simulator a
+    // 30 mm line at 45 degrees in G64, the last segment at half its limit,
+    // accelerated at 2828 mm/s^2 and ran 0.206 s).
+    const double a = 4000 * std::sqrt(2.0);
+    EXPECT_NEAR(linuxcnc_time(diag, m).motion, trapezoid(L, 120, a, a), 1e-9);
     const std::vector<Move> along_x{line({0, 0, 0}, {100, 0, 0}, 1000.0, PathMode::exact_stop)};
     EXPECT_NEAR(linuxcnc_time(along_x, m).motion, trapezoid(100, 100, 4000, 4000), 1e-9);
 }
