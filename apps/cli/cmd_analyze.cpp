@@ -52,7 +52,7 @@ int run_analyze(const AnalyzeArgs& args) {
     const bool gcode_in = io::format_for(args.file, args.input.format) == io::Format::gcode;
     const bool controller = args.controller.linuxcnc(gcode_in);
     if (controller && !gcode_in)
-        throw Error("error: --planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
+        throw InvalidArgument("--planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
     const feed::Machine machine = controller ? args.controller.machine(args.limits) : feed::Machine{};
     InputOptions input = args.input;
     std::optional<feed::LinuxcncTimer> timer;

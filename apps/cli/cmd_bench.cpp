@@ -61,7 +61,7 @@ int run_bench(const BenchArgs& args) {
         const analysis::PathMetrics original = analysis::measure(c.path, args.metrics);
         for (const std::string& method_text : args.methods) {
             const auto method = smooth::method_from_name(method_text);
-            if (!method) throw Error(fmt::format("error: --methods {}, expected paper or optimal", method_text));
+            if (!method) throw InvalidArgument(fmt::format("--methods {}, expected paper or optimal", method_text));
             Row o;
             o.title = c.title;
             o.method = method_text;

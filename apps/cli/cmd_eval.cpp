@@ -24,8 +24,8 @@ struct EvalArgs {
 int run_eval(const EvalArgs& args) {
     const io::Program program = load(args.file, args.input);
     if (args.pass < 1 || args.pass > program.passes.size())
-        throw Error(fmt::format("{}: error: --pass {}, expected a pass from 1 to {}", args.file, args.pass,
-                                program.passes.size()));
+        throw InvalidArgument(args.file, fmt::format("--pass {}, expected a pass from 1 to {}", args.pass,
+                                                     program.passes.size()));
     const BSpline& s = program.passes[args.pass - 1].path;
     std::vector<double> ts = args.at;
     if (args.samples > 0) {
@@ -37,8 +37,8 @@ int run_eval(const EvalArgs& args) {
     }
     for (double t : ts)
         if (!(t >= s.t_min() && t <= s.t_max()))
-            throw Error(fmt::format("{}: error: --at {}, expected parameters in [{}, {}]", args.file, t, s.t_min(),
-                                    s.t_max()));
+            throw InvalidArgument(args.file, fmt::format("--at {}, expected parameters in [{}, {}]", t, s.t_min(),
+                                                         s.t_max()));
     const bool three = s.dimension() == 3;
     std::string out = three ? "t,x,y,z,dx,dy,dz,ddx,ddy,ddz,curvature\n" : "t,x,y,dx,dy,ddx,ddy,curvature\n";
     for (double t : ts) {

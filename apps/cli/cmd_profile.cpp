@@ -56,8 +56,8 @@ int run_profile(const ProfileArgs& args) {
     feed::validate(args.limits);
     const io::Program program = load(args.file, args.input);
     if (args.pass > program.passes.size())
-        throw Error(fmt::format("{}: error: --pass {}, expected a pass from 1 to {}", args.file, args.pass,
-                                program.passes.size()));
+        throw InvalidArgument(args.file, fmt::format("--pass {}, expected a pass from 1 to {}", args.pass,
+                                                     program.passes.size()));
     if (args.out.empty() || args.out == "-") {
         write_profile(std::cout, program, args);
     } else {

@@ -207,9 +207,7 @@ PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::P
         try {
             return smooth::smooth_pass(pass, popts);
         } catch (const Unsupported& e) {
-            std::string msg = e.what();
-            if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-            throw smooth::PassUnsupported(index, msg);
+            throw smooth::PassUnsupported(index, e.what());
         }
     }();
     analysis::PathMetrics before = analysis::measure(pass.path, args.metrics);
@@ -230,9 +228,7 @@ PassReport process_pass(const io::Pass& pass, std::size_t index, const smooth::P
 [[noreturn]] void rethrow_with_line(const SmoothArgs& args, const smooth::PassUnsupported& e, std::size_t source_line) {
     const std::string where = source_line ? fmt::format("{}:{}:1", args.in, source_line)
                                           : fmt::format("{}: pass {}", args.in, e.pass() + 1);
-    std::string msg = e.what();
-    if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-    throw Error(fmt::format("{}: error: {}", where, msg));
+    throw Unsupported(where, e.what());
 }
 
 void add_visual(report::PassCollector& visual, std::size_t i, const io::Pass& pass, const PassReport& report,
@@ -261,9 +257,9 @@ void check_not_swallowed(const SmoothArgs& args, const std::vector<PassReport>& 
         if (!r.program || !r.program->swallowed) return;
         if (!largest || r.before.length > largest->before.length) largest = &r;
     }
-    throw Error(fmt::format("{}: error: tolerance R = {} mm swallows every pass (the longest, lines {}-{}, is {:.6g} "
-                            "mm long), expected R well under a quarter of a pass's extent (-R is in mm)", args.in, args.options.tolerance, largest->first_line, largest->last_line,
-                            largest->before.length));
+    throw InvalidArgument(args.in, fmt::format("tolerance R = {} mm swallows every pass (the longest, lines {}-{}, is {:.6g} "
+                                               "mm long), expected R well under a quarter of a pass's extent (-R is in mm)", args.options.tolerance, largest->first_line, largest->last_line,
+                                               largest->before.length));
 }
 
 // G-code to G-code: the file is read, smoothed and written pass by pass,
@@ -398,7 +394,7 @@ int run_smooth(SmoothArgs& args) {
     const bool gcode_in = in_format == io::Format::gcode;
     if (args.method.empty()) args.method = gcode_in ? "optimal" : "paper";
     const auto method = smooth::method_from_name(args.method);
-    if (!method) throw Error(fmt::format("error: --method {}, expected paper or optimal", args.method));
+    if (!method) throw InvalidArgument(fmt::format("--method {}, expected paper or optimal", args.method));
     if (args.fix_ends) args.options.fix_ends = true;
     if (args.free_ends) args.options.fix_ends = false;
     // Outside G-code, each method keeps its own default for the ends.
@@ -440,7 +436,7 @@ int run_smooth(SmoothArgs& args) {
     }
     const bool controller = args.controller.linuxcnc(gcode_in);
     if (controller && !gcode_in)
-        throw Error("error: --planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
+        throw InvalidArgument("--planner linuxcnc times G-code programs, expected a G-code input (or --planner scurve)");
     if (controller) args.machine = args.controller.machine(args.metrics.limits);
     if (gcode_in && gcode_out) {
         popts.controller = args.machine;

@@ -111,9 +111,8 @@ int main(int argc, char** argv) {
         return action ? action() : 0;
     } catch (const tpsmooth::Error& e) {
         std::fflush(stdout);
-        // Messages without a file location ("error: ...") name the program.
-        const std::string what = e.what();
-        fmt::print(stderr, "{}{}\n", what.rfind("error: ", 0) == 0 ? "tpsmooth: " : "", what);
+        // "FILE:LINE:COL: error: ..." or "PATH: error: ..."; without a place, the program's name.
+        fmt::print(stderr, "{}: error: {}\n", e.where().empty() ? "tpsmooth" : e.where(), e.what());
         return exit_bad_input;
     } catch (const std::bad_alloc&) {
         fmt::print(stderr, "tpsmooth: error: out of memory\n");

@@ -50,9 +50,9 @@ void OutputOptions::settle_style(const std::string& path) {
     if (io::format_for(path, format, "--to") != io::Format::gcode || linuxcnc_output(path)) return;
     const io::GcodeStyle s = write.gcode_style;
     if (s == io::GcodeStyle::g5 || s == io::GcodeStyle::g5_2) {
-        throw Error(fmt::format("error: --gcode-style {} writes G5 curves, which a {} controller cannot run (Grbl, "
-                                "Fanuc, Haas and Mach3 have none), expected g1 or arcs (or --controller linuxcnc)",
-                                s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
+        throw InvalidArgument(fmt::format("--gcode-style {} writes G5 curves, which a {} controller cannot run (Grbl, "
+                                          "Fanuc, Haas and Mach3 have none), expected g1 or arcs (or --controller linuxcnc)",
+                                          s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
     }
     if (s == io::GcodeStyle::automatic) write.gcode_style = io::GcodeStyle::arcs;
 }
@@ -61,9 +61,8 @@ void check_not_overwriting_input(const std::string& in, const std::string& out, 
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!in_place && fs::exists(out, ec) && fs::equivalent(in, out, ec))
-        throw Error(fmt::format("{}: error: the output is the input file, expected another output file "
-                                "(or --in-place to replace it)",
-                                out));
+        throw InvalidArgument(out, "the output is the input file, expected another output file (or --in-place to "
+                              "replace it)");
 }
 
 void save(const std::string& path, const io::Program& program, const OutputOptions& options) {

@@ -59,20 +59,20 @@ double distance_bound(const Arc& arc, const Vec3& p, double expected_fraction) {
 
 void validate(const Arc& arc, double tolerance, int dimension) {
     if (!(arc.radius > 0.0) || !std::isfinite(arc.radius))
-        throw InvalidSpline(fmt::format("arc radius {}, expected a finite radius > 0", arc.radius));
+        throw InvalidArgument(fmt::format("arc radius {}, expected a finite radius > 0", arc.radius));
     if (!std::isfinite(arc.sweep) || arc.sweep == 0.0)
-        throw InvalidSpline(fmt::format("arc sweep {} rad, expected a finite non-zero sweep", arc.sweep));
+        throw InvalidArgument(fmt::format("arc sweep {} rad, expected a finite non-zero sweep", arc.sweep));
     if (!std::isfinite(arc.start_angle) || !arc.center.allFinite() || !std::isfinite(arc.z_start) ||
         !std::isfinite(arc.z_end))
-        throw InvalidSpline("arc centre, start angle or z is not finite, expected finite values");
+        throw InvalidArgument("arc centre, start angle or z is not finite, expected finite values");
     if (!(tolerance > 0.0) || !std::isfinite(tolerance))
-        throw InvalidSpline(fmt::format("arc tolerance {}, expected a finite tolerance > 0", tolerance));
+        throw InvalidArgument(fmt::format("arc tolerance {}, expected a finite tolerance > 0", tolerance));
     if (dimension == 2 && (arc.z_start != 0.0 || arc.z_end != 0.0))
-        throw InvalidSpline(fmt::format("helical arc (z {} to {}) in a 2-D path, expected z = 0", arc.z_start,
-                                        arc.z_end));
+        throw InvalidArgument(fmt::format("helical arc (z {} to {}) in a 2-D path, expected z = 0", arc.z_start,
+                                          arc.z_end));
     const double length = std::hypot(arc.radius * arc.sweep, arc.z_end - arc.z_start);
     if (length < tol::same_point)
-        throw InvalidSpline(fmt::format("arc length {} mm, expected at least {} mm", length, tol::same_point));
+        throw InvalidArgument(fmt::format("arc length {} mm, expected at least {} mm", length, tol::same_point));
 }
 
 std::string too_many_pieces(const Arc& arc, double tolerance, const std::string& count) {
@@ -110,9 +110,9 @@ BSpline arc_to_cubic(const Arc& arc, double tolerance, int dimension) {
         // proportional to the fraction of the sweep at every knot.
         BSpline s = interpolate_cubic(points, dimension, ends);
         if (s.size() != static_cast<std::size_t>(spans) + 3)
-            throw InvalidSpline(fmt::format("arc of {} mm split into {} pieces has repeated points, expected "
-                                            "pieces longer than {} mm",
-                                            arc.radius * std::abs(arc.sweep), spans, tol::same_point));
+            throw InvalidArgument(fmt::format("arc of {} mm split into {} pieces has repeated points, expected "
+                                              "pieces longer than {} mm",
+                                              arc.radius * std::abs(arc.sweep), spans, tol::same_point));
         // Error check: sample each span densely and bound the distance to the
         // true arc (distance_bound); require the sampled maximum to stay
         // within half the tolerance, the margin for the unsampled bump.

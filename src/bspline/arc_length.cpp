@@ -82,8 +82,8 @@ struct Hodograph {
 
 void check_range(const BSpline& s, double a, double b) {
     if (!(a <= b) || a < s.t_min() || b > s.t_max())
-        throw InvalidSpline(fmt::format("arc length range [{}, {}], expected t_min {} <= a <= b <= t_max {}", a, b,
-                                        s.t_min(), s.t_max()));
+        throw InvalidArgument(fmt::format("arc length range [{}, {}], expected t_min {} <= a <= b <= t_max {}", a, b,
+                                          s.t_min(), s.t_max()));
 }
 
 }  // namespace

@@ -143,11 +143,11 @@ BSpline BSpline::derivative() const {
 BSpline BSpline::insert_knot(double u, int times) const {
     if (times <= 0) return *this;
     if (!(u > t_min() && u < t_max()))
-        throw InvalidSpline(fmt::format("knot insertion at {}, expected a value strictly inside ({}, {})",
-                                        u, t_min(), t_max()));
+        throw InvalidArgument(fmt::format("knot insertion at {}, expected a value strictly inside ({}, {})",
+                                          u, t_min(), t_max()));
     const int s = multiplicity(knots_, u);
     if (s + times > degree_)
-        throw InvalidSpline(fmt::format(
+        throw InvalidArgument(fmt::format(
             "inserting knot {} {} times onto multiplicity {}, expected a resulting multiplicity <= degree {}",
             u, times, s, degree_));
     // NURBS Book algorithm A5.1 (Boehm).
@@ -192,11 +192,11 @@ std::pair<BSpline, BSpline> BSpline::split_at(double u) const {
 std::vector<BSpline> BSpline::split_at_each(std::span<const double> cuts) const {
     for (std::size_t j = 0; j < cuts.size(); ++j) {
         if (!(cuts[j] > t_min() && cuts[j] < t_max()))
-            throw InvalidSpline(fmt::format("split at {}, expected a value strictly inside ({}, {})", cuts[j],
-                                            t_min(), t_max()));
+            throw InvalidArgument(fmt::format("split at {}, expected a value strictly inside ({}, {})", cuts[j],
+                                              t_min(), t_max()));
         if (j > 0 && !(cuts[j] > cuts[j - 1]))
-            throw InvalidSpline(fmt::format("split {} at {} <= split {} at {}, expected increasing parameters", j,
-                                            cuts[j], j - 1, cuts[j - 1]));
+            throw InvalidArgument(fmt::format("split {} at {} <= split {} at {}, expected increasing parameters", j,
+                                              cuts[j], j - 1, cuts[j - 1]));
     }
     std::vector<double> extra;
     for (const double u : cuts)
@@ -239,11 +239,11 @@ BSpline BSpline::refine(std::span<const double> extra) const {
     if (extra.empty()) return *this;
     for (std::size_t j = 0; j < extra.size(); ++j) {
         if (!(extra[j] > t_min() && extra[j] < t_max()))
-            throw InvalidSpline(fmt::format("refinement knot {} ({}), expected a value strictly inside ({}, {})",
-                                            j, extra[j], t_min(), t_max()));
+            throw InvalidArgument(fmt::format("refinement knot {} ({}), expected a value strictly inside ({}, {})",
+                                              j, extra[j], t_min(), t_max()));
         if (j > 0 && extra[j] < extra[j - 1])
-            throw InvalidSpline(fmt::format("refinement knot {} ({}) < knot {} ({}), expected sorted knots",
-                                            j, extra[j], j - 1, extra[j - 1]));
+            throw InvalidArgument(fmt::format("refinement knot {} ({}) < knot {} ({}), expected sorted knots",
+                                              j, extra[j], j - 1, extra[j - 1]));
     }
     // NURBS Book algorithm A5.4: linear in the number of control points + knots.
     const int p = degree_;
@@ -339,7 +339,7 @@ std::vector<Bezier> BSpline::to_bezier() const {
 }
 
 BSpline from_bezier(std::span<const Bezier> segments, int dimension) {
-    if (segments.empty()) throw InvalidSpline("no Bezier segments, expected at least one");
+    if (segments.empty()) throw InvalidArgument("no Bezier segments, expected at least one");
     const int q = segments.front().degree();
     std::vector<double> interior;
     std::vector<Vec3> pts;
@@ -358,7 +358,7 @@ BSpline from_bezier(std::span<const Bezier> segments, int dimension) {
 BSpline BSpline::elevate_degree(int times) const {
     if (times <= 0) return *this;
     if (degree_ + times > max_degree)
-        throw InvalidSpline(fmt::format("degree elevation to {}, expected at most {}", degree_ + times, max_degree));
+        throw InvalidArgument(fmt::format("degree elevation to {}, expected at most {}", degree_ + times, max_degree));
     auto segs = to_bezier();
     for (Bezier& b : segs)
         for (int t = 0; t < times; ++t) b = b.elevated();
@@ -389,7 +389,7 @@ BSpline BSpline::with_control_points(std::vector<Vec3> points) const {
 
 BSpline BSpline::reparameterized(double t0, double t1) const {
     if (!(t1 > t0))
-        throw InvalidSpline(fmt::format("parameter range [{}, {}], expected t1 > t0", t0, t1));
+        throw InvalidArgument(fmt::format("parameter range [{}, {}], expected t1 > t0", t0, t1));
     const double a = t_min();
     const double scale = (t1 - t0) / (t_max() - a);
     std::vector<double> u = knots_;
@@ -408,7 +408,7 @@ BSpline BSpline::with_dimension(int dimension) const {
 }
 
 BSpline concatenate(std::span<const BSpline> pieces) {
-    if (pieces.empty()) throw InvalidSpline("nothing to concatenate, expected at least one spline");
+    if (pieces.empty()) throw InvalidArgument("nothing to concatenate, expected at least one spline");
     int q = 0;
     int dim = 2;
     for (const BSpline& s : pieces) {

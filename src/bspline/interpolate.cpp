@@ -87,7 +87,7 @@ void solve_tridiagonal(std::vector<double>& dl, std::vector<double>& d, std::vec
     for (std::size_t i = 0; i + 1 < m; ++i) {
         if (std::abs(d[i]) >= std::abs(dl[i])) {
             if (d[i] == 0.0)
-                throw InvalidSpline(fmt::format("interpolation system singular at row {}, expected distinct parameters", i));
+                throw SolverFailure(fmt::format("interpolation system singular at row {}, expected distinct parameters", i));
             const double fact = dl[i] / d[i];
             d[i + 1] -= fact * du[i];
             b[i + 1] -= fact * b[i];
@@ -110,7 +110,7 @@ void solve_tridiagonal(std::vector<double>& dl, std::vector<double>& d, std::vec
         }
     }
     if (d[m - 1] == 0.0)
-        throw InvalidSpline(fmt::format("interpolation system singular at row {}, expected distinct parameters", m - 1));
+        throw SolverFailure(fmt::format("interpolation system singular at row {}, expected distinct parameters", m - 1));
     b[m - 1] /= d[m - 1];
     if (m >= 2) b[m - 2] = (b[m - 2] - du[m - 2] * b[m - 1]) / d[m - 2];
     for (std::size_t i = m - 2; i-- > 0;) b[i] = (b[i] - du[i] * b[i + 1] - dl[i] * b[i + 2]) / d[i];
@@ -118,32 +118,32 @@ void solve_tridiagonal(std::vector<double>& dl, std::vector<double>& d, std::vec
 
 void check_dimension(std::span<const Vec3> points, int dimension) {
     if (dimension != 2 && dimension != 3)
-        throw InvalidSpline(fmt::format("dimension {}, expected 2 or 3", dimension));
+        throw InvalidArgument(fmt::format("dimension {}, expected 2 or 3", dimension));
     if (dimension == 2) {
         for (std::size_t i = 0; i < points.size(); ++i)
             if (points[i].z() != 0.0)
-                throw InvalidSpline(fmt::format("point {} has z = {} in a 2-D point list, expected z = 0", i,
-                                                points[i].z()));
+                throw InvalidArgument(fmt::format("point {} has z = {} in a 2-D point list, expected z = 0", i,
+                                                  points[i].z()));
     }
     for (std::size_t i = 0; i < points.size(); ++i)
         if (!points[i].allFinite())
-            throw InvalidSpline(fmt::format("point {} is not finite, expected finite coordinates", i));
+            throw InvalidArgument(fmt::format("point {} is not finite, expected finite coordinates", i));
 }
 
 std::vector<Vec3> distinct_points(std::span<const Vec3> points, int dimension, const char* what) {
     check_dimension(points, dimension);
     std::vector<Vec3> q = without_repeated_points(points);
     if (q.size() < 2)
-        throw InvalidSpline(fmt::format("{} through {} distinct point(s) ({} given), expected at least 2", what,
-                                        q.size(), points.size()));
+        throw InvalidArgument(fmt::format("{} through {} distinct point(s) ({} given), expected at least 2", what,
+                                          q.size(), points.size()));
     return q;
 }
 
 Vec3 unit(const Vec3& v, const char* which) {
     const double n = v.norm();
     if (!(n > 0.0) || !std::isfinite(n))
-        throw InvalidSpline(fmt::format("{} tangent ({}, {}, {}) has no direction, expected a non-zero finite vector",
-                                        which, v.x(), v.y(), v.z()));
+        throw InvalidArgument(fmt::format("{} tangent ({}, {}, {}) has no direction, expected a non-zero finite vector",
+                                          which, v.x(), v.y(), v.z()));
     return v / n;
 }
 

@@ -129,7 +129,7 @@ private:
 
 ArcLengthCurvature arc_length_curvature(const BSpline& s, int pieces) {
     if (pieces < 1)
-        throw Error(fmt::format("error: arc-length curvature pieces per span {}, expected at least 1", pieces));
+        throw InvalidArgument(fmt::format("arc-length curvature pieces per span {}, expected at least 1", pieces));
     Integrals total;
     const double n = static_cast<double>(pieces);
     const bool planar = s.is_planar();

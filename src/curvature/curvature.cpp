@@ -111,7 +111,7 @@ struct SpanCurve {
 
 void check_precision(int precision) {
     if (precision < 1)
-        throw Error(fmt::format("error: curvature precision {}, expected at least 1 sample per span", precision));
+        throw InvalidArgument(fmt::format("curvature precision {}, expected at least 1 sample per span", precision));
 }
 
 }  // namespace

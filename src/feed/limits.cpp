@@ -11,7 +11,7 @@ namespace tpsmooth::feed {
 void validate(const FeedLimits& limits) {
     auto check = [](const char* name, double value, const char* unit) {
         if (!(value > 0.0) || !std::isfinite(value))
-            throw Error(fmt::format("error: {} limit {} {}, expected a positive finite number", name, value, unit));
+            throw InvalidArgument(fmt::format("{} limit {} {}, expected a positive finite number", name, value, unit));
     };
     check("feed", limits.feed, "mm/s");
     check("acceleration", limits.accel, "mm/s^2");

@@ -423,7 +423,7 @@ void validate(const Machine& m) {
     if (!ok(m.max_velocity) || !ok(m.max_acceleration) || !ok(m.servo_period) || m.lookahead < 1 ||
         !ok(m.axis_velocity.minCoeff()) || !ok(m.axis_acceleration.minCoeff()) ||
         !std::isfinite(m.axis_velocity.maxCoeff()) || !std::isfinite(m.axis_acceleration.maxCoeff()))
-        throw Error("error: machine limits must be positive and finite (velocities, accelerations, servo period)");
+        throw InvalidArgument("machine limits must be positive and finite (velocities, accelerations, servo period)");
 }
 
 struct LinuxcncTimer::State {

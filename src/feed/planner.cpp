@@ -40,14 +40,14 @@ double Plan::speed_at(double s) const {
 }
 
 std::vector<ProfileSample> Plan::sample(double dt) const {
-    if (!(dt > 0.0) || !std::isfinite(dt)) throw Error(fmt::format("error: sampling period {} s, expected a positive finite number", dt));
+    if (!(dt > 0.0) || !std::isfinite(dt)) throw InvalidArgument(fmt::format("sampling period {} s, expected a positive finite number", dt));
     std::vector<ProfileSample> out;
     const double total = time();
     const double count = std::floor(total / dt);
     if (!(count + 2.0 <= max_profile_samples))
-        throw Error(fmt::format("error: sampling period {} s over {:.6g} s of motion gives {:.3g} samples, expected "
-                                "at most {:.0e} (a longer period)",
-                                dt, total, count + 2.0, max_profile_samples));
+        throw InvalidArgument(fmt::format("sampling period {} s over {:.6g} s of motion gives {:.3g} samples, expected "
+                                          "at most {:.0e} (a longer period)",
+                                          dt, total, count + 2.0, max_profile_samples));
     const auto steps = static_cast<std::size_t>(count);
     out.reserve(steps + 2);
     std::size_t k = 0;

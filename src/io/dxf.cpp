@@ -466,10 +466,7 @@ bool clamp_in_place(int degree, std::vector<double>& knots, std::vector<Vec3>& p
 }
 
 std::string spline_message(const std::string& type, const Error& e) {
-    std::string_view what = e.what();
-    for (const std::string_view prefix : {std::string_view("error: "), std::string_view("invalid spline: ")})
-        if (what.substr(0, prefix.size()) == prefix) what.remove_prefix(prefix.size());
-    return fmt::format("invalid {}: {}", type, what);
+    return fmt::format("invalid {}: {}", type, e.what());
 }
 
 class Builder {
@@ -552,9 +549,9 @@ public:
                 fail(file_, e.line,
                      fmt::format("{} with fewer than two distinct vertices, expected a path", e.type));
             add(e.line, end_line, transformed(concatenate(pieces), m));
-        } catch (const InvalidSpline& err) {
-            fail(file_, e.line, spline_message(std::string(e.type), err));
-        } catch (const Unsupported& err) {  // an arc too large for its pieces
+        } catch (const ParseError&) {
+            throw;
+        } catch (const Error& err) {  // a bad spline or arc, or an arc too large for its pieces
             fail(file_, e.line, spline_message(std::string(e.type), err));
         }
     }
@@ -604,7 +601,7 @@ public:
                 const BSpline ocs = arc_to_cubic(a, tol::arc_to_cubic, 3);
                 return normal == Vec3::UnitZ() ? ocs.with_dimension(dimension_of(ocs.control_points()))
                                                : transformed(ocs, ocs_to_wcs(normal));
-            } catch (const Error& err) {  // InvalidSpline, or Unsupported: too many pieces
+            } catch (const Error& err) {  // a bad arc, or one too large for its pieces
                 fail(file_, e.line, spline_message(std::string(e.type), err));
             }
         }();
@@ -648,7 +645,9 @@ public:
             }
             BSpline joined = concatenate(pieces);
             add(chain_line_, chain_end_line_, joined.with_dimension(dimension_of(joined.control_points())));
-        } catch (const InvalidSpline& err) {
+        } catch (const ParseError&) {
+            throw;
+        } catch (const Error& err) {  // a bad spline, or an interpolation that fails
             fail(file_, chain_line_, spline_message(arcs ? "LINE and ARC chain" : "LINE chain", err));
         }
     }
@@ -814,10 +813,10 @@ Program read_dxf_text(std::string_view text_view, const std::string& path, const
     }
     if (n_spline != splines.size() || n_polyline != polylines.size() || n_line != lines.size() ||
         n_arc != arcs.size())
-        throw Error(fmt::format(
-            "{}: error: internal: dxflib reported {} SPLINE, {} POLYLINE, {} LINE and {} ARC/CIRCLE entities where "
+        throw Error(path, fmt::format(
+            "internal: dxflib reported {} SPLINE, {} POLYLINE, {} LINE and {} ARC/CIRCLE entities where "
             "the scan found {}, {}, {} and {}",
-            path, n_spline, n_polyline, n_line, n_arc, splines.size(), polylines.size(), lines.size(), arcs.size()));
+            n_spline, n_polyline, n_line, n_arc, splines.size(), polylines.size(), lines.size(), arcs.size()));
 
     Builder builder(path, s, scale);
     std::size_t i_spline = 0, i_polyline = 0, i_line = 0, i_arc = 0;

@@ -29,14 +29,13 @@ Format format_for(const std::string& path, const std::optional<std::string>& ove
                   std::string_view override_option) {
     if (override_name) {
         if (auto f = format_from_name(*override_name)) return *f;
-        throw Error(fmt::format("error: unknown format '{}', expected json, csv, gcode or dxf", *override_name));
+        throw InvalidArgument(fmt::format("unknown format '{}', expected json, csv, gcode or dxf", *override_name));
     }
     const std::string ext = std::filesystem::path(path).extension().string();
     if (auto f = format_from_name(ext)) return *f;
-    throw Error(fmt::format(
-        "{}: error: cannot tell the format from the extension '{}', expected .json, .csv, .ngc, .nc, .gcode, "
-        ".tap or .dxf (or {})",
-        path, ext, override_option));
+    throw InvalidArgument(path, fmt::format("cannot tell the format from the extension '{}', expected .json, .csv, "
+                                            ".ngc, .nc, .gcode, .tap or .dxf (or {})",
+                                            ext, override_option));
 }
 
 std::string format_name(Format f) {
@@ -56,7 +55,7 @@ Program read_program(const std::string& path, Format format, const ReadOptions& 
         case Format::gcode: return read_gcode(read_file(path), path, options);
         case Format::dxf: return read_dxf(path, options);
     }
-    throw Error("error: unknown format");
+    throw InvalidArgument("unknown format");
 }
 
 void write_program(const std::string& path, const Program& program, Format format, const WriteOptions& options) {

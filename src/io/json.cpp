@@ -178,10 +178,7 @@ private:
         try {
             return BSpline(degree, std::move(knots), std::move(points), static_cast<int>(dim));
         } catch (const InvalidSpline& e) {
-            std::string msg = e.what();
-            const std::string prefix = "error: invalid spline: ";
-            if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
-            fail_key("knots", index, where + msg);
+            fail_key("knots", index, where + e.what());
         }
     }
 

@@ -83,30 +83,30 @@ constexpr double max_weight = 1e4;  // reweighting: largest weight ratio between
 
 void check_options(const BSpline& in, const OptimalOptions& o) {
     if (!std::isfinite(o.tolerance) || o.tolerance <= 0.0)
-        throw InvalidSpline(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
-    if (o.refine < 0 || o.refine > 64) throw InvalidSpline(fmt::format("refine {}, expected 0..64", o.refine));
+        throw InvalidArgument(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
+    if (o.refine < 0 || o.refine > 64) throw InvalidArgument(fmt::format("refine {}, expected 0..64", o.refine));
     if (o.max_iterations < 1)
-        throw InvalidSpline(fmt::format("max-iterations {}, expected >= 1", o.max_iterations));
+        throw InvalidArgument(fmt::format("max-iterations {}, expected >= 1", o.max_iterations));
     if (!(o.accuracy > 0.0 && o.accuracy < 1.0))
-        throw InvalidSpline(fmt::format("accuracy {}, expected 0 < accuracy < 1", o.accuracy));
-    if (o.precision < 1) throw InvalidSpline(fmt::format("precision {}, expected >= 1", o.precision));
+        throw InvalidArgument(fmt::format("accuracy {}, expected 0 < accuracy < 1", o.accuracy));
+    if (o.precision < 1) throw InvalidArgument(fmt::format("precision {}, expected >= 1", o.precision));
     if (o.peak_rounds < 0 || o.peak_rounds > 20)
-        throw InvalidSpline(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
+        throw InvalidArgument(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
     if (!(o.peak_exponent >= -2.0 && o.peak_exponent <= 4.0))
-        throw InvalidSpline(fmt::format("peak exponent {}, expected -2..4", o.peak_exponent));
+        throw InvalidArgument(fmt::format("peak exponent {}, expected -2..4", o.peak_exponent));
     if (o.curvature_rounds < 0 || o.curvature_rounds > 100)
-        throw InvalidSpline(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
+        throw InvalidArgument(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
     if (!(o.curvature_floor > 0.0) || !(o.curvature_proximal > 0.0) || !(o.curvature_warm_gap > 0.0) ||
         !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) ||
         !(o.curvature_share_grow >= 1.0 && std::isfinite(o.curvature_share_grow)) ||
         !(o.curvature_share_shrink > 0.0 && o.curvature_share_shrink <= 1.0) || !(o.curvature_stop >= 0.0) || o.curvature_patience < 1 ||
         !(o.curvature_energy_share >= 0.0 && std::isfinite(o.curvature_energy_share)) || o.curvature_max_iterations < 1 ||
         o.curvature_round_steps < 0)
-        throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
-                            "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
-                            "patience and max iterations >= 1, round steps >= 0)");
+        throw InvalidArgument("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
+                              "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
+                              "patience and max iterations >= 1, round steps >= 0)");
     if (!(o.feed > 0.0) || !(o.accel > 0.0) || !(o.jerk > 0.0))
-        throw InvalidSpline(
+        throw InvalidArgument(
             fmt::format("feed {}, accel {} and jerk {}, expected all > 0", o.feed, o.accel, o.jerk));
     (void)in;
 }

@@ -441,7 +441,7 @@ struct Kernel {
     // ldlt_factor(k, true) with the bandwidth fixed.
     static void factor(BandMatrix& l) {
         if (const auto j = try_factor(l)) {
-            throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", *j,
+            throw SolverFailure(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", *j,
                                             l.a[*j * (BW + 1)]));
         }
     }

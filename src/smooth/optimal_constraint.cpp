@@ -41,15 +41,15 @@ ConstraintRows::ConstraintRows(const ConstraintRows& base, std::vector<int> piec
 
 void ConstraintRows::set_pieces() {
     if (pieces_.size() != spans_.size())
-        throw InvalidSpline(fmt::format("{} piece counts for {} spans, expected one per span", pieces_.size(),
-                                        spans_.size()));
+        throw InvalidArgument(fmt::format("{} piece counts for {} spans, expected one per span", pieces_.size(),
+                                          spans_.size()));
     tables_.assign(max_log_pieces + 1, {});
     row_tables_.assign(max_log_pieces + 1, {});
     tpsmooth::detail::assign_large(offset_, spans_.size() + 1, std::size_t{0});
     for (std::size_t s = 0; s < spans_.size(); ++s) {
         const int m = pieces_[s];
         if (m < 1 || !std::has_single_bit(static_cast<unsigned>(m)) || std::bit_width(static_cast<unsigned>(m)) > max_log_pieces + 1)
-            throw InvalidSpline(fmt::format("{} pieces in span {}, expected a power of two <= 64", m, s));
+            throw InvalidArgument(fmt::format("{} pieces in span {}, expected a power of two <= 64", m, s));
         const auto log_m = static_cast<std::size_t>(std::bit_width(static_cast<unsigned>(m)) - 1);
         auto& t = tables_[log_m];
         if (t.empty()) {

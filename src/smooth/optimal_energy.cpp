@@ -195,7 +195,7 @@ void ldlt_factor(BandMatrix& l, bool clamp_pivots) {
         for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l.at(j, k) * l.at(j, k) * l.at(j - k, 0);
         if (clamp_pivots && diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
         if (!(d > 0.0))
-            throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
+            throw SolverFailure(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
         l.at(j, 0) = d;
     }
 }

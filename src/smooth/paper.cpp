@@ -107,15 +107,15 @@ std::optional<double> reach(const Vec3& e, const Vec3& dv, const Vec3& l1, const
 
 void check_options(const PaperOptions& o) {
     if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance))
-        throw Error(fmt::format("error: tolerance {} mm, expected a positive finite number", o.tolerance));
+        throw InvalidArgument(fmt::format("tolerance {} mm, expected a positive finite number", o.tolerance));
     if (!(o.alpha >= 0.0) || !std::isfinite(o.alpha))
-        throw Error(fmt::format("error: alpha {}, expected a finite number >= 0", o.alpha));
+        throw InvalidArgument(fmt::format("alpha {}, expected a finite number >= 0", o.alpha));
     if (!(o.accuracy >= 0.0) || !std::isfinite(o.accuracy))
-        throw Error(fmt::format("error: accuracy {}, expected a finite number >= 0", o.accuracy));
+        throw InvalidArgument(fmt::format("accuracy {}, expected a finite number >= 0", o.accuracy));
     if (o.max_iterations < 0)
-        throw Error(fmt::format("error: max iterations {}, expected >= 0", o.max_iterations));
+        throw InvalidArgument(fmt::format("max iterations {}, expected >= 0", o.max_iterations));
     if (o.precision < 1)
-        throw Error(fmt::format("error: precision {}, expected at least 1 sample per span", o.precision));
+        throw InvalidArgument(fmt::format("precision {}, expected at least 1 sample per span", o.precision));
 }
 
 }  // namespace
@@ -124,7 +124,7 @@ SmoothResult smooth_paper(const BSpline& input, const PaperOptions& options) {
     check_options(options);
     if (input.dimension() == 3 && !input.is_planar())
         throw Unsupported(
-            "error: the paper's method works on planar paths, this pass has varying Z, expected a 2-D path "
+            "the paper's method works on planar paths, this pass has varying Z, expected a 2-D path "
             "or constant Z (use --method optimal)");
 
     const double rho = options.tolerance;

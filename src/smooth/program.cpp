@@ -205,7 +205,7 @@ namespace {
 PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) {
     const double R = options.smooth.tolerance;
     if (!(R > 0.0) || !std::isfinite(R))
-        throw Error(fmt::format("error: tolerance {}, expected a positive finite number of mm", R));
+        throw InvalidArgument(fmt::format("tolerance {}, expected a positive finite number of mm", R));
     SmoothOptions o = options.smooth;
     if (!o.fix_ends) o.fix_ends = true;  // joints between passes stay where they were
     if (!o.curvature_rounds) o.curvature_rounds = 0;  // throughput: the energy stage alone
@@ -449,9 +449,7 @@ std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptio
         try {
             slots[i] = smooth_pass(program.passes[i], options);
         } catch (const Unsupported& e) {
-            std::string msg = e.what();
-            if (msg.rfind("error: ", 0) == 0) msg = msg.substr(7);
-            throw PassUnsupported(i, msg);
+            throw PassUnsupported(i, e.what());
         }
         if (options.progress) {
             const std::lock_guard lock(progress_mutex);

@@ -20,7 +20,7 @@ std::string method_name(Method m) { return m == Method::paper ? "paper" : "optim
 
 SmoothResult smooth_path(const BSpline& input, Method method, const SmoothOptions& o) {
     if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance))
-        throw Error(fmt::format("error: tolerance {}, expected a positive finite number of mm", o.tolerance));
+        throw InvalidArgument(fmt::format("tolerance {}, expected a positive finite number of mm", o.tolerance));
     if (method == Method::paper) {
         PaperOptions p;
         p.tolerance = o.tolerance;

@@ -66,7 +66,7 @@ TEST(Difference, DifferentBasesAreRejected) {
         (void)tpsmooth::difference(q, p);
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: knot 3 is 2 in one spline and 1 in the other, expected the same knot vector (use "
+        EXPECT_STREQ(e.what(), "knot 3 is 2 in one spline and 1 in the other, expected the same knot vector (use "
                                "common_basis)");
     }
     const BSpline line = BSpline::line(Vec3(0, 0, 0), Vec3(1, 0, 0));
@@ -113,7 +113,7 @@ TEST(CommonBasis, DifferentRangesAreRejected) {
         (void)tpsmooth::common_basis(a, b);
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: parameter ranges [0, 1] and [0, 2], expected the same range");
+        EXPECT_STREQ(e.what(), "parameter ranges [0, 1] and [0, 2], expected the same range");
     }
 }
 

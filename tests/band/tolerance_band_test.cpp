@@ -87,7 +87,7 @@ TEST(ToleranceBand, NonPlanarSplineIsUnsupported) {
         FAIL() << "no throw";
     } catch (const tpsmooth::Unsupported& e) {
         EXPECT_STREQ(e.what(),
-                     "error: tolerance band of a non-planar 3-D spline (z from 0 to 1), expected a planar path (eq. 3.2 "
+                     "tolerance band of a non-planar 3-D spline (z from 0 to 1), expected a planar path (eq. 3.2 "
                      "needs the plane's normal)");
     }
 }

@@ -155,7 +155,7 @@ TEST(ArcLength, MapRoundTrips) {
 
 TEST(ArcLength, OutOfRangeThrows) {
     const BSpline s = BSpline::line(Vec3(0, 0, 0), Vec3(1, 0, 0));
-    EXPECT_THROW(arc_length(s, 0.5, 0.2), tpsmooth::InvalidSpline);
-    EXPECT_THROW(arc_length(s, -0.1, 0.2), tpsmooth::InvalidSpline);
+    EXPECT_THROW(arc_length(s, 0.5, 0.2), tpsmooth::InvalidArgument);
+    EXPECT_THROW(arc_length(s, -0.1, 0.2), tpsmooth::InvalidArgument);
     EXPECT_DOUBLE_EQ(arc_length(s, 0.25, 0.75), 0.5);
 }

@@ -14,7 +14,7 @@
 using tpsmooth::Arc;
 using tpsmooth::arc_to_cubic;
 using tpsmooth::BSpline;
-using tpsmooth::InvalidSpline;
+using tpsmooth::InvalidArgument;
 using tpsmooth::Vec3;
 
 namespace {
@@ -146,10 +146,10 @@ TEST(Arc, TinyArc) {
 }
 
 TEST(Arc, BadArcsThrow) {
-    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 0.0, 0.0, 1.0}, 1e-4), InvalidSpline);
-    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 0.0}, 1e-4), InvalidSpline);
-    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0}, 0.0), InvalidSpline);
-    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0, 0.0, 1.0}, 1e-4, 2), InvalidSpline);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 0.0, 0.0, 1.0}, 1e-4), InvalidArgument);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 0.0}, 1e-4), InvalidArgument);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0}, 0.0), InvalidArgument);
+    EXPECT_THROW(arc_to_cubic(Arc{Vec3(0, 0, 0), 1.0, 0.0, 1.0, 0.0, 1.0}, 1e-4, 2), InvalidArgument);
 }
 
 TEST(Arc, UnreachableToleranceThrows) {
@@ -171,13 +171,13 @@ TEST(Arc, ArcsOverTheirPieceBoundAreRefusedWithTheirCount) {
     // (see the measurement in arc.cpp), so 20 turns take 82000 > 16384:
     // refused at once by the lower estimate 0.3 (r / tol)^(1/4) per radian:
     // 0.3 * 40 pi * 10^(13/4) = 67039.4.
-    EXPECT_EQ(refusal(1e9, 20), "error: arc of radius 1e+09 mm over 20 turn(s) needs at least 67040 cubic pieces "
+    EXPECT_EQ(refusal(1e9, 20), "arc of radius 1e+09 mm over 20 turn(s) needs at least 67040 cubic pieces "
                                 "within 0.0001 mm, expected at most 16384 (split it into shorter arcs)");
     // 2049 turns of a tiny circle need 8 pieces each (45 degrees): 16392.
     EXPECT_NE(refusal(1e-3, 2049), "no throw");
     // 4.5 turns at 1e9 mm pass the estimate (15084) and reach the bound while
     // refining (4 turns just fit: 16384 pieces).
-    EXPECT_EQ(refusal(1e9, 4.5), "error: arc of radius 1e+09 mm over 4.5 turn(s) needs more than 16384 cubic pieces "
+    EXPECT_EQ(refusal(1e9, 4.5), "arc of radius 1e+09 mm over 4.5 turn(s) needs more than 16384 cubic pieces "
                                  "within 0.0001 mm, expected at most 16384 (split it into shorter arcs)");
     // 3 turns (12403 pieces) fit.
     const BSpline s = arc_to_cubic(Arc{Vec3(0, 0, 0), 1e9, 0.0, 3 * 2 * pi}, 1e-4);

@@ -161,7 +161,7 @@ TEST(BSpline, DerivativeSplineMatchesDerivativesAtT) {
         (void)line.derivative();
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: derivative of a degree 1 spline, expected degree >= 2");
+        EXPECT_STREQ(e.what(), "derivative of a degree 1 spline, expected degree >= 2");
     }
     // A C0 joint (multiplicity = degree): the derivative jumps there.
     const BSpline corner(2, {0, 0, 0, 1, 1, 2, 2, 2},
@@ -170,7 +170,7 @@ TEST(BSpline, DerivativeSplineMatchesDerivativesAtT) {
         (void)corner.derivative();
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: derivative of a degree 2 spline across knot 1 of "
+        EXPECT_STREQ(e.what(), "derivative of a degree 2 spline across knot 1 of "
                                "multiplicity 2 (a C0 joint), expected interior multiplicities below the degree");
     }
 }
@@ -295,9 +295,9 @@ TEST(BSpline, SplitAtEachOfTheCuspGivesTheHandComputedPieces) {
     EXPECT_EQ(pieces[1].knots(), (std::vector<double>{1, 1, 1, 1, 2, 2, 2, 2}));
     EXPECT_EQ(s.split_at_each({}).front().control_points(), s.control_points());
     const std::vector<double> unsorted{1.5, 0.5}, repeated{1.0, 1.0}, outside{0.0};
-    EXPECT_THROW((void)s.split_at_each(unsorted), tpsmooth::InvalidSpline);
-    EXPECT_THROW((void)s.split_at_each(repeated), tpsmooth::InvalidSpline);
-    EXPECT_THROW((void)s.split_at_each(outside), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)s.split_at_each(unsorted), tpsmooth::InvalidArgument);
+    EXPECT_THROW((void)s.split_at_each(repeated), tpsmooth::InvalidArgument);
+    EXPECT_THROW((void)s.split_at_each(outside), tpsmooth::InvalidArgument);
 }
 
 TEST(BSpline, SplitAtACuspGivesTheHandComputedBezierPieces) {
@@ -313,8 +313,8 @@ TEST(BSpline, SplitAtACuspGivesTheHandComputedBezierPieces) {
     EXPECT_EQ(right.control_points(), r);
     EXPECT_EQ(left.knots(), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1}));
     EXPECT_EQ(right.knots(), (std::vector<double>{1, 1, 1, 1, 2, 2, 2, 2}));
-    EXPECT_THROW((void)s.split_at(0.0), tpsmooth::InvalidSpline);
-    EXPECT_THROW((void)s.split_at(2.0), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)s.split_at(0.0), tpsmooth::InvalidArgument);
+    EXPECT_THROW((void)s.split_at(2.0), tpsmooth::InvalidArgument);
 }
 
 TEST(BSpline, InsertionErrorsAreNamed) {
@@ -322,16 +322,15 @@ TEST(BSpline, InsertionErrorsAreNamed) {
     try {
         (void)s.insert_knot(1.0, 2);
         FAIL() << "no throw";
-    } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: inserting knot 1 2 times onto multiplicity 1, expected a "
+    } catch (const tpsmooth::InvalidArgument& e) {
+        EXPECT_STREQ(e.what(), "inserting knot 1 2 times onto multiplicity 1, expected a "
                                "resulting multiplicity <= degree 2");
     }
     try {
         (void)s.insert_knot(2.0);
         FAIL() << "no throw";
-    } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(),
-                     "error: invalid spline: knot insertion at 2, expected a value strictly inside (0, 2)");
+    } catch (const tpsmooth::InvalidArgument& e) {
+        EXPECT_STREQ(e.what(), "knot insertion at 2, expected a value strictly inside (0, 2)");
     }
 }
 
@@ -397,7 +396,7 @@ TEST(BSpline, BezierDecompositionKeepsTheCurve) {
 TEST(BSpline, DegreeElevationKeepsTheCurve) {
     for_random_splines(kSeed + 8, 1, [](const BSpline& s, std::mt19937&) {
         if (s.degree() == 7) {
-            EXPECT_THROW((void)s.elevate_degree(), tpsmooth::InvalidSpline);
+            EXPECT_THROW((void)s.elevate_degree(), tpsmooth::InvalidArgument);
             return;
         }
         const int times = std::min(2, 7 - s.degree());
@@ -449,7 +448,7 @@ TEST(BSpline, ConcatenateJoinsPieces) {
         EXPECT_LT((c.eval(i / 20.0) - a.eval(i / 20.0)).norm(), 1e-12);
         EXPECT_LT((c.eval(1.0 + 2.0 * i / 20.0) - b.eval(2.0 * i / 20.0)).norm(), 1e-12);
     }
-    EXPECT_THROW((void)tpsmooth::concatenate(std::vector<BSpline>{}), tpsmooth::InvalidSpline);
+    EXPECT_THROW((void)tpsmooth::concatenate(std::vector<BSpline>{}), tpsmooth::InvalidArgument);
 }
 
 TEST(BSpline, ConcatenateRandomPiecesKeepsEachShape) {

@@ -15,7 +15,7 @@ using tpsmooth::BSpline;
 using tpsmooth::chord_length_parameters;
 using tpsmooth::interpolate_cubic;
 using tpsmooth::InterpolationEnds;
-using tpsmooth::InvalidSpline;
+using tpsmooth::InvalidArgument;
 using tpsmooth::polyline;
 using tpsmooth::Vec3;
 using tpsmooth::without_repeated_points;
@@ -142,7 +142,7 @@ TEST(Interpolate, ZeroTangentIsRejected) {
     const std::vector<Vec3> p{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0)};
     InterpolationEnds ends;
     ends.start_tangent = Vec3::Zero();
-    EXPECT_THROW(interpolate_cubic(p, 2, ends), InvalidSpline);
+    EXPECT_THROW(interpolate_cubic(p, 2, ends), InvalidArgument);
 }
 
 TEST(Interpolate, RepeatedPointsAreDropped) {
@@ -193,19 +193,19 @@ TEST(Interpolate, TooFewPointsThrow) {
     const std::vector<Vec3> none;
     const std::vector<Vec3> one{Vec3(1, 1, 0)};
     const std::vector<Vec3> same{Vec3(1, 1, 0), Vec3(1, 1, 0)};
-    EXPECT_THROW(interpolate_cubic(none), InvalidSpline);
-    EXPECT_THROW(interpolate_cubic(one), InvalidSpline);
-    EXPECT_THROW(polyline(one), InvalidSpline);
+    EXPECT_THROW(interpolate_cubic(none), InvalidArgument);
+    EXPECT_THROW(interpolate_cubic(one), InvalidArgument);
+    EXPECT_THROW(polyline(one), InvalidArgument);
     try {
         interpolate_cubic(same);
-        FAIL() << "expected InvalidSpline";
-    } catch (const InvalidSpline& e) {
+        FAIL() << "expected InvalidArgument";
+    } catch (const InvalidArgument& e) {
         EXPECT_NE(std::string(e.what()).find("expected at least 2"), std::string::npos) << e.what();
     }
 }
 
 TEST(Interpolate, PlanarRequiresZeroZ) {
     const std::vector<Vec3> p{Vec3(0, 0, 0), Vec3(1, 0, 1)};
-    EXPECT_THROW(interpolate_cubic(p, 2), InvalidSpline);
+    EXPECT_THROW(interpolate_cubic(p, 2), InvalidArgument);
     EXPECT_NO_THROW(interpolate_cubic(p, 3));
 }

@@ -34,55 +34,55 @@ TEST(Knots, ValidClampedVectorsPass) {
 
 TEST(Knots, DecreasingKnotIsNamed) {
     EXPECT_EQ(knot_error({0, 0, 0, 1, 0.5, 2, 2, 2}, 2, 5),
-              "error: invalid spline: knot 4 (0.5) < knot 3 (1), expected non-decreasing knots");
+              "knot 4 (0.5) < knot 3 (1), expected non-decreasing knots");
 }
 
 TEST(Knots, UnclampedStartAndEndAreNamed) {
     EXPECT_EQ(knot_error({0, 0, 0.5, 1, 2, 2, 2}, 2, 4),
-              "error: invalid spline: knot 2 (0.5) differs from knot 0 (0), expected a clamped start (first 3 "
+              "knot 2 (0.5) differs from knot 0 (0), expected a clamped start (first 3 "
               "knots equal)");
     EXPECT_EQ(knot_error({0, 0, 0, 1, 1.5, 2, 2}, 2, 4),
-              "error: invalid spline: knot 4 (1.5) differs from the last knot (2), expected a clamped end (last 3 "
+              "knot 4 (1.5) differs from the last knot (2), expected a clamped end (last 3 "
               "knots equal)");
     EXPECT_EQ(knot_error({0, 0, 0, 0, 2, 2, 2}, 2, 4),
-              "error: invalid spline: start knot 0 repeated more than degree + 1 = 3 times, expected end "
+              "start knot 0 repeated more than degree + 1 = 3 times, expected end "
               "multiplicity degree + 1");
     EXPECT_EQ(knot_error({0, 0, 0, 2, 2, 2, 2}, 2, 4),
-              "error: invalid spline: end knot 2 repeated more than degree + 1 = 3 times, expected end "
+              "end knot 2 repeated more than degree + 1 = 3 times, expected end "
               "multiplicity degree + 1");
 }
 
 TEST(Knots, InteriorMultiplicityAboveDegreeIsNamed) {
     EXPECT_EQ(knot_error({0, 0, 0, 1, 1, 1, 2, 2, 2}, 2, 6),
-              "error: invalid spline: interior knot 1 (index 3) has multiplicity 3, expected at most the degree 2");
+              "interior knot 1 (index 3) has multiplicity 3, expected at most the degree 2");
 }
 
 TEST(Knots, WrongSizeIsNamed) {
     EXPECT_EQ(knot_error({0, 0, 0, 2, 2, 2}, 2, 4),
-              "error: invalid spline: 6 knots for 4 control points of degree 2, expected control points + degree "
+              "6 knots for 4 control points of degree 2, expected control points + degree "
               "+ 1 = 7");
     EXPECT_EQ(knot_error({0, 0, 0, 1, 1, 1}, 2, 2),
-              "error: invalid spline: 2 control points for degree 2, expected at least degree + 1 = 3");
+              "2 control points for degree 2, expected at least degree + 1 = 3");
 }
 
 TEST(Knots, DegreeOutOfRangeIsNamed) {
-    EXPECT_EQ(knot_error({0, 1}, 0, 1), "error: invalid spline: degree 0, expected a degree from 1 to 7");
+    EXPECT_EQ(knot_error({0, 1}, 0, 1), "degree 0, expected a degree from 1 to 7");
     EXPECT_EQ(knot_error(std::vector<double>(18, 0.0), 8, 9),
-              "error: invalid spline: degree 8, expected a degree from 1 to 7");
+              "degree 8, expected a degree from 1 to 7");
 }
 
 TEST(Knots, NonFiniteKnotIsNamed) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
     EXPECT_EQ(knot_error({0, 0, 0, nan, 2, 2, 2}, 2, 4),
-              "error: invalid spline: knot 3 is nan, expected a finite number");
+              "knot 3 is nan, expected a finite number");
     EXPECT_EQ(knot_error({0, 0, 0, 1, inf, inf, inf}, 2, 4),
-              "error: invalid spline: knot 4 is inf, expected a finite number");
+              "knot 4 is inf, expected a finite number");
 }
 
 TEST(Knots, EmptyRangeIsNamed) {
     EXPECT_EQ(knot_error({1, 1, 1, 1, 1, 1}, 2, 3),
-              "error: invalid spline: all knots equal 1, expected a parameter range of positive length");
+              "all knots equal 1, expected a parameter range of positive length");
 }
 
 TEST(Knots, ConstructorChecksKnotsPointsAndDimension) {
@@ -93,20 +93,20 @@ TEST(Knots, ConstructorChecksKnotsPointsAndDimension) {
         BSpline(2, k, {Vec3(0, 0, 0), Vec3(1, 1, 0.5), Vec3(2, 0, 0)});
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: control point 1 has z = 0.5 in a 2-D spline, expected z = 0");
+        EXPECT_STREQ(e.what(), "control point 1 has z = 0.5 in a 2-D spline, expected z = 0");
     }
     try {
         BSpline(2, k, {Vec3(0, 0, 0), Vec3(std::nan(""), 1, 0), Vec3(2, 0, 0)});
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
         EXPECT_STREQ(e.what(),
-                     "error: invalid spline: control point 1 (nan, 1, 0) is not finite, expected finite coordinates");
+                     "control point 1 (nan, 1, 0) is not finite, expected finite coordinates");
     }
     try {
         BSpline(2, k, ok, 4);
         FAIL() << "no throw";
     } catch (const tpsmooth::InvalidSpline& e) {
-        EXPECT_STREQ(e.what(), "error: invalid spline: dimension 4, expected 2 or 3");
+        EXPECT_STREQ(e.what(), "dimension 4, expected 2 or 3");
     }
 }
 

@@ -169,7 +169,7 @@ TEST(CurvaturePrecision, NonPositivePrecisionThrows) {
         (void)tpsmooth::precision_samples(s, 0);
         FAIL() << "no throw";
     } catch (const tpsmooth::Error& e) {
-        EXPECT_STREQ(e.what(), "error: curvature precision 0, expected at least 1 sample per span");
+        EXPECT_STREQ(e.what(), "curvature precision 0, expected at least 1 sample per span");
     }
     EXPECT_THROW((void)tpsmooth::curvature_stats(s, -1), tpsmooth::Error);
 }

@@ -6,6 +6,8 @@
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/csv.hpp"
 
+#include "support/error_text.hpp"
+
 using namespace tpsmooth;
 using namespace tpsmooth::io;
 
@@ -14,7 +16,7 @@ std::string expect_parse_error(const std::string& text) {
     try {
         read_csv(text, "in.csv");
     } catch (const ParseError& e) {
-        return e.what();
+        return tpsmooth::test::located(e);
     }
     ADD_FAILURE() << "no ParseError for: " << text;
     return {};

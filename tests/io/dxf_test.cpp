@@ -22,6 +22,8 @@
 #include "tpsmooth/io/dxf.hpp"
 #include "tpsmooth/tolerances.hpp"
 
+#include "support/error_text.hpp"
+
 using namespace tpsmooth;
 using namespace tpsmooth::io;
 namespace fs = std::filesystem;
@@ -385,10 +387,11 @@ TEST(Dxf, EveryBadInputGivesItsMessageAtTheLineOfItsGroupCode) {
             read_dxf(path);
             ADD_FAILURE() << "no ParseError";
         } catch (const ParseError& e) {
-            EXPECT_EQ(e.message(), c.message);
+            EXPECT_EQ(std::string(e.what()), c.message);
+            EXPECT_EQ(e.file(), path);
             EXPECT_EQ(e.line(), c.line);
             EXPECT_EQ(e.column(), 1);
-            EXPECT_EQ(std::string(e.what()), path + ":" + std::to_string(c.line) + ":1: error: " + c.message);
+            EXPECT_EQ(e.where(), path + ":" + std::to_string(c.line) + ":1");
         }
     }
 }
@@ -399,7 +402,7 @@ std::string parse_error_of(const std::string& text) {
     try {
         read_dxf_text(text, "in.dxf");
     } catch (const ParseError& e) {
-        return e.what();
+        return tpsmooth::test::located(e);
     }
     return "no ParseError";
 }

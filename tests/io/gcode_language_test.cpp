@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/error_text.hpp"
 #include "support/rs274.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
@@ -44,7 +45,7 @@ std::string error_of(const std::string& text, const io::ReadOptions& o = {}) {
     try {
         (void)io::read_gcode(text, "t.ngc", o);
     } catch (const ParseError& e) {
-        return e.what();
+        return tpsmooth::test::located(e);
     }
     return "no error";
 }

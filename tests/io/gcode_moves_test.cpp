@@ -11,6 +11,8 @@
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/io/machine_ini.hpp"
 
+#include "support/error_text.hpp"
+
 using namespace tpsmooth;
 using namespace tpsmooth::io;
 using feed::Move;
@@ -110,7 +112,7 @@ TEST(MachineIni, ErrorsNameTheirLine) {
         (void)read_machine_ini("[TRAJ]\nMAX_LINEAR_VELOCITY = fast\n", "m.ini");
         FAIL() << "no error";
     } catch (const ParseError& e) {
-        EXPECT_EQ(std::string(e.what()), "m.ini:2:23: error: MAX_LINEAR_VELOCITY = fast, expected a positive number");
+        EXPECT_EQ(tpsmooth::test::located(e), "m.ini:2:23: error: MAX_LINEAR_VELOCITY = fast, expected a positive number");
     }
     EXPECT_THROW((void)read_machine_ini("[AXIS_X]\nMAX_VELOCITY = 1\nMAX_ACCELERATION = 1\n", "m.ini"), ParseError);
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_text.hpp"
 #include "support/distance.hpp"
 
 #include <array>
@@ -77,7 +78,7 @@ void expect_error(const std::string& text, const std::string& what) {
         read(text);
         ADD_FAILURE() << "no error for:\n" << text;
     } catch (const ParseError& e) {
-        EXPECT_EQ(std::string(e.what()), what);
+        EXPECT_EQ(tpsmooth::test::located(e), what);
     }
 }
 
@@ -751,7 +752,7 @@ TEST(GcodeBadInput, FuzzFoundCodeBeyondIntIsAnUnknownWord) {
         read("G21 G90\nG0314098297 X1\n");
         ADD_FAILURE() << "no ParseError";
     } catch (const ParseError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("t.ngc:2:1: error: unknown G-code word G314098297, expected one of", 0), 0u)
+        EXPECT_EQ(tpsmooth::test::located(e).rfind("t.ngc:2:1: error: unknown G-code word G314098297, expected one of", 0), 0u)
             << e.what();
     }
 }
@@ -789,7 +790,7 @@ TEST(GcodeBadInput, FuzzFoundCoordinateBeyondMaxCoordinateIsAnError) {
         read("G20 G90\nG0 X10 Y0 Z0\nG2 X10 Y0 Z-2 I-34118 F10\nM1\n");
         ADD_FAILURE() << "no error";
     } catch (const ParseError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("t.ngc:3:1: error: arc reaches a coordinate of 1.73", 0), 0u) << e.what();
+        EXPECT_EQ(tpsmooth::test::located(e).rfind("t.ngc:3:1: error: arc reaches a coordinate of 1.73", 0), 0u) << e.what();
     }
     // G5 from X = 500 000 with I = 900 000: its first control point is at 1.4e6 mm.
     expect_error("G21 G90\nG0 X500000 Y0\nG5 X500001 Y0 I900000 J0 P-900000 Q0 F100\n",

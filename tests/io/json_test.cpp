@@ -7,6 +7,7 @@
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/io/json.hpp"
+#include "support/error_text.hpp"
 #include "support/random_spline.hpp"
 
 using namespace tpsmooth;
@@ -20,7 +21,7 @@ std::string expect_parse_error(const std::string& text) {
     try {
         read_json(text, "in.json");
     } catch (const ParseError& e) {
-        return e.what();
+        return tpsmooth::test::located(e);
     }
     ADD_FAILURE() << "no ParseError for: " << text;
     return {};

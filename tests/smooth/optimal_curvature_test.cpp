@@ -173,16 +173,16 @@ TEST(OptimalCurvature, ShareOptionsOutOfRangeThrow) {
     const BSpline in = cases::paper_cases()[4].path;
     OptimalOptions grow{.tolerance = 0.1};
     grow.curvature_share_grow = 0.5;
-    EXPECT_THROW((void)smooth_optimal(in, grow), InvalidSpline);
+    EXPECT_THROW((void)smooth_optimal(in, grow), InvalidArgument);
     OptimalOptions shrink{.tolerance = 0.1};
     shrink.curvature_share_shrink = 0.0;
-    EXPECT_THROW((void)smooth_optimal(in, shrink), InvalidSpline);
+    EXPECT_THROW((void)smooth_optimal(in, shrink), InvalidArgument);
     OptimalOptions stop{.tolerance = 0.1};
     stop.curvature_stop = -1.0;
-    EXPECT_THROW((void)smooth_optimal(in, stop), InvalidSpline);
+    EXPECT_THROW((void)smooth_optimal(in, stop), InvalidArgument);
     OptimalOptions steps{.tolerance = 0.1};
     steps.curvature_round_steps = -1;
-    EXPECT_THROW((void)smooth_optimal(in, steps), InvalidSpline);
+    EXPECT_THROW((void)smooth_optimal(in, steps), InvalidArgument);
 }
 
 }  // namespace

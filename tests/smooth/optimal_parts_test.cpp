@@ -133,7 +133,7 @@ TEST(OptimalParts, BandLdltRejectsIndefinite) {
     a.at(0, 0) = 1.0;
     a.at(1, 0) = 1.0;
     a.at(1, 1) = 2.0;  // det = 1 - 4 < 0
-    EXPECT_THROW(BandLdlt{a}, InvalidSpline);
+    EXPECT_THROW(BandLdlt{a}, SolverFailure);
 }
 
 TEST(OptimalParts, ConstraintRowsArePointsOfDAndTransposeIsAdjoint) {

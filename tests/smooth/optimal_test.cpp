@@ -183,7 +183,7 @@ TEST(SmoothOptimal, BadOptionsThrowWithMessages) {
     auto message = [&](const OptimalOptions& o) {
         try {
             (void)smooth_optimal(in, o);
-        } catch (const InvalidSpline& e) {
+        } catch (const InvalidArgument& e) {
             return std::string(e.what());
         }
         return std::string("no error");
@@ -218,7 +218,7 @@ TEST(SmoothOptimal, ReweightingTowardTheMeanLowersTheAverageCurvature) {
               0.9 * curvature_stats(plain.path).average);
     OptimalOptions bad{.tolerance = 0.25};
     bad.peak_exponent = -3.0;
-    EXPECT_THROW((void)smooth_optimal(in, bad), InvalidSpline);
+    EXPECT_THROW((void)smooth_optimal(in, bad), InvalidArgument);
 }
 
 TEST(SmoothOptimal, EveryPointFixedReturnsInput) {

@@ -243,12 +243,12 @@ TEST(PaperSmooth, BadOptionsAreRejected) {
         }
         return std::string("no throw");
     };
-    EXPECT_EQ(message({.tolerance = 0.0}), "error: tolerance 0 mm, expected a positive finite number");
-    EXPECT_EQ(message({.tolerance = -1.0}), "error: tolerance -1 mm, expected a positive finite number");
-    EXPECT_EQ(message({.tolerance = NAN}), "error: tolerance nan mm, expected a positive finite number");
-    EXPECT_EQ(message({.tolerance = 0.1, .alpha = -1}), "error: alpha -1, expected a finite number >= 0");
-    EXPECT_EQ(message({.tolerance = 0.1, .accuracy = -0.5}), "error: accuracy -0.5, expected a finite number >= 0");
-    EXPECT_EQ(message({.tolerance = 0.1, .max_iterations = -1}), "error: max iterations -1, expected >= 0");
+    EXPECT_EQ(message({.tolerance = 0.0}), "tolerance 0 mm, expected a positive finite number");
+    EXPECT_EQ(message({.tolerance = -1.0}), "tolerance -1 mm, expected a positive finite number");
+    EXPECT_EQ(message({.tolerance = NAN}), "tolerance nan mm, expected a positive finite number");
+    EXPECT_EQ(message({.tolerance = 0.1, .alpha = -1}), "alpha -1, expected a finite number >= 0");
+    EXPECT_EQ(message({.tolerance = 0.1, .accuracy = -0.5}), "accuracy -0.5, expected a finite number >= 0");
+    EXPECT_EQ(message({.tolerance = 0.1, .max_iterations = -1}), "max iterations -1, expected >= 0");
     EXPECT_EQ(message({.tolerance = 0.1, .precision = 0}),
-              "error: precision 0, expected at least 1 sample per span");
+              "precision 0, expected at least 1 sample per span");
 }

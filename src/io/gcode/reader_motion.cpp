@@ -247,7 +247,7 @@ Piece GcodeLineReader::Reader::arc_piece(int mode, const std::array<const Word*,
         for (const Vec3& q : in_plane.control_points()) points.push_back(from_plane(pl, q));
         piece.spline = pinned_ends(in_plane.with_control_points(std::move(points)), pos_, end_xyz);
     } catch (const Unsupported& e) {  // too many turns or too large a radius for its pieces
-        fail(column, std::string(e.what()).substr(std::string_view("error: ").size()));
+        fail(column, e.what());
     }
     piece.arc = true;
     piece.arc_geometry = arc;
