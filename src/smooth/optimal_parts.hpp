@@ -32,7 +32,7 @@ struct BandMatrix {
 };
 
 // A = L D L^T in band storage (no pivoting: A must be positive definite;
-// throws InvalidSpline naming the pivot otherwise). O(n bw^2).
+// throws SolverFailure naming the pivot otherwise). O(n bw^2).
 // The factorization of BandLdlt in place (a becomes L below the diagonal, D
 // on it) and its solve, for callers that refactor one buffer many times.
 void ldlt_factor(BandMatrix& a, bool clamp_pivots);

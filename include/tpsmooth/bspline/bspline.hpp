@@ -63,12 +63,12 @@ public:
     BSpline insert_knot(double u, int times = 1) const;
     // The two pieces either side of the interior parameter u, on [t_min, u]
     // and [u, t_max] (u raised to multiplicity = degree first): exactly the
-    // curve, other knots kept. Throws InvalidSpline when u is not interior.
+    // curve, other knots kept. Throws InvalidArgument when u is not interior.
     std::pair<BSpline, BSpline> split_at(double u) const;
     // The pieces between consecutive cut parameters (strictly increasing,
     // interior), each cut raised to multiplicity = degree: split_at at every
     // cut in one knot refinement, O(control points + cuts), where splitting
-    // the rest again at each cut copied it every time. Throws InvalidSpline
+    // the rest again at each cut copied it every time. Throws InvalidArgument
     // as split_at.
     std::vector<BSpline> split_at_each(std::span<const double> cuts) const;
     // Insert every knot of `extra` (sorted, inside the range).
@@ -101,7 +101,7 @@ BSpline from_bezier(std::span<const Bezier> segments, int dimension);
 
 // Join splines end to start into one spline (parameters continue; joints get
 // multiplicity = degree so each piece keeps its shape exactly). Degrees are
-// raised to the largest one. Throws InvalidSpline on an empty list.
+// raised to the largest one. Throws InvalidArgument on an empty list.
 BSpline concatenate(std::span<const BSpline> pieces);
 
 }  // namespace tpsmooth

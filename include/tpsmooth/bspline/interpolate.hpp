@@ -27,7 +27,7 @@ std::vector<Vec3> without_repeated_points(std::span<const Vec3> points);
 
 // The cubic spline with a knot at every chord-length parameter that passes
 // through every point (repeated points dropped first). n points give n + 2
-// control points; two points give a straight line. Throws InvalidSpline for
+// control points; two points give a straight line. Throws InvalidArgument for
 // fewer than two distinct points. O(n): one tridiagonal solve.
 BSpline interpolate_cubic(std::span<const Vec3> points, int dimension = 2,
                           const InterpolationEnds& ends = {});

@@ -19,7 +19,7 @@ struct ArcLengthCurvature {
 // (tol::turning_rel / turning_abs; arc length to tol::arc_length_rel).
 // kappa |r'| = |r' x r''| / |r'|^2 has a kink at an inflection and a narrow
 // peak at a near-cusp, which a fixed rule misses. Tangent jumps at C0 joints
-// are not counted (kappa is not defined there). Throws Error if pieces < 1.
+// are not counted (kappa is not defined there). Throws InvalidArgument if pieces < 1.
 ArcLengthCurvature arc_length_curvature(const BSpline& s, int pieces = 4);
 
 }  // namespace tpsmooth

@@ -10,7 +10,7 @@ struct FeedLimits {
     double jerk = 20000.0;   // J, mm/s^3
 };
 
-// Throws Error unless every limit is positive and finite.
+// Throws InvalidArgument unless every limit is positive and finite.
 void validate(const FeedLimits& limits);
 
 }  // namespace tpsmooth::feed

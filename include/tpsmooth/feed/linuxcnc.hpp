@@ -40,7 +40,7 @@ struct Machine {
     int lookahead = 50;                // [TRAJ] ARC_BLEND_OPTIMIZATION_DEPTH
 };
 
-// Throws Error unless every limit is positive and finite.
+// Throws InvalidArgument unless every limit is positive and finite.
 void validate(const Machine& machine);
 
 struct ControllerTime {
@@ -54,7 +54,7 @@ struct ControllerTime {
 // held whole: only the planner's segments are kept).
 class LinuxcncTimer {
 public:
-    explicit LinuxcncTimer(const Machine& machine);  // throws Error for bad limits
+    explicit LinuxcncTimer(const Machine& machine);  // throws InvalidArgument for bad limits
     ~LinuxcncTimer();
     LinuxcncTimer(const LinuxcncTimer&) = delete;
     LinuxcncTimer& operator=(const LinuxcncTimer&) = delete;

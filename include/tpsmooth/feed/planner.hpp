@@ -74,7 +74,7 @@ public:
     // Speed where the path position is s (clamped to [0, length()]).
     double speed_at(double s) const;
     // Samples at t = 0, dt, 2 dt, ... and a last one at time() exactly.
-    // Throws Error when dt is not positive and finite, or when the samples
+    // Throws InvalidArgument when dt is not positive and finite, or when the samples
     // would be more than max_profile_samples.
     std::vector<ProfileSample> sample(double dt) const;
 
@@ -97,7 +97,7 @@ struct PlanResult {
     std::size_t nodes = 0;      // segment end points in the final plan
 };
 
-// Plans `path` rest to rest. Throws Error on invalid limits.
+// Plans `path` rest to rest. Throws InvalidArgument on invalid limits.
 PlanResult plan(const BSpline& path, const FeedLimits& limits, const PlanOptions& options = {});
 // Plans against a given vlim curve (for tests and for callers that sample once).
 Plan plan_velocity_limit(const VelocityLimitCurve& curve, const FeedLimits& limits,

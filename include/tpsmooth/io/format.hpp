@@ -71,7 +71,7 @@ inline constexpr double min_chord = 1e-6;
 // std::nullopt when unknown.
 std::optional<Format> format_from_name(const std::string& name);
 // Format from the file extension, or from `override_name` when given.
-// Throws Error naming the extension and the known ones.
+// Throws InvalidArgument naming the extension and the known ones.
 // `override_option` names, in the message, the option that gives the format instead.
 Format format_for(const std::string& path, const std::optional<std::string>& override_name = {},
                   std::string_view override_option = "--format");

@@ -103,7 +103,7 @@ struct OptimalResult : SmoothResult {
     bool curvature_stage = false;  // the kept round is a curvature round (objective: mean kappa)
 };
 
-// Throws InvalidSpline when tolerance <= 0 or not finite, or when an option
+// Throws InvalidArgument when tolerance <= 0 or not finite, or when an option
 // is out of range ("refine -1, expected >= 0"). Degree 1 paths minimize
 // integral |Q'|^2 instead (Q'' is 0 on every span).
 OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& options);

@@ -38,9 +38,9 @@ struct SmoothOptions {
     int curvature_round_steps = 0;  // optimal: Newton steps per curvature round, 0 = centred (OptimalOptions)
 };
 
-// Throws Error for a tolerance that is not positive and finite, Unsupported
-// when the method cannot take the path (the paper's method on a non-planar
-// 3-D pass).
+// Throws InvalidArgument for a tolerance that is not positive and finite,
+// Unsupported when the method cannot take the path (the paper's method on a
+// non-planar 3-D pass).
 SmoothResult smooth_path(const BSpline& input, Method method, const SmoothOptions& options);
 
 }  // namespace tpsmooth::smooth
