@@ -58,12 +58,14 @@
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
 #include "smooth/optimal_parts.hpp"
+#include "smooth/optimal_tuning.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::smooth {
 namespace {
 
 using detail::AdmmSettings;
+using detail::OptimalSolver;
 using detail::AdmmState;
 using detail::BandMatrix;
 using detail::ConstraintRows;
@@ -81,7 +83,10 @@ constexpr double active_fraction = 0.95;
 constexpr double refine_gap = 0.005;
 constexpr double max_weight = 1e4;  // reweighting: largest weight ratio between spans
 
-void check_options(const BSpline& in, const OptimalOptions& o) {
+// The options and the tuning, read through one name.
+struct Settings : OptimalOptions, detail::OptimalTuning {};
+
+void check_options(const BSpline& in, const Settings& o) {
     if (!std::isfinite(o.tolerance) || o.tolerance <= 0.0)
         throw InvalidArgument(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
     if (o.refine < 0 || o.refine > 64) throw InvalidArgument(fmt::format("refine {}, expected 0..64", o.refine));
@@ -172,7 +177,7 @@ struct PathMeasure {
 // Curvature per span and the steady-state time estimate, from Bezier points
 // of the spline with control points x: O(spans * precision).
 PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, std::size_t p, std::size_t dim,
-                    const OptimalOptions& o) {
+                    const Settings& o) {
     PathMeasure m;
     m.span_kappa.resize(rows.spans());
     std::array<double, max_p1 * 3> b{};
@@ -267,9 +272,8 @@ void transfer(const ConstraintRows& from, const ConstraintRows& to, AdmmState& s
     st.u = std::move(u);
 }
 
-}  // namespace
-
-OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
+// smooth_optimal with every knob given.
+OptimalResult optimize(const BSpline& input, const Settings& o) {
     check_options(input, o);
     const BSpline basis = refined(input, o.refine);
     const auto p = static_cast<std::size_t>(basis.degree());
@@ -669,6 +673,17 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                            all_converged ? "converged" : "iteration limit reached", res.rounds, best_round,
                            res.iterations, o.solver == OptimalSolver::admm ? "ADMM iterations" : "Newton steps", lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");
     return res;
+}
+
+}  // namespace
+
+OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& options) {
+    return optimize(input, Settings{options, {}});
+}
+
+OptimalResult detail::smooth_optimal_tuned(const BSpline& input, const OptimalOptions& options,
+                                           const OptimalTuning& tuning) {
+    return optimize(input, Settings{options, tuning});
 }
 
 }  // namespace tpsmooth::smooth

@@ -10,11 +10,13 @@
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/smooth/optimal.hpp"
 #include "tpsmooth/smooth/smooth.hpp"
+#include "smooth/optimal_tuning.hpp"
 
 namespace {
 
 using namespace tpsmooth;
 using smooth::OptimalOptions;
+using smooth::detail::smooth_optimal_tuned;
 using smooth::smooth_optimal;
 
 struct Row {
@@ -93,9 +95,8 @@ TEST(OptimalCurvature, KeptRoundKeepsTheTimeRule) {
     EXPECT_LE(analysis::measure(res.path).time, (t_energy + 0.45 * (t_input - t_energy)) * (1.0 + 1e-6));
     // And a rule that keeps all of the saving admits nothing slower than the
     // energy solution.
-    OptimalOptions strict{.tolerance = 0.25};
-    strict.curvature_time_keep = 1.0;
-    EXPECT_LE(analysis::measure(smooth_optimal(in, strict).path).time, t_energy * (1.0 + 1e-6));
+    const auto strict = smooth_optimal_tuned(in, {.tolerance = 0.25}, {.curvature_time_keep = 1.0});
+    EXPECT_LE(analysis::measure(strict.path).time, t_energy * (1.0 + 1e-6));
 }
 
 TEST(OptimalCurvature, EveryBenchRowBeatsThePaper) {
@@ -171,15 +172,9 @@ TEST(OptimalCurvature, SameBitsTwice) {
 
 TEST(OptimalCurvature, ShareOptionsOutOfRangeThrow) {
     const BSpline in = cases::paper_cases()[4].path;
-    OptimalOptions grow{.tolerance = 0.1};
-    grow.curvature_share_grow = 0.5;
-    EXPECT_THROW((void)smooth_optimal(in, grow), InvalidArgument);
-    OptimalOptions shrink{.tolerance = 0.1};
-    shrink.curvature_share_shrink = 0.0;
-    EXPECT_THROW((void)smooth_optimal(in, shrink), InvalidArgument);
-    OptimalOptions stop{.tolerance = 0.1};
-    stop.curvature_stop = -1.0;
-    EXPECT_THROW((void)smooth_optimal(in, stop), InvalidArgument);
+    EXPECT_THROW((void)smooth_optimal_tuned(in, {.tolerance = 0.1}, {.curvature_share_grow = 0.5}), InvalidArgument);
+    EXPECT_THROW((void)smooth_optimal_tuned(in, {.tolerance = 0.1}, {.curvature_share_shrink = 0.0}), InvalidArgument);
+    EXPECT_THROW((void)smooth_optimal_tuned(in, {.tolerance = 0.1}, {.curvature_stop = -1.0}), InvalidArgument);
     OptimalOptions steps{.tolerance = 0.1};
     steps.curvature_round_steps = -1;
     EXPECT_THROW((void)smooth_optimal(in, steps), InvalidArgument);

@@ -12,12 +12,16 @@
 #include "tpsmooth/curvature/curvature.hpp"
 #include "tpsmooth/error.hpp"
 #include "smooth/optimal_parts.hpp"
+#include "smooth/optimal_tuning.hpp"
 #include "tpsmooth/smooth/optimal.hpp"
 
 namespace {
 
 using namespace tpsmooth;
 using smooth::OptimalOptions;
+using smooth::detail::OptimalSolver;
+using smooth::detail::OptimalTuning;
+using smooth::detail::smooth_optimal_tuned;
 using smooth::smooth_optimal;
 
 // The noisy line: a cubic through 39 points 1 mm apart on the x axis,
@@ -148,9 +152,9 @@ TEST(SmoothOptimal, BarrierAndAdmmReachTheSameOptimum) {
     for (const double r : {0.025, 0.25}) {
         // The energy stage alone (the curvature stage runs with the barriers only).
         const auto pd = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0});
-        const auto b = smooth_optimal(noisy_line(), {.tolerance = r, .curvature_rounds = 0,
-                                                     .solver = smooth::OptimalSolver::barrier});
-        const auto a = smooth_optimal(noisy_line(), {.tolerance = r, .solver = smooth::OptimalSolver::admm});
+        const auto b = smooth_optimal_tuned(noisy_line(), {.tolerance = r, .curvature_rounds = 0},
+                                            {.solver = OptimalSolver::barrier});
+        const auto a = smooth_optimal_tuned(noisy_line(), {.tolerance = r}, {.solver = OptimalSolver::admm});
         EXPECT_NEAR(b.energy_after, pd.energy_after, 0.01 * pd.energy_after) << "R " << r;
         EXPECT_NEAR(a.energy_after, pd.energy_after, 0.01 * pd.energy_after) << "R " << r;
         EXPECT_LE(a.deviation_certified, r);
@@ -169,7 +173,7 @@ TEST(SmoothOptimal, PrimalDualReachesTheOptimumWhereThePrimalBarrierStalls) {
     const BSpline in = cases::noisy_meander(10000);
     const auto pd = smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0});
     const auto barrier =
-        smooth_optimal(in, {.tolerance = 0.05, .curvature_rounds = 0, .solver = smooth::OptimalSolver::barrier});
+        smooth_optimal_tuned(in, {.tolerance = 0.05, .curvature_rounds = 0}, {.solver = OptimalSolver::barrier});
     const auto tight = smooth_optimal(in, {.tolerance = 0.05, .accuracy = 1e-4, .curvature_rounds = 0});
     EXPECT_LT(pd.energy_after, 0.95 * barrier.energy_after);
     EXPECT_LT(pd.iterations, barrier.iterations);
@@ -206,19 +210,15 @@ TEST(SmoothOptimal, ReweightingTowardTheMeanLowersTheAverageCurvature) {
     // energy (measured 0.00048 -> 0.00037) is checked below.
     const BSpline in = noisy_line();
     const auto plain = smooth_optimal(in, {.tolerance = 0.25, .curvature_rounds = 0});
-    OptimalOptions o{.tolerance = 0.25, .curvature_rounds = 0};
-    o.peak_rounds = 6;
-    o.peak_exponent = -1.0;
-    const auto mean = smooth_optimal(in, o);
+    const auto mean = smooth_optimal_tuned(in, {.tolerance = 0.25, .curvature_rounds = 0},
+                                           {.peak_rounds = 6, .peak_exponent = -1.0});
     EXPECT_FALSE(mean.reverted) << mean.note;
     EXPECT_LE(mean.deviation_certified, 0.25);
     EXPECT_GT(mean.best_round, 0);
     EXPECT_LT(curvature_stats(mean.path).average, 0.9 * curvature_stats(plain.path).average);
     EXPECT_LT(curvature_stats(smooth_optimal(in, {.tolerance = 0.25}).path).average,
               0.9 * curvature_stats(plain.path).average);
-    OptimalOptions bad{.tolerance = 0.25};
-    bad.peak_exponent = -3.0;
-    EXPECT_THROW((void)smooth_optimal(in, bad), InvalidArgument);
+    EXPECT_THROW((void)smooth_optimal_tuned(in, {.tolerance = 0.25}, {.peak_exponent = -3.0}), InvalidArgument);
 }
 
 TEST(SmoothOptimal, EveryPointFixedReturnsInput) {
@@ -250,7 +250,7 @@ TEST(SmoothOptimal, InfeasibleWarmStartAfterRefinementEndsTheRound) {
     // the barrier returned without a step and the driver looped forever. Now
     // the round ends there, and the result is certified.
     const BSpline in = cases::paper_cases()[2].path;
-    const auto res = smooth_optimal(in, {.tolerance = 0.25, .curvature_energy_share = 0.3});
+    const auto res = smooth_optimal_tuned(in, {.tolerance = 0.25}, {.curvature_energy_share = 0.3});
     EXPECT_FALSE(res.reverted) << res.note;
     EXPECT_LE(deviation_bound(res.path, in).certified, 0.25 * (1.0 + 1e-9));
 }
