@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "bspline/basis.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -13,69 +14,6 @@ namespace tpsmooth {
 namespace {
 
 constexpr int cubic = 3;
-
-// ders[k][j] = k-th derivative of N_{span-3+j} at t, k = 0..2, j = 0..3
-// (NURBS Book algorithm A2.3, specialised to degree 3 and two derivatives).
-// Evaluating at the right end of `span` is fine: it is the span's polynomial.
-std::array<std::array<double, 4>, 3> cubic_basis_derivatives(const std::vector<double>& u,
-                                                             std::size_t span, double t) {
-    constexpr std::size_t p = cubic;
-    std::array<std::array<double, p + 1>, p + 1> ndu{};
-    std::array<double, p + 1> left{};
-    std::array<double, p + 1> right{};
-    ndu[0][0] = 1.0;
-    for (std::size_t j = 1; j <= p; ++j) {
-        left[j] = t - u[span + 1 - j];
-        right[j] = u[span + j] - t;
-        double saved = 0.0;
-        for (std::size_t r = 0; r < j; ++r) {
-            ndu[j][r] = right[r + 1] + left[j - r];  // lower triangle: knot differences
-            const double temp = ndu[r][j - 1] / ndu[j][r];
-            ndu[r][j] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        ndu[j][j] = saved;
-    }
-    std::array<std::array<double, p + 1>, 3> ders{};
-    for (std::size_t j = 0; j <= p; ++j) ders[0][j] = ndu[j][p];
-    std::array<std::array<double, p + 1>, 2> a{};
-    for (std::size_t r = 0; r <= p; ++r) {
-        std::size_t s1 = 0;
-        std::size_t s2 = 1;
-        a[0] = {};
-        a[1] = {};
-        a[0][0] = 1.0;
-        for (std::size_t k = 1; k <= 2; ++k) {
-            double d = 0.0;
-            const auto rk = static_cast<long>(r) - static_cast<long>(k);
-            const std::size_t pk = p - k;
-            if (rk >= 0) {
-                const auto urk = static_cast<std::size_t>(rk);
-                a[s2][0] = a[s1][0] / ndu[pk + 1][urk];
-                d = a[s2][0] * ndu[urk][pk];
-            }
-            const std::size_t j1 = rk >= -1 ? 1 : k - r;
-            const std::size_t j2 = r <= pk + 1 ? k - 1 : p - r;
-            for (std::size_t j = j1; j <= j2; ++j) {
-                const std::size_t col = static_cast<std::size_t>(rk + static_cast<long>(j));
-                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][col];
-                d += a[s2][j] * ndu[col][pk];
-            }
-            if (static_cast<long>(r) <= static_cast<long>(pk)) {
-                a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
-                d += a[s2][k] * ndu[r][pk];
-            }
-            ders[k][r] = d;
-            std::swap(s1, s2);
-        }
-    }
-    // Multiply by p!/(p-k)!.
-    for (std::size_t j = 0; j <= p; ++j) {
-        ders[1][j] *= 3.0;
-        ders[2][j] *= 6.0;
-    }
-    return ders;
-}
 
 // Gaussian elimination with partial pivoting on a tridiagonal system (the
 // LAPACK dgtsv scheme): O(m), and stable even though the end-condition rows
@@ -203,20 +141,19 @@ BSpline interpolate_cubic(std::span<const Vec3> points, int dimension, const Int
     // Rows 1 .. n-2 + 1: C(t_i) = Q_i at the interior knots. At a simple knot
     // only N_i, N_{i+1}, N_{i+2} are non-zero (N_{i+3}(t_i) = 0).
     for (std::size_t i = 1; i + 1 < n; ++i) {
-        const auto nb = cubic_basis_derivatives(knots, i + cubic, t[i]);
+        const auto nb = detail::basis_derivatives(knots, i + cubic, cubic, t[i], 0);
         const std::size_t row = i + 1;
-        dl[row - 1] = nb[0][0];
-        d[row] = nb[0][1];
-        du[row] = nb[0][2];
+        dl[row - 1] = nb[0];
+        d[row] = nb[1];
+        du[row] = nb[2];
         b[row] = q[i] - origin;
     }
 
     // End conditions. Each row is scaled to a largest entry of 1 so that the
     // pivot choice compares like with like (derivative rows scale with 1/h, 1/h^2).
     {
-        const auto nb = cubic_basis_derivatives(knots, cubic, t.front());
-        const int k = ends.start_tangent ? 1 : 2;
-        const auto& r = nb[static_cast<std::size_t>(k)];
+        const std::size_t k = ends.start_tangent ? 1 : 2;
+        const auto r = detail::basis_derivatives(knots, cubic, cubic, t.front(), k);
         const Vec3 rhs = ends.start_tangent ? unit(*ends.start_tangent, "start") : Vec3::Zero();
         const double s = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])});
         // r[0] multiplies P_0 = origin (0 here): it moves to the right-hand side as 0.
@@ -227,9 +164,9 @@ BSpline interpolate_cubic(std::span<const Vec3> points, int dimension, const Int
     }
     {
         const std::size_t last_span = m - 1;  // knots[m-1] < knots[m] = t_{n-1}
-        const auto nb = cubic_basis_derivatives(knots, last_span, t.back());
-        const int k = ends.end_tangent ? 1 : 2;
-        const auto& r = nb[static_cast<std::size_t>(k)];  // P_{m-4} .. P_{m-1}; r[0] is 0 at the end
+        const std::size_t k = ends.end_tangent ? 1 : 2;
+        // P_{m-4} .. P_{m-1}; r[0] is 0 at the end
+        const auto r = detail::basis_derivatives(knots, last_span, cubic, t.back(), k);
         const Vec3 rhs = ends.end_tangent ? unit(*ends.end_tangent, "end") : Vec3::Zero();
         const double s = std::max({std::abs(r[1]), std::abs(r[2]), std::abs(r[3])});
         const std::size_t row = m - 2;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tpsmooth/bspline/bspline.hpp"
+#include "bspline/basis.hpp"
 #include "detail/large_buffer.hpp"
 
 namespace tpsmooth::smooth::detail {
@@ -51,16 +52,9 @@ private:
     BandMatrix l_;  // unit lower factor below the diagonal, D on it
 };
 
-// The r-th derivatives (r <= p) of the p+1 basis functions N_{k-p..k} at t
-// in span k of the knot vector u.
-std::array<double, static_cast<std::size_t>(max_degree) + 1> basis_derivatives(const std::vector<double>& u,
-                                                                               std::size_t k, std::size_t p,
-                                                                               double t, std::size_t r);
-
-// The first and second derivatives (the second 0 when p < 2) at one t, with
-// one table: basis_derivatives(.., 1) and (.., 2), the same bits.
-std::array<std::array<double, static_cast<std::size_t>(max_degree) + 1>, 2> basis_derivatives_12(
-    const std::vector<double>& u, std::size_t k, std::size_t p, double t);
+// The basis functions' derivatives (bspline/basis.hpp).
+using tpsmooth::detail::basis_derivatives;
+using tpsmooth::detail::basis_derivatives_12;
 
 // Span table of a spline: the index k of each non-empty span (knots[k] <
 // knots[k+1]); its local control points are k - p .. k.

@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "bspline/basis.hpp"
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
@@ -19,7 +20,7 @@ namespace {
 
 // The nonzero basis functions at every sample, so that a spline on the
 // input's knots is evaluated at all samples in O(samples * (p + 1)) from its
-// control points alone (The NURBS Book, A2.2).
+// control points alone.
 struct SampleBasis {
     int degree = 0;
     std::vector<std::size_t> first;  // index of the first control point of sample j
@@ -38,23 +39,11 @@ struct SampleBasis {
         values.resize(ts.size() * (p + 1));
         lo.assign(s.size(), ts.size());
         hi.assign(s.size(), 0);
-        std::vector<double> left(p + 1), right(p + 1);
         for (std::size_t j = 0; j < ts.size(); ++j) {
             const double t = ts[j];
             const std::size_t k = find_span(u, degree, t);
-            double* n = &values[j * (p + 1)];
-            n[0] = 1.0;
-            for (std::size_t r = 1; r <= p; ++r) {
-                left[r] = t - u[k + 1 - r];
-                right[r] = u[k + r] - t;
-                double saved = 0.0;
-                for (std::size_t q = 0; q < r; ++q) {
-                    const double temp = n[q] / (right[q + 1] + left[r - q]);
-                    n[q] = saved + right[q + 1] * temp;
-                    saved = left[r - q] * temp;
-                }
-                n[r] = saved;
-            }
+            const tpsmooth::detail::BasisValues n = tpsmooth::detail::basis_derivatives(u, k, p, t, 0);
+            std::copy_n(n.begin(), p + 1, values.begin() + static_cast<std::ptrdiff_t>(j * (p + 1)));
             first[j] = k - p;
             for (std::size_t i = k - p; i <= k; ++i) {
                 lo[i] = std::min(lo[i], j);
