@@ -417,9 +417,10 @@ struct Kernel {
         }
     }
 
-    // Row j of ldlt_factor(l, true) (j >= BW: every loop bound fixed). w[m]
-    // keeps L(j, j - m) D(j - m) of the row being factored, so each inner
-    // term is one multiply-add.
+    // Row j of the band LDL^T (linalg/band_matrix.hpp) with the bandwidth
+    // fixed (j >= BW: every loop bound fixed). w[m] keeps L(j, j - m) D(j - m)
+    // of the row being factored, so each inner term is one multiply-add: not
+    // BandLdlt's order of operations, hence a variant of it, not a call.
     template <bool Interior>
     static double eliminate(double* lj, std::size_t j) {
         double w[BW + 1] = {};
@@ -438,7 +439,7 @@ struct Kernel {
         return d;
     }
 
-    // ldlt_factor(k, true) with the bandwidth fixed.
+    // The factorization of k in place (L below the diagonal, D on it).
     static void factor(BandMatrix& l) {
         if (const auto j = try_factor(l)) {
             throw SolverFailure(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", *j,
@@ -468,7 +469,7 @@ struct Kernel {
         return std::nullopt;
     }
 
-    // ldlt_solve(l, b, 1) with the bandwidth fixed (and fixed loop bounds
+    // BandLdlt::solve(b, 1) with the bandwidth fixed (and fixed loop bounds
     // away from the ends). Each row sums from its farthest entry to its
     // nearest, so that only the last multiply-add waits for the entry solved
     // just before (nearest first chained all BW of them: 42 -> 31 ms per

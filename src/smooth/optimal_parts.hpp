@@ -1,6 +1,7 @@
 #pragma once
 // Internals of smooth_optimal, exposed for tests: the banded energy, the
-// Bezier constraint rows of D and the banded LDL^T. Not a public API.
+// Bezier constraint rows of D, the solvers and the curvature model. Not a
+// public API.
 
 #include <array>
 #include <cstddef>
@@ -10,47 +11,13 @@
 #include "tpsmooth/bspline/bspline.hpp"
 #include "bspline/basis.hpp"
 #include "detail/large_buffer.hpp"
+#include "linalg/band_matrix.hpp"
 
 namespace tpsmooth::smooth::detail {
 
-// A symmetric banded matrix, lower band stored row-wise:
-// at(i, k) = A(i, i - k), k = 0..bw.
-struct BandMatrix {
-    std::size_t n = 0;
-    std::size_t bw = 0;
-    std::vector<double> a;
-    BandMatrix() = default;
-    BandMatrix(std::size_t n_, std::size_t bw_) : n(n_), bw(bw_) { tpsmooth::detail::assign_large(a, n_ * (bw_ + 1), 0.0); }
-    double& at(std::size_t i, std::size_t k) { return a[i * (bw + 1) + k]; }
-    double at(std::size_t i, std::size_t k) const { return a[i * (bw + 1) + k]; }
-    // A(i, j) += v for |i - j| <= bw (symmetric: the lower entry).
-    void add(std::size_t i, std::size_t j, double v) {
-        if (i < j) std::swap(i, j);
-        at(i, i - j) += v;
-    }
-    // y = A x for `dim` interleaved coordinates (x[i * dim + c]).
-    void multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const;
-};
-
-// A = L D L^T in band storage (no pivoting: A must be positive definite;
-// throws SolverFailure naming the pivot otherwise). O(n bw^2).
-// The factorization of BandLdlt in place (a becomes L below the diagonal, D
-// on it) and its solve, for callers that refactor one buffer many times.
-void ldlt_factor(BandMatrix& a, bool clamp_pivots);
-void ldlt_solve(const BandMatrix& l, std::vector<double>& b, std::size_t dim);
-
-class BandLdlt {
-public:
-    // clamp_pivots: a pivot below 1e-14 of its diagonal entry is raised to
-    // that (modified Cholesky), for systems PD in exact arithmetic whose
-    // rounding is not (the barrier Hessian near the boundary).
-    explicit BandLdlt(BandMatrix a, bool clamp_pivots = false);
-    // Solves A x = b in place for `dim` interleaved coordinates. O(n bw dim).
-    void solve(std::vector<double>& b, std::size_t dim) const;
-
-private:
-    BandMatrix l_;  // unit lower factor below the diagonal, D on it
-};
+// The band matrix and its LDL^T (linalg/band_matrix.hpp).
+using tpsmooth::detail::BandLdlt;
+using tpsmooth::detail::BandMatrix;
 
 // The basis functions' derivatives (bspline/basis.hpp).
 using tpsmooth::detail::basis_derivatives;
