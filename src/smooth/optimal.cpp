@@ -57,6 +57,7 @@
 #include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
+#include "tpsmooth/feed/velocity_limit.hpp"
 #include "smooth/optimal_parts.hpp"
 #include "smooth/optimal_tuning.hpp"
 #include "tpsmooth/tolerances.hpp"
@@ -170,7 +171,7 @@ double kappa(const Vec3& d1, const Vec3& d2) {
 
 struct PathMeasure {
     std::vector<double> span_kappa;  // max kappa over each span's samples
-    double time = 0.0;               // sum ds / min(F, cbrt(J / kappa^2)) (s)
+    double time = 0.0;               // sum ds / vlim(kappa) (s)
     double kappa_mean = 0.0;
 };
 
@@ -179,6 +180,7 @@ struct PathMeasure {
 PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, std::size_t p, std::size_t dim,
                     const Settings& o) {
     PathMeasure m;
+    const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
     m.span_kappa.resize(rows.spans());
     std::array<double, max_p1 * 3> b{};
     const int q = std::max(o.precision, 4);
@@ -195,7 +197,7 @@ PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, st
                 // Midpoint rule on [u, u + 1/q] for the time estimate.
                 const auto dm = bezier_d2(b.data(), p, dim, u + 0.5 / q);
                 const double km = p >= 2 ? kappa(dm[1], dm[2]) : 0.0;
-                const double v = std::min(o.feed, std::cbrt(o.jerk / std::max(km * km, 1e-300)));
+                const double v = feed::velocity_limit(km, limits);
                 m.time += dm[1].norm() / q / v;
                 ksum += k;
             }

@@ -35,8 +35,7 @@ struct OptimalTuning {
     double curvature_time_keep = 0.55;     // share of the energy's planned time saving kept
     int curvature_max_iterations = 60;     // Newton steps per centred round, at most
     // Limits (mm/s, mm/s^2, mm/s^3; the paper's) of the time estimate
-    // sum of ds / min(F, cbrt(J / kappa^2)) and of the planner that pick the
-    // best round.
+    // sum of ds / vlim(kappa) and of the planner that pick the best round.
     double feed = 400.0;
     double accel = 4000.0;
     double jerk = 20000.0;
