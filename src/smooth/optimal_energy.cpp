@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include <fmt/core.h>
 
@@ -22,33 +23,33 @@ struct Gauss {
     int q = 0;
 };
 
+// P_q(x) and P_{q-1}(x) by the three-term recurrence.
+std::pair<double, double> legendre(int q, double x) {
+    double p0 = 1.0, p1 = x;
+    for (int k = 2; k <= q; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+    }
+    return {p1, p0};
+}
+
 Gauss gauss_legendre(int q) {
     Gauss g;
     g.q = q;
     const double pi = 3.14159265358979323846;
     for (int i = 0; i < q; ++i) {
         double x = std::cos(pi * (i + 0.75) / (q + 0.5));
-        double dp = 1.0;
         for (int it = 0; it < 100; ++it) {
-            double p0 = 1.0, p1 = x;
-            for (int k = 2; k <= q; ++k) {
-                const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = q * (x * p1 - p0) / (x * x - 1.0);
+            const auto [p1, p0] = legendre(q, x);
+            const double dp = q * (x * p1 - p0) / (x * x - 1.0);
             const double dx = p1 / dp;
             x -= dx;
             if (std::abs(dx) < 1e-16) break;
         }
         // Final derivative at the converged node for the weight.
-        double p0 = 1.0, p1 = x;
-        for (int k = 2; k <= q; ++k) {
-            const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-            p0 = p1;
-            p1 = p2;
-        }
-        dp = q * (x * p1 - p0) / (x * x - 1.0);
+        const auto [p1, p0] = legendre(q, x);
+        const double dp = q * (x * p1 - p0) / (x * x - 1.0);
         g.x[static_cast<std::size_t>(i)] = x;
         g.w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
     }
