@@ -69,7 +69,7 @@ void register_eval(CLI::App& app, Action& action) {
     auto* at = cmd->add_option("--at", args->at, "Comma-separated parameters t1,t2,...")->delimiter(',');
     samples->excludes(at);
     cmd->add_option("--pass", args->pass, "Which pass (1-based)")
-        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()).description(""))
+        ->check(whole_number_from(1))
         ->capture_default_str();
     cmd->callback([args, &action, samples, at] {
         if (samples->count() == 0 && at->count() == 0)

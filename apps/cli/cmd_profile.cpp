@@ -80,7 +80,7 @@ void register_profile(CLI::App& app, Action& action) {
         ->check(positive_finite)
         ->capture_default_str();
     cmd->add_option("--pass", args->pass, "Only this pass (1-based; default every pass, one after the other)")
-        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()).description(""));
+        ->check(whole_number_from(1));
     cmd->callback([args, &action] { action = [args] { return run_profile(*args); }; });
 }
 

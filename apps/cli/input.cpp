@@ -44,6 +44,18 @@ CLI::Validator at_least(double min, const std::string& why) {
         "");
 }
 
+CLI::Validator whole_number_from(unsigned long long min) {
+    return CLI::Validator(
+        [min](std::string& s) -> std::string {
+            errno = 0;
+            const unsigned long long v = std::strtoull(s.c_str(), nullptr, 10);
+            if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE || v < min)
+                return fmt::format("'{}', expected a whole number of at least {}", s, min);
+            return {};
+        },
+        "");
+}
+
 namespace {
 
 // A file path that is not '-' (refused with `dash`, why) nor a folder.

@@ -32,6 +32,9 @@ inline const auto finite_number =
 // A number of at least `min` (after positive_finite): finer values of an
 // option only multiply the work without bound. `why` ends the message.
 CLI::Validator at_least(double min, const std::string& why);
+// A whole number of at least `min` in decimal digits (a std::size_t option
+// would otherwise take "-1" as 2^64 - 1).
+CLI::Validator whole_number_from(unsigned long long min);
 // An input file: not '-' or a folder (a missing one is told where it is opened).
 extern const CLI::Validator input_file;
 // An output file: not '-' or a folder.

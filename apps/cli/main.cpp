@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "input.hpp"
+#include "usage.hpp"
 #include "tpsmooth/error.hpp"
 
 namespace {
@@ -23,11 +24,9 @@ namespace {
 constexpr int exit_bad_input = 2;
 constexpr int exit_internal = 1;
 
-// CLI11's messages, on one line, with the usual hint.
+// CLI11's messages, on one line and in plain words, with the usual hint.
 int usage_error(const CLI::App& app, const CLI::ParseError& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-        if (c == '\n') c = ' ';
+    const std::string msg = tpsmooth::cli::plain_message(e);
     const CLI::App* sub = nullptr;
     for (const CLI::App* s : app.get_subcommands()) sub = s;
     const std::string help = sub ? fmt::format("tpsmooth {} --help", sub->get_name()) : "tpsmooth --help";
@@ -78,6 +77,7 @@ int main(int argc, char** argv) {
     CLI::App app{"tpsmooth: smooth CNC tool paths inside their tolerance band, with a proof", "tpsmooth"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "tpsmooth 0.1.0");
+    app.formatter(tpsmooth::cli::plain_formatter());  // before the subcommands, which take it over
     tpsmooth::cli::Action action;
     tpsmooth::cli::register_info(app, action);
     tpsmooth::cli::register_eval(app, action);

@@ -22,8 +22,17 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
     cmd.add_option("--gcode-style", options.write.gcode_style,
                    "G-code motion: auto (the form LinuxCNC runs fastest: G1), g1, g5 (G5 for XY passes, G1 for "
                    "3-D), g5.2 (NURBS blocks for XY passes), arcs (G2/G3 tangent arcs within the chord for XY passes, G1 for 3-D)")
-        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case).description("auto, g1, g5, g5.2 or arcs"))
-        ->type_name("STYLE");
+        ->transform(CLI::Validator(
+            [styles](std::string& s) -> std::string {
+                std::string name = s;
+                for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+                const auto it = styles.find(name);
+                if (it == styles.end()) return fmt::format("'{}', expected auto, g1, g5, g5.2 or arcs", s);
+                s = std::to_string(static_cast<int>(it->second));
+                return {};
+            },
+            ""))
+        ->type_name("auto|g1|g5|g5.2|arcs");
     cmd.add_option("--chord", options.write.chord,
                    fmt::format("Largest distance of a G1 polyline or arc drawing from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)
@@ -35,7 +44,7 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
                    "fastest; the default for .ngc), grbl or generic (G0-G3 only, G2/G3 arcs by default, no "
                    "path-control words; the default for other G-code extensions)")
         ->check(CLI::IsMember({"linuxcnc", "grbl", "generic"}).description(""))
-        ->type_name("NAME");
+        ->type_name("linuxcnc|grbl|generic");
     cmd.add_flag("--in-place", options.in_place, "Allow the output to replace the input file");
 }
 

@@ -160,7 +160,7 @@ TEST(CliUsage, NoArgumentsShowsTheHelpAndTheHelpSpeaksPlainly) {
     const auto h = run_cli("smooth --help");
     EXPECT_EQ(h.status, 0);
     for (const char* leak : {" in [", "->0", "ENUM:", "OR {"}) EXPECT_EQ(h.out.find(leak), std::string::npos) << leak << "\n" << h.out;
-    EXPECT_NE(h.out.find("auto, g1, g5, g5.2 or arcs"), std::string::npos) << h.out;
+    EXPECT_NE(h.out.find("--gcode-style auto|g1|g5|g5.2|arcs"), std::string::npos) << h.out;
 }
 
 TEST(CliUsage, EveryMistakeExitsTwoWithOneLineNamingTheFlagAndNoOutput) {
