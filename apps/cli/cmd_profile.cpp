@@ -56,8 +56,8 @@ int run_profile(const ProfileArgs& args) {
     feed::validate(args.limits);
     const io::Program program = load(args.file, args.input);
     if (args.pass > program.passes.size())
-        throw Error(fmt::format("{}: error: --pass {}, expected a pass from 1 to {}", args.file, args.pass,
-                                program.passes.size()));
+        throw InvalidArgument(args.file, fmt::format("--pass {}, expected a pass from 1 to {}", args.pass,
+                                                     program.passes.size()));
     if (args.out.empty() || args.out == "-") {
         write_profile(std::cout, program, args);
     } else {
@@ -80,7 +80,7 @@ void register_profile(CLI::App& app, Action& action) {
         ->check(positive_finite)
         ->capture_default_str();
     cmd->add_option("--pass", args->pass, "Only this pass (1-based; default every pass, one after the other)")
-        ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()).description(""));
+        ->check(whole_number_from(1));
     cmd->callback([args, &action] { action = [args] { return run_profile(*args); }; });
 }
 

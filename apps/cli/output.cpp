@@ -22,8 +22,17 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
     cmd.add_option("--gcode-style", options.write.gcode_style,
                    "G-code motion: auto (the form LinuxCNC runs fastest: G1), g1, g5 (G5 for XY passes, G1 for "
                    "3-D), g5.2 (NURBS blocks for XY passes), arcs (G2/G3 tangent arcs within the chord for XY passes, G1 for 3-D)")
-        ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case).description("auto, g1, g5, g5.2 or arcs"))
-        ->type_name("STYLE");
+        ->transform(CLI::Validator(
+            [styles](std::string& s) -> std::string {
+                std::string name = s;
+                for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+                const auto it = styles.find(name);
+                if (it == styles.end()) return fmt::format("'{}', expected auto, g1, g5, g5.2 or arcs", s);
+                s = std::to_string(static_cast<int>(it->second));
+                return {};
+            },
+            ""))
+        ->type_name("auto|g1|g5|g5.2|arcs");
     cmd.add_option("--chord", options.write.chord,
                    fmt::format("Largest distance of a G1 polyline or arc drawing from its spline (mm, >= {})", io::min_chord))
         ->check(positive_finite)
@@ -35,7 +44,7 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
                    "fastest; the default for .ngc), grbl or generic (G0-G3 only, G2/G3 arcs by default, no "
                    "path-control words; the default for other G-code extensions)")
         ->check(CLI::IsMember({"linuxcnc", "grbl", "generic"}).description(""))
-        ->type_name("NAME");
+        ->type_name("linuxcnc|grbl|generic");
     cmd.add_flag("--in-place", options.in_place, "Allow the output to replace the input file");
 }
 
@@ -50,9 +59,9 @@ void OutputOptions::settle_style(const std::string& path) {
     if (io::format_for(path, format, "--to") != io::Format::gcode || linuxcnc_output(path)) return;
     const io::GcodeStyle s = write.gcode_style;
     if (s == io::GcodeStyle::g5 || s == io::GcodeStyle::g5_2) {
-        throw Error(fmt::format("error: --gcode-style {} writes G5 curves, which a {} controller cannot run (Grbl, "
-                                "Fanuc, Haas and Mach3 have none), expected g1 or arcs (or --controller linuxcnc)",
-                                s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
+        throw InvalidArgument(fmt::format("--gcode-style {} writes G5 curves, which a {} controller cannot run (Grbl, "
+                                          "Fanuc, Haas and Mach3 have none), expected g1 or arcs (or --controller linuxcnc)",
+                                          s == io::GcodeStyle::g5 ? "g5" : "g5.2", controller_for(path)));
     }
     if (s == io::GcodeStyle::automatic) write.gcode_style = io::GcodeStyle::arcs;
 }
@@ -61,9 +70,8 @@ void check_not_overwriting_input(const std::string& in, const std::string& out, 
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!in_place && fs::exists(out, ec) && fs::equivalent(in, out, ec))
-        throw Error(fmt::format("{}: error: the output is the input file, expected another output file "
-                                "(or --in-place to replace it)",
-                                out));
+        throw InvalidArgument(out, "the output is the input file, expected another output file (or --in-place to "
+                              "replace it)");
 }
 
 void save(const std::string& path, const io::Program& program, const OutputOptions& options) {

@@ -57,13 +57,16 @@
 #include "detail/large_buffer.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/planner.hpp"
+#include "tpsmooth/feed/velocity_limit.hpp"
 #include "smooth/optimal_parts.hpp"
+#include "smooth/optimal_tuning.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::smooth {
 namespace {
 
 using detail::AdmmSettings;
+using detail::OptimalSolver;
 using detail::AdmmState;
 using detail::BandMatrix;
 using detail::ConstraintRows;
@@ -81,32 +84,35 @@ constexpr double active_fraction = 0.95;
 constexpr double refine_gap = 0.005;
 constexpr double max_weight = 1e4;  // reweighting: largest weight ratio between spans
 
-void check_options(const BSpline& in, const OptimalOptions& o) {
+// The options and the tuning, read through one name.
+struct Settings : OptimalOptions, detail::OptimalTuning {};
+
+void check_options(const BSpline& in, const Settings& o) {
     if (!std::isfinite(o.tolerance) || o.tolerance <= 0.0)
-        throw InvalidSpline(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
-    if (o.refine < 0 || o.refine > 64) throw InvalidSpline(fmt::format("refine {}, expected 0..64", o.refine));
+        throw InvalidArgument(fmt::format("tolerance {}, expected a finite value > 0 (mm)", o.tolerance));
+    if (o.refine < 0 || o.refine > 64) throw InvalidArgument(fmt::format("refine {}, expected 0..64", o.refine));
     if (o.max_iterations < 1)
-        throw InvalidSpline(fmt::format("max-iterations {}, expected >= 1", o.max_iterations));
+        throw InvalidArgument(fmt::format("max-iterations {}, expected >= 1", o.max_iterations));
     if (!(o.accuracy > 0.0 && o.accuracy < 1.0))
-        throw InvalidSpline(fmt::format("accuracy {}, expected 0 < accuracy < 1", o.accuracy));
-    if (o.precision < 1) throw InvalidSpline(fmt::format("precision {}, expected >= 1", o.precision));
+        throw InvalidArgument(fmt::format("accuracy {}, expected 0 < accuracy < 1", o.accuracy));
+    if (o.precision < 1) throw InvalidArgument(fmt::format("precision {}, expected >= 1", o.precision));
     if (o.peak_rounds < 0 || o.peak_rounds > 20)
-        throw InvalidSpline(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
+        throw InvalidArgument(fmt::format("peak rounds {}, expected 0..20", o.peak_rounds));
     if (!(o.peak_exponent >= -2.0 && o.peak_exponent <= 4.0))
-        throw InvalidSpline(fmt::format("peak exponent {}, expected -2..4", o.peak_exponent));
+        throw InvalidArgument(fmt::format("peak exponent {}, expected -2..4", o.peak_exponent));
     if (o.curvature_rounds < 0 || o.curvature_rounds > 100)
-        throw InvalidSpline(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
+        throw InvalidArgument(fmt::format("curvature rounds {}, expected 0..100", o.curvature_rounds));
     if (!(o.curvature_floor > 0.0) || !(o.curvature_proximal > 0.0) || !(o.curvature_warm_gap > 0.0) ||
         !(o.curvature_time_keep >= 0.0 && o.curvature_time_keep <= 1.0) ||
         !(o.curvature_share_grow >= 1.0 && std::isfinite(o.curvature_share_grow)) ||
         !(o.curvature_share_shrink > 0.0 && o.curvature_share_shrink <= 1.0) || !(o.curvature_stop >= 0.0) || o.curvature_patience < 1 ||
         !(o.curvature_energy_share >= 0.0 && std::isfinite(o.curvature_energy_share)) || o.curvature_max_iterations < 1 ||
         o.curvature_round_steps < 0)
-        throw InvalidSpline("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
-                            "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
-                            "patience and max iterations >= 1, round steps >= 0)");
+        throw InvalidArgument("curvature stage options out of range (floor, proximal, warm gap > 0, energy share >= 0, "
+                              "time keep in [0, 1], share grow >= 1, share shrink in (0, 1], stop >= 0, "
+                              "patience and max iterations >= 1, round steps >= 0)");
     if (!(o.feed > 0.0) || !(o.accel > 0.0) || !(o.jerk > 0.0))
-        throw InvalidSpline(
+        throw InvalidArgument(
             fmt::format("feed {}, accel {} and jerk {}, expected all > 0", o.feed, o.accel, o.jerk));
     (void)in;
 }
@@ -165,15 +171,16 @@ double kappa(const Vec3& d1, const Vec3& d2) {
 
 struct PathMeasure {
     std::vector<double> span_kappa;  // max kappa over each span's samples
-    double time = 0.0;               // sum ds / min(F, cbrt(J / kappa^2)) (s)
+    double time = 0.0;               // sum ds / vlim(kappa) (s)
     double kappa_mean = 0.0;
 };
 
 // Curvature per span and the steady-state time estimate, from Bezier points
 // of the spline with control points x: O(spans * precision).
 PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, std::size_t p, std::size_t dim,
-                    const OptimalOptions& o) {
+                    const Settings& o) {
     PathMeasure m;
+    const feed::FeedLimits limits{o.feed, o.accel, o.jerk};
     m.span_kappa.resize(rows.spans());
     std::array<double, max_p1 * 3> b{};
     const int q = std::max(o.precision, 4);
@@ -190,7 +197,7 @@ PathMeasure measure(const ConstraintRows& rows, const std::vector<double>& x, st
                 // Midpoint rule on [u, u + 1/q] for the time estimate.
                 const auto dm = bezier_d2(b.data(), p, dim, u + 0.5 / q);
                 const double km = p >= 2 ? kappa(dm[1], dm[2]) : 0.0;
-                const double v = std::min(o.feed, std::cbrt(o.jerk / std::max(km * km, 1e-300)));
+                const double v = feed::velocity_limit(km, limits);
                 m.time += dm[1].norm() / q / v;
                 ksum += k;
             }
@@ -267,9 +274,8 @@ void transfer(const ConstraintRows& from, const ConstraintRows& to, AdmmState& s
     st.u = std::move(u);
 }
 
-}  // namespace
-
-OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
+// smooth_optimal with every knob given.
+OptimalResult optimize(const BSpline& input, const Settings& o) {
     check_options(input, o);
     const BSpline basis = refined(input, o.refine);
     const auto p = static_cast<std::size_t>(basis.degree());
@@ -669,6 +675,17 @@ OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& o) {
                            all_converged ? "converged" : "iteration limit reached", res.rounds, best_round,
                            res.iterations, o.solver == OptimalSolver::admm ? "ADMM iterations" : "Newton steps", lambda < 1.0 ? fmt::format(", backed off by {:.3g}", 1.0 - lambda) : "");
     return res;
+}
+
+}  // namespace
+
+OptimalResult smooth_optimal(const BSpline& input, const OptimalOptions& options) {
+    return optimize(input, Settings{options, {}});
+}
+
+OptimalResult detail::smooth_optimal_tuned(const BSpline& input, const OptimalOptions& options,
+                                           const OptimalTuning& tuning) {
+    return optimize(input, Settings{options, tuning});
 }
 
 }  // namespace tpsmooth::smooth

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include <fmt/core.h>
 
 #include "tpsmooth/error.hpp"
+#include "bspline/basis.hpp"
 #include "smooth/optimal_parts.hpp"
 
 namespace tpsmooth::smooth::detail {
@@ -21,33 +23,33 @@ struct Gauss {
     int q = 0;
 };
 
+// P_q(x) and P_{q-1}(x) by the three-term recurrence.
+std::pair<double, double> legendre(int q, double x) {
+    double p0 = 1.0, p1 = x;
+    for (int k = 2; k <= q; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+    }
+    return {p1, p0};
+}
+
 Gauss gauss_legendre(int q) {
     Gauss g;
     g.q = q;
     const double pi = 3.14159265358979323846;
     for (int i = 0; i < q; ++i) {
         double x = std::cos(pi * (i + 0.75) / (q + 0.5));
-        double dp = 1.0;
         for (int it = 0; it < 100; ++it) {
-            double p0 = 1.0, p1 = x;
-            for (int k = 2; k <= q; ++k) {
-                const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = q * (x * p1 - p0) / (x * x - 1.0);
+            const auto [p1, p0] = legendre(q, x);
+            const double dp = q * (x * p1 - p0) / (x * x - 1.0);
             const double dx = p1 / dp;
             x -= dx;
             if (std::abs(dx) < 1e-16) break;
         }
         // Final derivative at the converged node for the weight.
-        double p0 = 1.0, p1 = x;
-        for (int k = 2; k <= q; ++k) {
-            const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-            p0 = p1;
-            p1 = p2;
-        }
-        dp = q * (x * p1 - p0) / (x * x - 1.0);
+        const auto [p1, p0] = legendre(q, x);
+        const double dp = q * (x * p1 - p0) / (x * x - 1.0);
         g.x[static_cast<std::size_t>(i)] = x;
         g.w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
     }
@@ -66,155 +68,6 @@ const Gauss& gauss_nodes(int q) {
 }
 
 }  // namespace
-
-// The NURBS Book, algorithm A2.3, in two parts: the table ndu (basis
-// functions and knot differences) and the r-th derivatives from it, so that
-// two orders at one parameter share the table.
-namespace {
-using Ndu = std::array<std::array<double, max_p1>, max_p1>;
-
-Ndu basis_table(const std::vector<double>& u, std::size_t k, std::size_t p, double t) {
-    Ndu ndu{};
-    std::array<double, max_p1> left{}, right{};
-    ndu[0][0] = 1.0;
-    for (std::size_t j = 1; j <= p; ++j) {
-        left[j] = t - u[k + 1 - j];
-        right[j] = u[k + j] - t;
-        double saved = 0.0;
-        for (std::size_t s = 0; s < j; ++s) {
-            ndu[j][s] = right[s + 1] + left[j - s];
-            const double temp = ndu[s][j - 1] / ndu[j][s];
-            ndu[s][j] = saved + right[s + 1] * temp;
-            saved = left[j - s] * temp;
-        }
-        ndu[j][j] = saved;
-    }
-    return ndu;
-}
-
-std::array<double, max_p1> derivatives_from(const Ndu& ndu, std::size_t p, std::size_t r) {
-    std::array<double, max_p1> out{};
-    if (r == 0) {
-        for (std::size_t j = 0; j <= p; ++j) out[j] = ndu[j][p];
-        return out;
-    }
-    std::array<std::array<double, max_p1>, 2> a{};
-    for (std::size_t s = 0; s <= p; ++s) {
-        const long ls = static_cast<long>(s);
-        const long lp = static_cast<long>(p);
-        std::size_t s1 = 0, s2 = 1;
-        a = {};
-        a[0][0] = 1.0;
-        double d = 0.0;
-        for (std::size_t kk = 1; kk <= r; ++kk) {
-            d = 0.0;
-            const long rk = ls - static_cast<long>(kk);
-            const long pk = lp - static_cast<long>(kk);
-            if (ls >= static_cast<long>(kk)) {
-                a[s2][0] = a[s1][0] / ndu[static_cast<std::size_t>(pk + 1)][static_cast<std::size_t>(rk)];
-                d = a[s2][0] * ndu[static_cast<std::size_t>(rk)][static_cast<std::size_t>(pk)];
-            }
-            const long j1 = rk >= -1 ? 1 : -rk;
-            const long j2 = (ls - 1 <= pk) ? static_cast<long>(kk) - 1 : lp - ls;
-            for (long j = j1; j <= j2; ++j) {
-                const auto uj = static_cast<std::size_t>(j);
-                a[s2][uj] = (a[s1][uj] - a[s1][uj - 1]) /
-                            ndu[static_cast<std::size_t>(pk + 1)][static_cast<std::size_t>(rk + j)];
-                d += a[s2][uj] * ndu[static_cast<std::size_t>(rk + j)][static_cast<std::size_t>(pk)];
-            }
-            if (ls <= pk) {
-                a[s2][kk] = -a[s1][kk - 1] / ndu[static_cast<std::size_t>(pk + 1)][s];
-                d += a[s2][kk] * ndu[s][static_cast<std::size_t>(pk)];
-            }
-            std::swap(s1, s2);
-        }
-        out[s] = d;
-    }
-    double f = static_cast<double>(p);
-    for (std::size_t kk = 1; kk < r; ++kk) f *= static_cast<double>(p - kk);
-    for (std::size_t j = 0; j <= p; ++j) out[j] *= f;
-    return out;
-}
-}  // namespace
-
-std::array<double, max_p1> basis_derivatives(const std::vector<double>& u, std::size_t k, std::size_t p,
-                                             double t, std::size_t r) {
-    return derivatives_from(basis_table(u, k, p, t), p, r);
-}
-
-std::array<std::array<double, max_p1>, 2> basis_derivatives_12(const std::vector<double>& u, std::size_t k,
-                                                               std::size_t p, double t) {
-    const Ndu ndu = basis_table(u, k, p, t);
-    return {derivatives_from(ndu, p, 1), p >= 2 ? derivatives_from(ndu, p, 2) : std::array<double, max_p1>{}};
-}
-
-namespace {
-// BandMatrix::multiply with the number of coordinates fixed (D > 0) or not
-// (D = 0, dim at run time); the same operations in the same order.
-template <std::size_t D>
-void band_multiply(const BandMatrix& m, const std::vector<double>& x, std::vector<double>& y, std::size_t dim_rt) {
-    const std::size_t dim = D > 0 ? D : dim_rt, bw = m.bw;
-    y.assign(m.n * dim, 0.0);
-    for (std::size_t i = 0; i < m.n; ++i) {
-        const double* row = &m.a[i * (bw + 1)];
-        for (std::size_t c = 0; c < dim; ++c) y[i * dim + c] += row[0] * x[i * dim + c];
-        for (std::size_t k = 1; k <= bw && k <= i; ++k) {
-            const double v = row[k];
-            const std::size_t j = i - k;
-            for (std::size_t c = 0; c < dim; ++c) {
-                y[i * dim + c] += v * x[j * dim + c];
-                y[j * dim + c] += v * x[i * dim + c];
-            }
-        }
-    }
-}
-}  // namespace
-
-void BandMatrix::multiply(const std::vector<double>& x, std::vector<double>& y, std::size_t dim) const {
-    switch (dim) {
-        case 1: return band_multiply<1>(*this, x, y, 1);
-        case 2: return band_multiply<2>(*this, x, y, 2);
-        case 3: return band_multiply<3>(*this, x, y, 3);
-        default: return band_multiply<0>(*this, x, y, dim);
-    }
-}
-
-void ldlt_factor(BandMatrix& l, bool clamp_pivots) {
-    const std::size_t bw = l.bw;
-    for (std::size_t j = 0; j < l.n; ++j) {
-        // Row j of L against the rows above it (only within the band).
-        for (std::size_t k = std::min(bw, j); k >= 1; --k) {
-            const std::size_t c = j - k;  // column
-            double v = l.at(j, k);
-            // Shared column col = j - m: L(j,col) L(c,col) D(col).
-            for (std::size_t m = k + 1; m <= bw && m <= j; ++m) v -= l.at(j, m) * l.at(c, m - k) * l.at(j - m, 0);
-            l.at(j, k) = v / l.at(c, 0);
-        }
-        const double diag = l.at(j, 0);
-        double d = diag;
-        for (std::size_t k = 1; k <= bw && k <= j; ++k) d -= l.at(j, k) * l.at(j, k) * l.at(j - k, 0);
-        if (clamp_pivots && diag > 0.0 && !(d > 1e-14 * diag)) d = 1e-14 * diag;
-        if (!(d > 0.0))
-            throw InvalidSpline(fmt::format("pivot {} of the optimizer's system is {}, expected > 0", j, d));
-        l.at(j, 0) = d;
-    }
-}
-
-void ldlt_solve(const BandMatrix& l, std::vector<double>& b, std::size_t dim) {
-    const std::size_t n = l.n, bw = l.bw;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t k = 1; k <= bw && k <= i; ++k)
-            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l.at(i, k) * b[(i - k) * dim + c];
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] /= l.at(i, 0);
-    for (std::size_t i = n; i-- > 0;)
-        for (std::size_t k = 1; k <= bw && i + k < n; ++k)
-            for (std::size_t c = 0; c < dim; ++c) b[i * dim + c] -= l.at(i + k, k) * b[(i + k) * dim + c];
-}
-
-BandLdlt::BandLdlt(BandMatrix a, bool clamp_pivots) : l_(std::move(a)) { ldlt_factor(l_, clamp_pivots); }
-
-void BandLdlt::solve(std::vector<double>& b, std::size_t dim) const { ldlt_solve(l_, b, dim); }
 
 std::vector<std::size_t> nonempty_spans(const BSpline& s) {
     const auto& u = s.knots();

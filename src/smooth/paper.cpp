@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "bspline/basis.hpp"
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/knots.hpp"
 #include "tpsmooth/curvature/curvature.hpp"
@@ -19,7 +20,7 @@ namespace {
 
 // The nonzero basis functions at every sample, so that a spline on the
 // input's knots is evaluated at all samples in O(samples * (p + 1)) from its
-// control points alone (The NURBS Book, A2.2).
+// control points alone.
 struct SampleBasis {
     int degree = 0;
     std::vector<std::size_t> first;  // index of the first control point of sample j
@@ -38,23 +39,11 @@ struct SampleBasis {
         values.resize(ts.size() * (p + 1));
         lo.assign(s.size(), ts.size());
         hi.assign(s.size(), 0);
-        std::vector<double> left(p + 1), right(p + 1);
         for (std::size_t j = 0; j < ts.size(); ++j) {
             const double t = ts[j];
             const std::size_t k = find_span(u, degree, t);
-            double* n = &values[j * (p + 1)];
-            n[0] = 1.0;
-            for (std::size_t r = 1; r <= p; ++r) {
-                left[r] = t - u[k + 1 - r];
-                right[r] = u[k + r] - t;
-                double saved = 0.0;
-                for (std::size_t q = 0; q < r; ++q) {
-                    const double temp = n[q] / (right[q + 1] + left[r - q]);
-                    n[q] = saved + right[q + 1] * temp;
-                    saved = left[r - q] * temp;
-                }
-                n[r] = saved;
-            }
+            const tpsmooth::detail::BasisValues n = tpsmooth::detail::basis_derivatives(u, k, p, t, 0);
+            std::copy_n(n.begin(), p + 1, values.begin() + static_cast<std::ptrdiff_t>(j * (p + 1)));
             first[j] = k - p;
             for (std::size_t i = k - p; i <= k; ++i) {
                 lo[i] = std::min(lo[i], j);
@@ -107,15 +96,15 @@ std::optional<double> reach(const Vec3& e, const Vec3& dv, const Vec3& l1, const
 
 void check_options(const PaperOptions& o) {
     if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance))
-        throw Error(fmt::format("error: tolerance {} mm, expected a positive finite number", o.tolerance));
+        throw InvalidArgument(fmt::format("tolerance {} mm, expected a positive finite number", o.tolerance));
     if (!(o.alpha >= 0.0) || !std::isfinite(o.alpha))
-        throw Error(fmt::format("error: alpha {}, expected a finite number >= 0", o.alpha));
+        throw InvalidArgument(fmt::format("alpha {}, expected a finite number >= 0", o.alpha));
     if (!(o.accuracy >= 0.0) || !std::isfinite(o.accuracy))
-        throw Error(fmt::format("error: accuracy {}, expected a finite number >= 0", o.accuracy));
+        throw InvalidArgument(fmt::format("accuracy {}, expected a finite number >= 0", o.accuracy));
     if (o.max_iterations < 0)
-        throw Error(fmt::format("error: max iterations {}, expected >= 0", o.max_iterations));
+        throw InvalidArgument(fmt::format("max iterations {}, expected >= 0", o.max_iterations));
     if (o.precision < 1)
-        throw Error(fmt::format("error: precision {}, expected at least 1 sample per span", o.precision));
+        throw InvalidArgument(fmt::format("precision {}, expected at least 1 sample per span", o.precision));
 }
 
 }  // namespace
@@ -124,7 +113,7 @@ SmoothResult smooth_paper(const BSpline& input, const PaperOptions& options) {
     check_options(options);
     if (input.dimension() == 3 && !input.is_planar())
         throw Unsupported(
-            "error: the paper's method works on planar paths, this pass has varying Z, expected a 2-D path "
+            "the paper's method works on planar paths, this pass has varying Z, expected a 2-D path "
             "or constant Z (use --method optimal)");
 
     const double rho = options.tolerance;
