@@ -241,7 +241,7 @@ private:
                     if (m.empty()) bad = cand;
                     else ok = cand, best = std::move(m);
                 }
-                if (best.empty()) throw Error("error: no arc or line fits the spline within the chord");
+                if (best.empty()) throw SolverFailure("no arc or line fits the spline within the chord");
             }
             for (int i = 0; i < search_steps && ok < b; ++i) {
                 cand = 0.5 * (ok + bad);

@@ -253,7 +253,7 @@ private:
 
     void check_chord() const {
         if (!(options_.chord >= min_chord) || !std::isfinite(options_.chord)) {
-            throw Error(fmt::format("error: chord {} mm, expected a finite chord error of at least {} mm",
+            throw InvalidArgument(fmt::format("chord {} mm, expected a finite chord error of at least {} mm",
                                     options_.chord, min_chord));
         }
     }
@@ -356,7 +356,7 @@ void write_items(std::ostream& out, const Program& program, const WriteOptions& 
         }
         const std::size_t index = std::get<PassRef>(item).index;
         if (index >= program.passes.size()) {
-            throw Error(fmt::format("error: program item {} refers to pass {} of {}, expected an existing pass", k,
+            throw InvalidArgument(fmt::format("program item {} refers to pass {} of {}, expected an existing pass", k,
                                     index, program.passes.size()));
         }
         writer.pass(program.passes[index]);
@@ -633,7 +633,7 @@ void GcodeItemWriter::finish() {
     restore_path_mode();
     if (expansion_) expansion_end();
     real_out_->flush();
-    if (!*real_out_) throw Error("error: writing G-code failed, expected a writable stream");
+    if (!*real_out_) throw Error("writing G-code failed, expected a writable stream");
 }
 
 std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, const WriteOptions& options) {
@@ -699,7 +699,7 @@ void write_gcode(std::ostream& out, const Program& program, const WriteOptions& 
     } else {
         write_items(out, program, options);
     }
-    if (!out) throw Error("error: writing G-code failed, expected a writable stream");
+    if (!out) throw Error("writing G-code failed, expected a writable stream");
 }
 
 }  // namespace tpsmooth::io
