@@ -1,38 +1,29 @@
 // smooth_optimal: the driver. Why this formulation:
 // - Energy integral |Q''|^2 dt is convex and an exact banded quadratic form
 //   in the control points (bandwidth p), so each solve is O(n).
-// - The feedrate is set by curvature peaks (v ~ kappa^(-2/3) where the jerk
-//   limit binds, DESIGN.md), which the plain energy does not target. Later
-//   rounds reweight the energy per span by (kappa_s / kappa_mean)^exponent
-//   (iteratively reweighted least squares toward an L^q norm, q > 2) and the
-//   round with the lowest estimated machining time is kept. Measured on the
-//   noisy line (39 points 1 mm apart, two adjacent 0.3 mm bumps): at R =
-//   0.025/0.125/0.25 the reweighted rounds lowered the largest curvature by
-//   0.2-3 % (the peak is forced by the band at the bump) while the mean rose
-//   2-9 % and the time estimate rose; so the default is 0 rounds (plain
-//   energy) and `peak_rounds` is an option.
+// - The feedrate is set by curvature peaks (vlim = cbrt(J / kappa^2) where
+//   the jerk limit binds, docs/commands.md "The feed planner"), which the
+//   plain energy does not target. `peak_rounds` reweights the energy per span
+//   by (kappa_s / kappa_mean)^exponent (iteratively reweighted least squares
+//   toward an L^q norm, q > 2) and keeps the round with the lowest estimated
+//   machining time. The default is 0 rounds (the plain energy): on the noisy
+//   line the reweighted rounds barely lowered the peak, which the band forces
+//   at the bumps, and raised the mean curvature and the time estimate.
 // - A negative exponent reweights toward the L1 norm of the curvature, the
-//   average the paper's Table 1 reports (IRLS for L1: w_s ~ kappa_mean /
-//   kappa_s, so straight spans stay straight instead of taking the curvature
-//   that L2 spreads onto them). Measured with 6 rounds, exponent -1, on the
-//   five bench cases: case 1 (S-curve with straight run-ins) goes from +0.4
-//   .. +1.6 % average curvature (plain energy) to -0.7 .. -5.0 %, below the
-//   paper's method; case 4 improves (-0.1 .. -6.9 % vs +2.5 .. +17 %) but
-//   stays above the paper's; 6x the Newton steps, so not the default.
+//   average the paper's Table 1 reports (w_s ~ kappa_mean / kappa_s, so
+//   straight spans stay straight instead of taking the curvature that L2
+//   spreads onto them). Not the default: 6x the Newton steps.
 // - Constraint on the curve D, not on its B-spline control points: Bezier
 //   points of D, each span cut into M_s pieces, converge to the curve as
-//   M_s^-2, so the optimizer may use nearly all of the band (DESIGN.md,
-//   "Certifying the band"). M_s doubles where the constraint is active and
-//   its hull still leaves a gap to the sampled curve.
+//   M_s^-2, so the optimizer may use nearly all of the band. M_s doubles
+//   where the constraint is active and its hull still leaves a gap to the
+//   sampled curve.
 // - The final certificate is max_norm_bound(D), an independent hull bound
 //   (its own subdivision, not the rows'): the barrier's iterates are strictly
 //   feasible for the rows, ADMM leaves a small residual, and either may
 //   exceed it by a hair. Then Delta is scaled by < 1: D is linear in Delta,
 //   so the scaled D is exactly the scaled bound, and by convexity the energy
-//   stays below the input's. With max_norm_bound's old 1e-3 slack the noisy
-//   benchmark paths were backed off by 5e-5 .. 5e-4 (0.02-0.04 % of their
-//   energy; bench case 3 at R = 0.125 76.40 -> 76.98 % less curvature at
-//   1e-9); now by ~1e-9 at most.
+//   stays below the input's. The noisy benchmark paths back off by ~1e-9.
 // - Cost (bench/optimal_bench.cpp): the interior point's Newton steps are
 //   nearly all of it; each is a few sweeps over the rows (gradient and
 //   Hessian in one, the step bound, the multipliers' update) and one banded
@@ -40,8 +31,9 @@
 //   every buffer kept across steps and solves (optimal_barrier.cpp). The
 //   primal-dual barrier is the default solver: the primal barrier (kept as
 //   OptimalSolver::barrier) stalls on long noisy paths, where rows driven
-//   to within 1e-14 R^2 of their sphere freeze (noisy 10^5 path: energy
-//   5.22 after 46 steps against 4.22 after 31).
+//   to within 1e-14 R^2 of their sphere freeze.
+// The measurements behind these choices: docs/benchmarks.md, "Optimal
+// method: what was tried".
 #include "tpsmooth/smooth/optimal.hpp"
 
 #include <algorithm>
@@ -74,9 +66,8 @@ using detail::ConstraintRows;
 constexpr std::size_t max_p1 = static_cast<std::size_t>(max_degree) + 1;
 constexpr int max_pieces = 64;
 // Pieces per span to start from (doubled where needed, adapt_pieces): 2,
-// not 4, halves the rows of the spans that never become active (the noisy
-// 10^5 path: 2.58 -> 1.54 s, 31 -> 30 Newton steps, energy 4.22233 ->
-// 4.22240; 1 piece: 42 steps).
+// not 4, halves the rows of the spans that never become active at about the
+// same Newton steps and energy; 1 piece takes more steps.
 constexpr int initial_pieces = 2;
 // A span is active when its hull reaches this fraction of R; its pieces are
 // doubled while hull - sampled max of D exceeds refine_gap * R.
@@ -225,7 +216,7 @@ BandMatrix energy_matrix(const BSpline& basis, const ConstraintRows& rows, const
 // More pieces where the constraint is active and the hull is loose; returns
 // the new piece counts (equal to the old ones when nothing changes). y: the
 // rows A delta when the caller has them (the barrier keeps them; recomputing
-// them here was most of this sweep), else null.
+// them here would be most of this sweep), else null.
 std::vector<int> adapt_pieces(const ConstraintRows& rows, const std::vector<double>& delta, const double* y,
                               std::size_t p, std::size_t dim, double radius) {
     std::vector<int> pieces = tpsmooth::detail::copy_large(rows.all_pieces());
@@ -342,13 +333,10 @@ OptimalResult optimize(const BSpline& input, const Settings& o) {
     // pieces' points are convex combinations of the coarser ones, so x stays
     // strictly feasible and the path goes on at the same t (no restart).
     // With refine_at_end, rows refined after the last centring are solved
-    // again. An energy stage without curvature rounds (its result is the
-    // answer: G-code programs, the scale benchmark) skips that: on the noisy
-    // 10^6 path it cost 11 of 39 Newton steps (re-centring 113 000 new rows,
-    // then one more centring) for an energy 0.03 % lower (6.01806 vs 6.02000;
-    // 10^5: 30 -> 27 steps, 4.22240 vs 4.22236). Before curvature rounds it
-    // is kept: they start from its point, and skipping it there lost case 1
-    // at R = 0.25 8.46 -> 8.10 % in average curvature.
+    // again: before curvature rounds, which start from this point and lower
+    // the average curvature less without it. An energy stage alone (G-code
+    // programs, the scale benchmark) skips it: on long noisy paths it costs
+    // up to a quarter of the Newton steps for 0.03 % less energy.
     auto run_barrier = [&](const BandMatrix& h, const std::vector<double>& g, int max_iterations, bool refine_at_end) {
         int adapts = 0, used = 0;
         while (true) {
@@ -421,8 +409,9 @@ OptimalResult optimize(const BSpline& input, const Settings& o) {
         // The plain energy (round 0) is the objective; a reweighted round
         // replaces it only when its machining time estimate is lower.
         // Toward the mean: a round is kept only if its time estimate stays
-        // within 1 % of the plain energy's (measured on case 1 at R = 0.25:
-        // 10 rounds lowered the mean 7 % and raised the planned time 22 %).
+        // within 1 % of the plain energy's; unchecked, the rounds trade time
+        // for mean curvature (case 1 at R = 0.25, 10 rounds: mean -7 %,
+        // planned time +22 %).
         if (round == 0 ? (plain_time = after.time, true)
                        : toward_mean ? after.kappa_mean < best_kappa && after.time <= 1.01 * plain_time
                                      : after.time < best_time) {
@@ -462,80 +451,16 @@ OptimalResult optimize(const BSpline& input, const Settings& o) {
     // fast); a round within it is the next start, and the share shrinks by
     // 0.7, so the rounds go as far toward L1 as the machining time allows.
     // The result is the lowest mean among those rounds (below the energy
-    // solution's and the input's), else the energy solution. Measured on the
-    // bench (average curvature % improvement; before -> after this rule,
-    // 40 rounds, proximal 3e-4, stop 3e-4):
-    // - the old pre-filter on the steady-state estimate sum ds / vlim
-    //   rejected every round of case 1 at R = 0.025 (+0.2 % estimate) whose
-    //   planned time was *lower* than the energy solution's; without it
-    //   -0.43 -> +1.37 (paper 0.66);
-    // - one fixed share (0.1) with the 55 % rule kept round 1 of case 1 at
-    //   R = 0.25 (4.12 %, paper 4.85); share 0.3 got 7.3 % there but cost
-    //   case 4 its lead (0.29 % at R = 0.125, paper 7.42); the adaptive share
-    //   gets 8.19 % on case 1 and 24-34 % on case 4;
-    // - proximal 0.01 -> 3e-4 (the model's diagonal is dominated by the
-    //   large IRLS weights of straight spans, so 0.01 stalled the fillets):
-    //   case 4 at R = 0.25 13.8 -> 34.3 %;
-    // - the noisy line at R = 0.25 needs ~35 rounds with a vanishing energy
-    //   share to pass 99 % (98.67 at 12 rounds; the total turning the band
-    //   forces is ~0.046 rad, i.e. ~98.97 % at uniform speed, so the last
-    //   part comes from the parametrization); a round that lowers the best
-    //   mean by less than curvature_stop ends the stage, and so do
-    //   curvature_patience rounds without a new best (10: the same 15 rows,
-    //   0.6 of the CPU on case 4; 6 lost case 1 at R = 0.125 5.62 -> 5.25 %).
-    // Tried, not kept: dropping the time rule to 30 % (case 3 at R = 0.025
-    // and case 4 at R = 0.125 then machine slower than the paper's result);
-    // floor 0.01/0.02 (case 4 at 0.125/0.25 fell to 2.7/6.5 %); more Newton
-    // steps per round (no change); a looser warm start (gap 0.2: no change).
+    // solution's and the input's), else the energy solution. The planner,
+    // not the steady-state estimate sum ds / vlim, judges: the estimate let
+    // rounds past the cap on case 4 and rejected faster ones on case 1.
     //
-    // Inexact rounds (curvature_round_steps = 4, an option; the default
-    // centres every round, because the inexact rounds give back curvature
-    // and time on the rows where it matters most. When written: curvature
-    // on 13 of the 15 bench rows, case 3 at R = 0.125 3.3399 -> 3.4789 s,
-    // case 4 at R = 0.125 24.3 -> 12.6 %, case 1 at R = 0.125 5.62 -> 5.10 %,
-    // below OCCT's smoothing (5.21 %). Measured earlier with this code: average
-    // curvature higher on 11 rows (by up to 5.4 %, case 3 at R = 0.25
-    // 0.009580 vs 0.009086 /mm; case 1 at R = 0.125 0.029293 vs 0.029034),
-    // lower on case 4 at R = 0.125 / 0.25; planned time higher on case 3 at
-    // R = 0.125 (3.4505 vs 3.3866 s) and case 4 at R = 0.025 (3.1995 vs
-    // 3.1712 s), lower on 8 rows; 1.9x less CPU in all (301 vs 573 ms), below
-    // the paper's rules on case 4 at R = 0.125 / 0.25 only. Neither mode
-    // brings the CPU below the paper's on cases 1, 2, 5: case 1 takes 0.2-0.4
-    // ms, where the energy stage alone takes 0.6-0.9 ms and one plan of the
-    // result ~0.3 ms). Centring each
-    // round's QP to `accuracy` took ~30 Newton steps (3 centrings from the
-    // warm gap) and up to 2391 steps per bench row (case 3 at R = 0.25),
-    // 4-160x the paper method's CPU. Successive models differ a little (the
-    // proximal term keeps x close), so each round now takes at most 4 steps
-    // from the last round's point, and t goes on from where that round left
-    // it instead of restarting at the warm gap: the IRLS and the barrier
-    // path advance together. Measured on the 15 bench rows (median of 5
-    // runs, load ~2 on the 2 cores, the bench timing the smoother only):
-    // 13.1k -> 2.2k Newton steps, optimal CPU 2.54 s -> 0.70 s in total,
-    // 20x -> 7.4x the paper's (geometric mean); with the faster barrier step
-    // and the compiled curvature model as well, 0.46 s and 6.2x, the rows at
-    // 0.9-41x the paper's CPU (case 4: 0.9-1.4x; case 1: 8-18 ms against 0.4
-    // ms: 80-165 Newton steps and 14-41 plans of ~0.3 ms each do not fit
-    // in the paper's one pass of rules). Every row still beats the paper's average
-    // curvature (margin >= 0.7 %) and planned time (>= 0.1 %); the averages
-    // reached are up to 13 % higher than the centred rounds' (case 4 at R =
-    // 0.25: 0.2744 vs 0.2426 /mm), the noisy line's the same (0.001164 vs
-    // 0.001163). 3 steps per round lost case 1 at R = 0.125 (0.029950 vs
-    // the paper's 0.029898) and case 3 at R = 0.025 (3.9945 vs 3.9939 s);
-    // 2 steps lost case 1 at R = 0.125 too. Also tried, not kept: a fixed
-    // high t (gap 1e-3 or 1e-2 of the model's value) from round 1: the first
-    // rounds barely move and case 1 lost its lead; patience 3 (case 4's
-    // rows end 11 rounds after their best, and went below the paper's CPU)
-    // lost case 1 at R = 0.025 (0.030599 vs 0.030559); on a round past the
-    // cap, a halfway point instead of a new round: no fewer rounds; the energy stage at a 1 % gap (2 centrings
-    // fewer): case 3 at R = 0.025 then beats the paper's time by 0.015 %
-    // only; judging by the steady-state estimate, scaled to the last plan,
-    // instead of planning every round: on case 4 the estimate said within
-    // the cap for rounds the planner put past it, and the check at the end
-    // undid the whole stage; plans sampled coarser than the planner's 0.5 mm
-    // (half the cost of a plan on cases 1-2): at 1 mm and at 2 mm the plan of
-    // case 1's result at R = 0.125 was 0.020 s short of the real one (a
-    // fillet between samples), which let rounds past the cap.
+    // The stage ends at a round that lowers the best mean by less than
+    // curvature_stop, or after curvature_patience rounds without a new best.
+    // Each round is centred to `accuracy`; curvature_round_steps > 0 takes
+    // that many Newton steps per round instead and carries t over (less CPU,
+    // but higher averages and slower plans on some bench rows, so an option).
+    // The constants and the alternatives tried: docs/benchmarks.md.
     if (curvature_stage) {
         const auto cs = detail::curvature_samples(basis, o.precision);
         const BandMatrix h_energy = energy_matrix(basis, rows, std::vector<double>(rows.spans(), 1.0));
@@ -574,19 +499,14 @@ OptimalResult optimize(const BSpline& input, const Settings& o) {
             state.x = start;
             // Centred rounds start from the last solve's multipliers (the
             // rows are the same, the model moved a little): 15 % fewer
-            // Newton steps over the bench (case 3 at R = 0.25: 1010 -> 649),
-            // the same or lower averages. Inexact rounds start on the
-            // central path of their t: carrying them lost case 3 at R =
-            // 0.025 to the paper (3.99399 s vs 3.99393 s).
+            // Newton steps over the bench. Inexact rounds start on the
+            // central path of their t: carried multipliers cost them time
+            // on case 3 at R = 0.025.
             if (o.curvature_round_steps > 0) work.lambda.clear();
-            // Warm start: the barrier path joins at a gap of 20 % of the
-            // model's value instead of starting from the analytic centre.
-            // With the primal-dual solver and the last round's multipliers,
-            // 20 % rather than 5 %: noisy 10^4/10^5 paths 431/534 -> 216/193
-            // Newton steps (2.1 -> 1.0 s, 27 -> 13 s) to the same mean
-            // curvature and planned time (0.001238 vs 0.001237 /mm, 25.342 s
-            // at 10^4); the bench rows within +-0.3 % of their averages, all
-            // 15 still below the paper's; 1 % took twice the steps at 10^4.
+            // Warm start: the barrier path joins at a gap of
+            // curvature_warm_gap (20 %) of the model's value instead of
+            // starting from the analytic centre; 5 % takes twice the Newton
+            // steps on long noisy paths for the same result.
             const double t_start = 2.0 * static_cast<double>(rows.rows()) / (o.curvature_warm_gap * qp.model_value);
             if (o.curvature_round_steps == 0 || round == 0) {
                 barrier_t = t_start;
@@ -607,7 +527,7 @@ OptimalResult optimize(const BSpline& input, const Settings& o) {
             ++res.rounds;
             // A round that moved nothing has its start's plan and mean: no
             // second plan of the same path (a plan costs more than such a
-            // round; the noisy benchmark path at 10^5: 13.3 s -> 8.8 s).
+            // round).
             const bool moved = state.x != start;
             const double t_round = moved ? planned(state.x) : start_time;
             if (t_round > cap) {
