@@ -20,9 +20,9 @@ namespace {
 using tpsmooth::detail::assign_large;
 using tpsmooth::detail::reserve_large;
 
-// t <- 20 t per centring (B&V 11.3.3: 10..20 typical). Measured on the
-// noisy 10^3/10^4 benchmark paths: 10 -> 81/113 Newton steps, 20 with the
-// inexact centring below -> 63/52, 50 -> a centring that stalls.
+// t <- 20 t per centring (B&V 11.3.3: 10..20 typical): with the inexact
+// centring below, fewer Newton steps than 10 on the noisy benchmark paths;
+// 50 makes a centring stall.
 constexpr double barrier_growth = 20.0;
 
 // The primal-dual method evaluates its certified duality gap once the bound
@@ -140,7 +140,7 @@ struct Kernel {
     // -sum_r log(R^2 - |y_r + alpha ad_r|^2) (ad: none when null), or false
     // when a row leaves the open ball. One log per run of rows instead of
     // one per row: the slacks are multiplied while the product stays well
-    // inside the double range (the logs were a seventh of a Newton step).
+    // inside the double range (a log per row is a seventh of a Newton step).
     static bool barrier(const std::vector<double>& y, const double* ad, double alpha, double r2, double& phi) {
         phi = 0.0;
         double prod = 1.0;
@@ -328,9 +328,9 @@ struct Kernel {
         grad.assign(a.vars() * D, 0.0);
         // Per run of up to `chunk` rows of a span two passes: the rows' w w^T
         // and M_r, then the sums S_cd pair by pair, whose NV vectors then
-        // stay in registers (all of them at once did not fit and went
+        // stay in registers (all of them at once do not fit and would go
         // through memory every row). Each sum still adds its rows in order,
-        // as one pass did: the same bits.
+        // as one pass would: the same bits.
         constexpr std::size_t chunk = 64;  // 24 KB of stack at p = 7, D = 3
         v2 mm[NM][chunk];                  // M_r(c, d) in both lanes
         v2 ww[chunk][NV];
@@ -454,11 +454,11 @@ struct Kernel {
             double* lj = &l.a[j * (BW + 1)];
             double d = j >= BW ? eliminate<true>(lj, j) : eliminate<false>(lj, j);
             // A pivot lost to cancellation: a row of D almost on the sphere
-            // puts 4 y y^T / s^2 (1e25 at s = 1e-14 R^2, measured on the
-            // noisy 10^4 path) beside entries of order t H, and elimination
-            // subtracts two such numbers. A tiny pivot there made the next
-            // multipliers overflow and the step NaN, which ended the centring
-            // as if centred. A huge pivot instead drops that direction from
+            // puts 4 y y^T / s^2 (1e25 at s = 1e-14 R^2 on the noisy 10^4
+            // path) beside entries of order t H, and elimination subtracts
+            // two such numbers. A tiny pivot there makes the next multipliers
+            // overflow and the step NaN, which would end the centring as if
+            // centred. A huge pivot instead drops that direction from
             // the step (Wright, SIAM J. Optim. 9(4) 1999, for LP interior
             // points): the step stays finite and the next one sees the row.
             const double diag = lj[0];
@@ -472,8 +472,7 @@ struct Kernel {
     // BandLdlt::solve(b, 1) with the bandwidth fixed (and fixed loop bounds
     // away from the ends). Each row sums from its farthest entry to its
     // nearest, so that only the last multiply-add waits for the entry solved
-    // just before (nearest first chained all BW of them: 42 -> 31 ms per
-    // solve of 2 10^6 unknowns; results within 1.3e-8 relative on the bench).
+    // just before (nearest first would chain all BW of them).
     static void solve(const BandMatrix& l, std::vector<double>& b) {
         const std::size_t n = l.n;
         const double* la = l.a.data();
@@ -643,15 +642,14 @@ AdmmOutcome barrier_impl(const BandMatrix& h, const std::vector<double>& g, cons
 // refinement. A refined span's contact force (the sum of its multipliers)
 // stays, spread over its new rows by 1/s, so that the rows nearest the
 // sphere carry it; lambda s = mu is the least (and a fresh start's value).
-// Starting every refined row at mu / s instead dropped the force of the
-// active spans, and the next Newton steps pushed through the band: steps
-// of 1e-5 for hundreds of iterations on the noisy 10^3 path.
+// Starting every refined row at mu / s would drop the active spans' force,
+// and the next Newton steps would push through the band in tiny steps.
 void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::size_t dim, double r2, double mu,
                  BarrierWorkspace& w) {
     const bool reuse = !w.lambda.empty() && w.lambda_pieces.size() == a.spans();
     if (reuse && w.lambda_pieces == a.all_pieces()) return;  // the same rows
     // Into the spare buffer, swapped in below: a refinement adds a few
-    // percent of rows, and a fresh vector per refinement cost a quarter of
+    // percent of rows, and a fresh vector per refinement costs a quarter of
     // the page faults of a solve (tens of MB at 10^6 points).
     std::vector<double>& lambda = w.lambda_spare;
     reserve_large(lambda, a.rows(), true);
@@ -688,7 +686,7 @@ void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::siz
 // mu / s_r. The primal barrier ties them to the slack, so a row driven to
 // within 1e-14 R^2 of its sphere by a long step carries a multiplier 1e14
 // times too large and freezes its direction for dozens of steps: the noisy
-// 10^5 path stopped at energy 5.22 where this reaches 4.22. Newton on the
+// 10^5 path stops at energy 5.22 where this reaches 4.22. Newton on the
 // barrier KKT conditions for a fixed mu, s_r = R^2 - |A_r x|^2 eliminated:
 //   (H + sum A_r^T (2 lambda I + 4 (lambda / s) y y^T) A_r) dx
 //       = -(H x + g + sum A_r^T (2 mu / s) y),
@@ -697,11 +695,10 @@ void carry_duals(const ConstraintRows& a, const std::vector<double>& y, std::siz
 // rhs^T dx / mu is its Newton decrement and the same centring rule and
 // growth apply; the step keeps every row strictly inside its ball (the
 // exact quadratic, Kernel::step_lengths, 0.99 of the way) and lambda > 0 (0.99
-// of the way), the two step lengths apart (one common length was blocked by
-// whichever was shorter: 95 steps on the noisy 10^4 path instead of 45).
-// Mehrotra's predictor-corrector (a mu cut per step) was tried first: a
-// full first step took mu down 100x while the dual residual, nonlinear in
-// lambda y, stayed, and the steps that followed were 1e-5 long.
+// of the way), the two step lengths apart (one common length is blocked by
+// whichever is shorter: twice the Newton steps). Not Mehrotra's
+// predictor-corrector (a mu cut per step): the dual residual, nonlinear in
+// lambda y, stays while mu falls, and the steps that follow are tiny.
 // Stops on a certified duality gap: q(lambda') = min_x L(x, lambda') bounds
 // f from below (weak duality) for any lambda' >= 0, at the price of two more
 // factorizations of W = H + 2 sum lambda' A_r^T A_r (lambda' = lambda, and
@@ -738,9 +735,8 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     for (std::size_t i = 0; i < nd; ++i) f += x[i] * (0.5 * hx[i] + g[i]);
     // A cold start's first mu is 1000x the primal barrier's: x = 0 is the
     // rows' analytic centre, so the first centre is then a few steps away
-    // and each later one 5 or so (the noisy 10^3/10^4/10^5 paths: 31/45/58
-    // -> 23/31/31 Newton steps, the same energies to 4e-5; 100x: 25/27/41,
-    // 10^4x: 26/36/33). The primal barrier gained nothing from this.
+    // and each later one 5 or so: a quarter to a half fewer Newton steps on
+    // the noisy benchmark paths. The primal barrier gains nothing from this.
     if (t <= 0.0) t = static_cast<double>(m) / (0.5 * e0) / 1000.0;
     double mu = 1.0 / t;
     carry_duals(a, y, dim, r2, mu, work);
@@ -759,9 +755,8 @@ AdmmOutcome primal_dual_impl(const BandMatrix& h, const std::vector<double>& g, 
     // bounds f from below (weak duality); lambda itself is loose because
     // every row far from its sphere still carries mu / s_r, R^2 mu / s_r in
     // all, which grows with the row count. With `prune` the rows with
-    // s_r > R^2 / 2 (|y_r| < 0.71 R) get lambda'_r = 0: on the noisy 10^6 path
-    // the relative gap one centring before the stop was 0.00579 with lambda,
-    // 0.000931 pruned (10^5: 0.017 -> 0.00152). Pruning alone can be far
+    // s_r > R^2 / 2 (|y_r| < 0.71 R) get lambda'_r = 0, a bound 6-11x
+    // tighter near the stop on the noisy paths. Pruning alone can be far
     // worse (W near singular where no row holds a span: -1e27), so the rule
     // takes the larger of the two.
     auto dual_bound = [&](bool prune) {
