@@ -7,7 +7,7 @@
 //   variables   Delta_i = Q_i - P_i on P's knots (after `refine` extra knots
 //               per span, inserted into P first, eq. 2.5 needs one basis);
 //   constraint  every control point of D's Bezier segments, each split into
-//               M_s uniform pieces (M_s = 4, doubled up to 64 where the
+//               M_s uniform pieces (M_s = 2, doubled up to 64 where the
 //               constraint is active and the hull is loose), lies in the
 //               ball |c| <= R (linear in Delta). Feasible => |D(t)| <= R by
 //               the convex hull property;
@@ -23,7 +23,7 @@
 //               centred to `accuracy` (default), or inexact
 //               (curvature_round_steps = 4 Newton steps, the barrier
 //               parameter carried from round to round: 1.8-1.9x less CPU
-//               on the bench, averages up to 5-9 % higher, see optimal.cpp);
+//               on the bench, averages up to 5-9 % higher, docs/benchmarks.md);
 //   solver      primal-dual barrier Newton on the block-banded Hessian
 //               (default; banded LDL^T, O(n) time and memory per step,
 //               23-42 steps for stage 1 on 10^3..10^6 noisy points, stopped
@@ -56,7 +56,7 @@ struct OptimalOptions {
     // energy solution. 0 rounds: energy only.
     int curvature_rounds = 40;
     int curvature_round_steps = 0;         // 0: every round centred to `accuracy` (the default); N > 0:
-                                           // inexact rounds of N Newton steps (1.8-1.9x less CPU, see optimal.cpp)
+                                           // inexact rounds of N Newton steps (1.8-1.9x less CPU, docs/benchmarks.md)
 };
 
 // SmoothResult (path, iterations = Newton steps, or ADMM iterations, over
