@@ -66,6 +66,6 @@ TEST(FeedCorner, PlanStopsAtACornerWithoutToleranceAndSlowsWithOne) {
     EXPECT_NEAR(blend.vlim_min_s, 50.0, 1e-9);
     EXPECT_LT(blend.time, stop.time);
     // A straight joint (the same path without the turn) keeps full speed:
-    // the 100 mm line, 0.542883523318981 s (DESIGN.md).
+    // the 100 mm line, 0.542883523318981 s (the closed form, line_test.cpp).
     EXPECT_NEAR(plan(corner_path(0.0), lim, with_tolerance(0.0)).time, 0.542883523318981, 1e-9);
 }

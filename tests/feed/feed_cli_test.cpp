@@ -32,7 +32,7 @@ fs::path line_file(const fs::path& dir, double L) {
 }  // namespace
 
 TEST(FeedCli, AnalyzeJsonOnePassHasTheIssuesKeys) {
-    // A 100 mm line: time 0.542883523318981 s (DESIGN.md), feedrate avg = 100 / that.
+    // A 100 mm line: time 0.542883523318981 s (the closed form, line_test.cpp), feedrate avg = 100 / that.
     const fs::path dir = scratch_dir("analyze-one");
     const auto r = run_cli("analyze --json " + q(line_file(dir, 100.0)));
     ASSERT_EQ(r.status, 0) << r.err;
@@ -64,7 +64,7 @@ TEST(FeedCli, AnalyzeJsonSeveralPassesHasPassesAndTotal) {
 }
 
 TEST(FeedCli, AnalyzeLimitsFlagsChangeTheTime) {
-    // J = 1e6, L = 100 mm -> 0.354 s (DESIGN.md).
+    // J = 1e6, L = 100 mm -> 0.354 s (A and F reached: two ramps of F/A + A/J, then cruise).
     const fs::path dir = scratch_dir("analyze-limits");
     const auto r = run_cli("analyze --json --jerk 1e6 " + q(line_file(dir, 100.0)));
     ASSERT_EQ(r.status, 0) << r.err;

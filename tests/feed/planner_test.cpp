@@ -62,7 +62,7 @@ std::pair<double, double> middle_speed_range(const PlanResult& r) {
 
 TEST(FeedPlanner, ArcCruiseEqualsVlim) {
     // Given a long circular arc, radius 10 mm: kappa = 0.1 /mm, vlim = min(400, sqrt(4000/0.1) = 200,
-    // cbrt(20000/0.01) = 125.99) = 125.99 mm/s (jerk term binds below 160 mm, DESIGN.md).
+    // cbrt(20000/0.01) = 125.99) = 125.99 mm/s (the jerk term binds for radii below A^3/J^2 = 160 mm).
     const Arc arc{Vec3(0, 0, 0), 10.0, 0.0, 6.0 * std::numbers::pi};
     const BSpline s = arc_to_cubic(arc, 1e-7);
     const PlanResult r = plan(s, paper);

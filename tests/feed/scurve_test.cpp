@@ -14,7 +14,7 @@ const FeedLimits paper{};  // 400 mm/s, 4000 mm/s^2, 20000 mm/s^3 (paper section
 }
 
 TEST(FeedScurve, RampBelowA2OverJNeverReachesA) {
-    // Given 0 -> 400 mm/s with A^2/J = 800 mm/s > 400 (DESIGN.md): tj = sqrt(400/20000),
+    // Given 0 -> 400 mm/s with A^2/J = 800 mm/s > 400 (a ramp reaches A only above A^2/J): tj = sqrt(400/20000),
     // peak a = J tj = 2828.43 mm/s^2, duration 2 tj = 0.28284 s, distance 200 * 0.28284 = 56.57 mm.
     const Ramp r = Ramp::make(0.0, 400.0, paper.accel, paper.jerk);
     EXPECT_NEAR(r.peak_accel, 20000.0 * std::sqrt(0.02), 1e-9);
