@@ -43,7 +43,7 @@ double plan_line(double L, const FeedLimits& lim) {
 
 }  // namespace
 
-TEST(FeedLine, DesignReferenceTimesPaperLimits) {
+TEST(FeedLine, ReferenceTimesAtThePapersLimits) {
     // Closed-form times at the paper's limits (F = 400, A = 4000, J = 20000).
     const FeedLimits lim{};
     EXPECT_NEAR(plan_line(1.0, lim), 0.116960709528515, 1e-9 * 0.117);
@@ -53,7 +53,7 @@ TEST(FeedLine, DesignReferenceTimesPaperLimits) {
     EXPECT_NEAR(plan_line(1000.0, lim), 2.78284271247462, 1e-9 * 2.78);
 }
 
-TEST(FeedLine, DesignReferenceTimesHighJerk) {
+TEST(FeedLine, ReferenceTimesAtAHighJerk) {
     // J = 1e6, L = 100 mm -> 0.354 s (A reached: vp/A + A/J per ramp);
     // L = 0.128 mm -> 0.016 s (neither A nor F: 4 cbrt(L/(2J)) = 4 * 0.004).
     const FeedLimits lim{.feed = 400, .accel = 4000, .jerk = 1e6};
@@ -71,7 +71,7 @@ TEST(FeedLine, ManyLengthsMatchTheClosedForm) {
         }
 }
 
-TEST(FeedLine, ClosedFormAgreesWithDesignNotes) {
+TEST(FeedLine, ClosedFormAgreesWithTheReferenceTimes) {
     // The test's own closed form reproduces the reference times above (guards the guard).
     EXPECT_NEAR(closed_form_time(100.0, {}), 0.542883523318981, 1e-13);
     EXPECT_NEAR(closed_form_time(1000.0, {}), 2.78284271247462, 1e-12);
