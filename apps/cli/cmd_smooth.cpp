@@ -543,6 +543,7 @@ int run_smooth(SmoothArgs& args) {
         // The held program: each pass in its own kept wrap, or all in one
         // G64 P Q (moves merged across the passes' joints), the fastest.
         std::optional<std::string> kept_text;
+        std::size_t held_lines = 0;  // motion lines of kept_text
         std::optional<feed::ControllerTime> held;
         std::optional<feed::BlendTolerance> held_every;
         if (gcode_in) {
@@ -551,9 +552,10 @@ int run_smooth(SmoothArgs& args) {
                 for (const feed::BlendTolerance& every : held_blends.candidates()) candidates.push_back(every);
             std::vector<std::string> texts = kept_within_band(args, reports, candidates);
             for (std::size_t k = 0; k < candidates.size(); ++k) {
-                const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine);
+                std::size_t lines = 0;
+                const feed::ControllerTime t = program_text_time(texts[k], args.in, read, *args.machine, &lines);
                 if (!held || t.motion < held->motion * (1.0 - 1e-4))
-                    held = t, held_every = candidates[k], kept_text = std::move(texts[k]);
+                    held = t, held_every = candidates[k], kept_text = std::move(texts[k]), held_lines = lines;
                 texts[k].clear();
                 texts[k].shrink_to_fit();
             }
@@ -575,7 +577,7 @@ int run_smooth(SmoothArgs& args) {
                 out << in.rdbuf();
             });
             a = baseline;
-            lines_after = held_wins ? motion_lines_of(*kept_text, args.in, read) : lines_before;
+            lines_after = held_wins ? held_lines : lines_before;
             kept_whole = true;
             corners_rounded = 0;
             kept_wrapped = held_wins && own_modes;

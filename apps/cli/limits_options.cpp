@@ -86,38 +86,33 @@ struct MotionLines {
     }
 };
 
-}  // namespace
-
-feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
-                                  std::size_t* motion_lines) {
+// The model's time of a program read from `in`, streamed.
+feed::ControllerTime stream_time(std::istream& in, const std::string& path, io::ReadOptions read,
+                                 const feed::Machine& machine, std::size_t* motion_lines) {
     feed::LinuxcncTimer timer(machine);
     MotionLines lines;
     read.on_move = [&](const feed::Move& m) {
         timer.add(m);
         if (motion_lines) lines.add(m);
     };
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
-    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
+    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});  // streamed: no pass is held
     if (motion_lines) *motion_lines = lines.count;
     return timer.finish();
 }
 
-std::size_t motion_lines_of(std::string_view text, const std::string& path, io::ReadOptions read) {
-    MotionLines lines;
-    read.on_move = [&](const feed::Move& m) { lines.add(m); };
-    std::istringstream in{std::string(text)};
-    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});
-    return lines.count;
+}  // namespace
+
+feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
+                                  std::size_t* motion_lines) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
+    return stream_time(in, path, std::move(read), machine, motion_lines);
 }
 
 feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
-                                       const feed::Machine& machine) {
-    feed::LinuxcncTimer timer(machine);
-    read.on_move = [&timer](const feed::Move& m) { timer.add(m); };
+                                       const feed::Machine& machine, std::size_t* motion_lines) {
     std::istringstream in{std::string(text)};
-    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});  // streamed: no pass is held
-    return timer.finish();
+    return stream_time(in, path, std::move(read), machine, motion_lines);
 }
 
 }  // namespace tpsmooth::cli

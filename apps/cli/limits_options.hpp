@@ -42,10 +42,8 @@ void add_controller_options(CLI::App& cmd, ControllerOptions& options);
 // `motion_lines`: where to put the number of program lines that move the machine.
 feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
                                   std::size_t* motion_lines = nullptr);
-// The number of lines of a program's text that move the machine.
-std::size_t motion_lines_of(std::string_view text, const std::string& path, io::ReadOptions read);
 // The same of a program's text (`path` names it in errors).
 feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
-                                       const feed::Machine& machine);
+                                       const feed::Machine& machine, std::size_t* motion_lines = nullptr);
 
 }  // namespace tpsmooth::cli

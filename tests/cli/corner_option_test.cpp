@@ -49,8 +49,8 @@ std::size_t count_arcs(const std::string& text) {
 TEST(CornerOption, CornersOfARealProgramAreRoundedWithinTheBand) {
     // An engraving of G1 strokes from LinuxCNC's examples, its corners left
     // to G64 P beyond R: rounded by arcs where the model runs them faster
-    // than its blend within R (measured on LinuxCNC's simulator: 30.738 s
-    // with its corners kept, 30.313 s rounded).
+    // than its blend within R (measured on LinuxCNC's simulator: 30.691 s
+    // with its corners kept, 30.287 s rounded).
     const fs::path dir = scratch_dir("corner-option");
     const fs::path in = corpus_dir / "lcnc-systems-g5.1-engrave.ngc", out = dir / "out.ngc", kept = dir / "kept.ngc";
     const auto r = run_cli(fmt::format("smooth '{}' -R {} -o '{}' --json", in.string(), R, out.string()));

@@ -30,15 +30,21 @@ struct Judged {
     std::vector<smooth::PassOutcome> outcomes;
 };
 
-// What `smooth -R 0.05` does with a program, through the library.
-Judged judged(const std::string& program) {
-    io::Program p = io::read_gcode(program, "t.ngc");
+// The options `smooth -R 0.05` gives the library for G-code to G-code.
+smooth::ProgramOptions judge_options() {
     smooth::ProgramOptions o;
     o.smooth.tolerance = R;
     o.jobs = 1;
     o.chord = o.blend = R / 10;
     o.chord_everywhere = true;
     o.controller = feed::Machine{};
+    return o;
+}
+
+// What `smooth -R 0.05` does with a program, through the library.
+Judged judged(const std::string& program) {
+    io::Program p = io::read_gcode(program, "t.ngc");
+    const smooth::ProgramOptions o = judge_options();
     Judged j;
     j.outcomes = smooth::smooth_program(p, o);
     std::ostringstream out;
@@ -228,12 +234,7 @@ TEST(ControllerJudge, OptimalMethodRunsNoSlowerThanThePapersOnEveryPass) {
           std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/05_pocket_finish_2d.ngc")}) {
         SCOPED_TRACE(file);
         const io::Program program = io::read_gcode(io::read_file(file), file);
-        smooth::ProgramOptions o;
-        o.smooth.tolerance = R;
-        o.jobs = 1;
-        o.chord = o.blend = R / 10;
-        o.chord_everywhere = true;
-        o.controller = feed::Machine{};
+        const smooth::ProgramOptions o = judge_options();
         smooth::ProgramOptions paper = o;
         paper.method = smooth::Method::paper;
         io::Program a = program, b = program;

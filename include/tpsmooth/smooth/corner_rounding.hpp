@@ -1,9 +1,9 @@
 #pragma once
 // Rounding the corner between two straight G1 legs inside the band: the
 // largest arc tangent to both legs that stays within R of them, where the
-// controller runs it faster than its own blending of the corner (LinuxCNC
-// 2.9 blends sharp corners far tighter than R allows: at 135 degrees and
-// 400 mm/s the arc saved 12 % of the two legs' time on its model).
+// controller's model runs it faster than the controller's own blend of the
+// corner within R (LinuxCNC 2.9's blend arc with P = R / cos(turn/2) is as
+// large, so that is rare at a lone corner: 39 corners of a real engraving).
 
 #include <cstddef>
 #include <functional>
