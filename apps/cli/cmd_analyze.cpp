@@ -99,7 +99,10 @@ int run_analyze(const AnalyzeArgs& args) {
             const std::size_t line = program.passes[i].source_line;
             std::string name = line ? fmt::format("pass {} (line {})", i + 1, line) : fmt::format("pass {}", i + 1);
             report::PassRow row{i + 1, name, figures[i].length, figures[i].time, std::nullopt, figures[i].curvature_avg, 0.0};
-            collector.add({std::move(name), program.passes[i].path, std::nullopt, 0.0, 0.0, 0.0, 0.0, 0, "", 0},
+            const PassFigures& f = figures[i];
+            const analysis::PathMetrics measured{f.length, f.curvature_avg, f.curvature_max, f.time, f.feedrate_avg,
+                                                 f.vlim_min, f.vlim_min_s, static_cast<int>(f.curvature_samples)};
+            collector.add({std::move(name), program.passes[i].path, std::nullopt, 0.0, 0.0, 0.0, 0.0, 0, "", 0, measured},
                           std::move(row));
         }
         if (!args.report.empty()) report::write_html(args.report, visual);

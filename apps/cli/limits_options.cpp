@@ -1,16 +1,11 @@
 #include "limits_options.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/core.h>
 
 #include "input.hpp"
 #include "tpsmooth/error.hpp"
-#include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/io/machine_ini.hpp"
 
 namespace tpsmooth::cli {
@@ -70,49 +65,6 @@ void add_controller_options(CLI::App& cmd, ControllerOptions& options) {
         ->check(CLI::ExistingFile);
     options.feed = cmd.get_option_no_throw("--feed");
     options.accel = cmd.get_option_no_throw("--accel");
-}
-
-namespace {
-
-// Counts the distinct program lines of the moves it is given (dwells and
-// queue stops aside).
-struct MotionLines {
-    std::vector<bool> seen;
-    std::size_t count = 0;
-    void add(const feed::Move& m) {
-        if (m.kind == feed::MoveKind::dwell || m.kind == feed::MoveKind::stop || m.line == 0) return;
-        if (m.line >= seen.size()) seen.resize(std::max(m.line + 1, 2 * seen.size()), false);
-        if (!seen[m.line]) seen[m.line] = true, ++count;
-    }
-};
-
-// The model's time of a program read from `in`, streamed.
-feed::ControllerTime stream_time(std::istream& in, const std::string& path, io::ReadOptions read,
-                                 const feed::Machine& machine, std::size_t* motion_lines) {
-    feed::LinuxcncTimer timer(machine);
-    MotionLines lines;
-    read.on_move = [&](const feed::Move& m) {
-        timer.add(m);
-        if (motion_lines) lines.add(m);
-    };
-    io::read_gcode(in, path, read, [](io::GcodeItem&&) {});  // streamed: no pass is held
-    if (motion_lines) *motion_lines = lines.count;
-    return timer.finish();
-}
-
-}  // namespace
-
-feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
-                                  std::size_t* motion_lines) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(path, fmt::format("cannot open ({})", std::strerror(errno)));
-    return stream_time(in, path, std::move(read), machine, motion_lines);
-}
-
-feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
-                                       const feed::Machine& machine, std::size_t* motion_lines) {
-    std::istringstream in{std::string(text)};
-    return stream_time(in, path, std::move(read), machine, motion_lines);
 }
 
 }  // namespace tpsmooth::cli

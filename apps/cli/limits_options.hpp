@@ -38,12 +38,4 @@ struct ControllerOptions {
 // Call after add_limits_options (it looks up --feed and --accel).
 void add_controller_options(CLI::App& cmd, ControllerOptions& options);
 
-// The model's time of a whole G-code file (streamed: only the planner's segments are held).
-// `motion_lines`: where to put the number of program lines that move the machine.
-feed::ControllerTime program_time(const std::string& path, io::ReadOptions read, const feed::Machine& machine,
-                                  std::size_t* motion_lines = nullptr);
-// The same of a program's text (`path` names it in errors).
-feed::ControllerTime program_text_time(std::string_view text, const std::string& path, io::ReadOptions read,
-                                       const feed::Machine& machine, std::size_t* motion_lines = nullptr);
-
 }  // namespace tpsmooth::cli

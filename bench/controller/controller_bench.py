@@ -169,7 +169,9 @@ def main():
     ap.add_argument("--timeout", type=float, default=200.0)
     ap.add_argument("--output", help="also write the table to this file")
     a = ap.parse_args()
-    programs = a.programs
+    # The simulator runs in its own folder: every path absolute.
+    programs = [os.path.abspath(p) for p in a.programs]
+    a.tpsmooth = os.path.abspath(a.tpsmooth)
     if not programs:
         ex = os.path.join(ROOT, "examples", "programs")
         corpus = os.path.join(a.shared, "corpus", "real")

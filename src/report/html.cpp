@@ -119,6 +119,10 @@ PathAnalysis analyze_path(const BSpline& p, const ReportData& data, std::size_t 
     return a;
 }
 
+Figures figures_of(const analysis::PathMetrics& m) {
+    return {m.length, m.curvature_avg, m.curvature_max, m.time, m.feedrate_avg, m.vlim_min};
+}
+
 struct PassPlots {
     std::string name;
     Figures before;
@@ -134,8 +138,8 @@ PassPlots pass_plots(const PassData& pass, std::size_t number, const ReportData&
     const PathAnalysis b = analyze_path(pass.original, data, target);
     std::optional<PathAnalysis> a;
     if (pass.smoothed) a = analyze_path(*pass.smoothed, data, target);
-    out.before = b.figures;
-    if (a) out.after = a->figures;
+    out.before = pass.before ? figures_of(*pass.before) : b.figures;
+    if (a) out.after = pass.after ? figures_of(*pass.after) : a->figures;
     const std::string n = std::to_string(number);
 
     // Plan view: original, band (eq. 3.2), smoothed.

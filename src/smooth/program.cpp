@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <condition_variable>
@@ -421,7 +422,10 @@ std::vector<feed::BlendTolerance> HeldBlends::candidates() const {
     return out;
 }
 
-PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
+namespace {
+
+// The pass smoothed and judged by the controller: kept where it does not run faster.
+PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
     o.copy_source = o.unchanged;
     if (!options.controller) return o;
@@ -479,6 +483,45 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.deviation_programmed = 0.0;
     o.tolerance_used = 0.0;
     return o;
+}
+
+// A path's figures with the controller model's time in place of the S-curve planner's.
+analysis::PathMetrics with_time(analysis::PathMetrics m, double time) {
+    m.time = time;
+    m.feedrate_avg = time > 0.0 ? m.length / time : 0.0;
+    return m;
+}
+
+}  // namespace
+
+PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PassOutcome o = judged_pass(pass, options);
+    if (options.metrics) {
+        o.before = analysis::measure(pass.path, *options.metrics);
+        o.after = o.unchanged ? o.before : analysis::measure(o.result.path, *options.metrics);
+        if (options.controller) {
+            o.before = with_time(o.before, o.time_programmed);
+            o.after = with_time(o.after, o.time_written);
+        }
+    }
+    o.first_line = pass.source_line;
+    o.last_line = pass.source_line_end;
+    o.cpu_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return o;
+}
+
+void check_not_swallowed(const std::string& input, double tolerance, std::span<const PassOutcome> passes) {
+    if (passes.empty()) return;
+    const PassOutcome* largest = nullptr;
+    for (const PassOutcome& o : passes) {
+        if (!o.swallowed) return;
+        if (!largest || o.before.length > largest->before.length) largest = &o;
+    }
+    throw InvalidArgument(input, fmt::format("tolerance R = {} mm swallows every pass (the longest, lines {}-{}, is "
+                                             "{:.6g} mm long), expected R well under a quarter of a pass's extent (-R "
+                                             "is in mm)",
+                                             tolerance, largest->first_line, largest->last_line, largest->before.length));
 }
 
 std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptions& options) {

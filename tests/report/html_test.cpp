@@ -234,5 +234,20 @@ TEST(ReportHtml, CollectorPlotsTheMostTimeSavedAndListsEveryPass) {
               std::string::npos);
 }
 
+// Given a pass with the figures its command measured (its planner's time),
+// then the summary table shows those, not the report's own S-curve plan.
+TEST(ReportHtml, SummaryShowsTheMeasuredFigures) {
+    ReportData data;
+    data.command = "smooth";
+    PassData pass = smoothed_pass("pass 1", wave(), lifted(wave(), 0.004));
+    pass.before = tpsmooth::analysis::PathMetrics{.length = 10.0, .curvature_avg = 0.25, .time = 12.3456, .feedrate_avg = 0.81};
+    pass.after = tpsmooth::analysis::PathMetrics{.length = 10.0, .curvature_avg = 0.125, .time = 7.8912, .feedrate_avg = 1.27};
+    data.passes.push_back(pass);
+    const std::string page = html(data);
+    EXPECT_NE(page.find("<td>12.3456</td>"), std::string::npos);
+    EXPECT_NE(page.find("<td>7.8912</td>"), std::string::npos);
+    EXPECT_NE(page.find("<td>-36.08 %</td>"), std::string::npos) << "the change of the measured times";
+}
+
 }  // namespace
 }  // namespace tpsmooth::report

@@ -10,6 +10,7 @@
 
 #include "tpsmooth/bspline/bspline.hpp"
 #include "tpsmooth/feed/limits.hpp"
+#include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/feed/planner.hpp"
 
 namespace tpsmooth::report {
@@ -28,6 +29,9 @@ struct PassData {
     int iterations = 0;
     std::string note;                 // the smoother's note
     std::size_t number = 0;           // 1-based pass number in the program (0: its place in `passes`)
+    // The summary's figures as the command measured them (its planner's
+    // time); unset: measured here with the S-curve planner.
+    std::optional<analysis::PathMetrics> before = std::nullopt, after = std::nullopt;
 };
 
 // A pass listed in the pass table without plots (a program with more passes

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "tpsmooth/analysis/metrics.hpp"
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/linuxcnc.hpp"
 #include "tpsmooth/io/format.hpp"
@@ -45,6 +46,9 @@ struct ProgramOptions {
     std::optional<feed::Machine> controller;
     io::GcodeStyle style = io::GcodeStyle::automatic;
     double servo_period = 0.0;  // io::WriteOptions::servo_period of the writer
+    // When set, each pass is measured as programmed and as written
+    // (PassOutcome::before/after; times are the controller's when it judges).
+    std::optional<analysis::MetricsOptions> metrics;
     int jobs = 0;  // threads; 0: std::thread::hardware_concurrency()
     // Called after each pass (done, total), from any thread, one call at a time.
     std::function<void(std::size_t, std::size_t)> progress;
@@ -73,6 +77,11 @@ struct PassOutcome {
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept
+    // With ProgramOptions::metrics: the pass as programmed and as written (a
+    // kept pass claims no change).
+    analysis::PathMetrics before = {}, after = {};
+    double cpu_seconds = 0.0;                   // wall time of the pass's smoothing and measuring
+    std::size_t first_line = 0, last_line = 0;  // the pass's input lines (G-code, 1-based)
 };
 
 // A pass the method cannot take; pass() is its index in Program::passes.
@@ -141,8 +150,15 @@ private:
     std::vector<feed::MergeDeviation> merged_;  // one per share
 };
 
-// Smooths one pass (see smooth_program); `pass` is not modified.
+// Smooths one pass (see smooth_program) and, with options.metrics, measures
+// it; `pass` is not modified. Every way of smoothing a program runs its
+// passes through this function.
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options);
+
+// Throws InvalidArgument naming `input` when R swallows every pass (a
+// tolerance in the wrong units), before anything is written. Needs the
+// outcomes' `before` lengths (ProgramOptions::metrics).
+void check_not_swallowed(const std::string& input, double tolerance, std::span<const PassOutcome> passes);
 
 
 // Smooths every pass of `program` in place (paths replaced, everything else

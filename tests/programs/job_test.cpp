@@ -1,0 +1,163 @@
+// A smoothing job as the library runs it: the defaults a request settles to
+// (hand values), and a G-code program smoothed file to file, which is what
+// `tpsmooth smooth` writes.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "support/programs.hpp"
+#include "support/run_cli.hpp"
+#include "tpsmooth/error.hpp"
+#include "tpsmooth/smooth/job.hpp"
+
+using namespace tpsmooth;
+namespace fs = std::filesystem;
+
+namespace {
+
+smooth::JobRequest gcode_request(double R) {
+    smooth::JobRequest q;
+    q.smooth.tolerance = R;
+    q.machine = feed::Machine{};  // LinuxCNC at 400 mm/s, 4000 mm/s², as the command line's defaults
+    return q;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+}  // namespace
+
+// Given G-code to G-code at R = 0.05, then the optimal method's energy stage
+// alone, a chord and a blend of R/10 each, and the machine as judge with its
+// servo period in the writer.
+TEST(SettleJob, GcodeToGcodeTakesTheOptimalMethodAndATenthOfRForChordAndBlend) {
+    const smooth::JobSettings s = smooth::settle_job(gcode_request(0.05));
+    EXPECT_EQ(s.method, smooth::Method::optimal);
+    EXPECT_EQ(s.program.method, smooth::Method::optimal);
+    EXPECT_EQ(s.program.smooth.curvature_rounds, 0);
+    EXPECT_DOUBLE_EQ(s.write.chord, 0.005);
+    EXPECT_DOUBLE_EQ(s.program.chord, 0.005);
+    EXPECT_DOUBLE_EQ(s.write.blend, 0.005);
+    EXPECT_DOUBLE_EQ(s.program.blend, 0.005);
+    EXPECT_TRUE(s.program.chord_everywhere);
+    ASSERT_TRUE(s.program.controller.has_value());
+    EXPECT_DOUBLE_EQ(s.write.servo_period, 0.001);
+    EXPECT_DOUBLE_EQ(s.program.servo_period, 0.001);
+    ASSERT_TRUE(s.program.metrics.has_value());
+    EXPECT_EQ(s.program.metrics->precision, 5);
+}
+
+// Given a chord asked for, a controller other than LinuxCNC, or an R whose
+// tenth is below a nanometre, then the chord is the one asked, no blend is
+// written, and the chord stops at 1 nm.
+TEST(SettleJob, ChordAskedNoPathControlAndTheFinestChord) {
+    smooth::JobRequest q = gcode_request(0.05);
+    q.chord = 0.002;
+    q.path_control = false;
+    const smooth::JobSettings s = smooth::settle_job(q);
+    EXPECT_DOUBLE_EQ(s.write.chord, 0.002);
+    EXPECT_DOUBLE_EQ(s.write.blend, 0.0);
+    EXPECT_FALSE(s.program.path_control);
+    const smooth::JobSettings fine = smooth::settle_job(gcode_request(4e-6));
+    EXPECT_DOUBLE_EQ(fine.write.chord, 1e-6);
+    EXPECT_DOUBLE_EQ(fine.write.blend, 1e-6);
+}
+
+// Given a spline or DXF path, then the paper method with its ends free, or
+// the optimal method (asked) with fixed ends and 40 curvature rounds, as
+// `bench` runs it; G-code out of it is judged by no controller.
+TEST(SettleJob, OtherInputsTakeEachMethodsOwnDefaults) {
+    smooth::JobRequest q = gcode_request(0.05);
+    q.input = io::Format::dxf;
+    const smooth::JobSettings paper = smooth::settle_job(q);
+    EXPECT_EQ(paper.method, smooth::Method::paper);
+    EXPECT_EQ(paper.program.smooth.fix_ends, false);
+    EXPECT_FALSE(paper.program.controller.has_value());
+    EXPECT_DOUBLE_EQ(paper.write.blend, 0.0) << "only a G-code input's own moves have joints to blend";
+    q.method = smooth::Method::optimal;
+    q.output = io::Format::json;
+    const smooth::JobSettings optimal = smooth::settle_job(q);
+    EXPECT_EQ(optimal.program.smooth.fix_ends, true);
+    EXPECT_EQ(optimal.program.smooth.curvature_rounds, 40);
+    q.smooth.curvature_rounds = 0;  // asked: kept
+    EXPECT_EQ(smooth::settle_job(q).program.smooth.curvature_rounds, 0);
+}
+
+// Given every bundled program and one that probes, when the library smooths it file to file with
+// the settled defaults, then the file is byte for byte what `tpsmooth smooth`
+// writes, and the program's times and copied moves are the command's JSON.
+TEST(GcodeJob, WritesWhatTheCommandWrites) {
+    const fs::path dir = test::scratch_dir("gcode-job");
+    // And a program with a probing move, which is copied as programmed.
+    std::string probe = "G21 G90 F1200\nG0 X0 Y0 Z1\nG38.2 Z-5 F100\nG0 X0 Y0 Z1\nG1 Z-0.5 F1200\n";
+    for (int k = 1; k < 60; ++k) probe += fmt::format("G1 X{:.3f} Y{:.3f}\n", 0.5 * k, k % 2 ? 0.03 : -0.03);
+    write_text(dir / "probe.ngc", probe + "G0 Z5\nM2\n");
+    std::vector<std::string> files = test::bundled_programs();
+    files.push_back((dir / "probe.ngc").string());
+    for (const std::string& file : files) {
+        SCOPED_TRACE(file);
+        const fs::path cli_out = dir / "cli.ngc", lib_out = dir / "lib.ngc";
+        const auto r = test::run_cli(fmt::format("smooth '{}' -o '{}' -R 0.05 --json", file, cli_out.string()));
+        ASSERT_EQ(r.status, 0) << r.err;
+        smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
+        std::size_t seen = 0, copied = 0;
+        job.on_pass = [&seen](const io::Pass&, const smooth::PassOutcome&) { ++seen; };
+        job.read.on_copied = [&copied](std::size_t, const std::string&) { ++copied; };
+        const smooth::GcodeJobResult res = smooth::smooth_gcode_file(file, lib_out.string(), job);
+        EXPECT_EQ(test::slurp(lib_out), test::slurp(cli_out));
+        const auto j = nlohmann::json::parse(r.out);
+        const std::size_t passes = j.contains("passes") ? j["passes"].size() : 1;
+        EXPECT_EQ(res.passes.size(), passes);
+        EXPECT_EQ(seen, passes);
+        std::size_t copied_cli = 0;
+        for (const auto& group : j["copied"]) copied_cli += group["count"].get<std::size_t>();
+        EXPECT_EQ(copied, copied_cli);
+        if (file == files.back()) {
+            EXPECT_EQ(copied, 1u) << "the one probing move, told once";
+        }
+        ASSERT_TRUE(res.time.has_value());
+        EXPECT_DOUBLE_EQ(res.time->before.motion, j["program_time"]["before"].get<double>());
+        EXPECT_DOUBLE_EQ(res.time->after.motion, j["program_time"]["after"].get<double>());
+        EXPECT_EQ(res.kept_whole, j["program_time"]["kept_whole"].get<bool>());
+        EXPECT_LE(res.time->after.motion, res.time->before.motion) << "never slower than the input";
+    }
+}
+
+// Given an R that swallows every pass, or a pass the method cannot take,
+// then the job throws naming the file (and the pass's line) and leaves no
+// output behind.
+TEST(GcodeJob, ErrorsNameTheFileAndLeaveNoOutput) {
+    const fs::path dir = test::scratch_dir("gcode-job-errors");
+    const fs::path in = dir / "small.ngc", out = dir / "out.ngc";
+    write_text(in, "G21 G90 F600\nG0 X0 Y0 Z0\nG1 X1\nG1 X2 Y0.1\nG1 X3\nM2\n");
+    smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(50.0)));
+    try {
+        smooth::smooth_gcode_file(in.string(), out.string(), job);
+        ADD_FAILURE() << "R = 50 mm on a 3 mm pass was taken";
+    } catch (const InvalidArgument& e) {
+        EXPECT_EQ(e.where(), in.string());
+        EXPECT_NE(std::string(e.what()).find("swallows every pass"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out));
+
+    // The paper's method takes planar passes only.
+    write_text(in, "G21 G90 F600\nG0 X0 Y0 Z0\nG1 X1 Z-0.5\nG1 X2 Y0.4 Z-0.2\nG1 X3 Y0 Z-0.6\nG1 X4 Y0.3 Z-0.1\nM2\n");
+    smooth::JobRequest q = gcode_request(0.05);
+    q.method = smooth::Method::paper;
+    job = smooth::gcode_job(smooth::settle_job(q));
+    try {
+        smooth::smooth_gcode_file(in.string(), out.string(), job);
+        ADD_FAILURE() << "the paper's method took a 3-D pass";
+    } catch (const Unsupported& e) {
+        EXPECT_EQ(e.where(), in.string() + ":3:1");
+    }
+    EXPECT_FALSE(fs::exists(out));
+}
