@@ -114,6 +114,8 @@ class Bench:
                 rows.append("| %s | R %g, %s | %d | %s | %.3f | %s | %s |" %
                             (name, R, style, self.lines(out), fmt_time(sim), after, fmt_dev(sim.get("deviation")),
                              verdict(sim, base, R)))
+            if self.a.no_peers:
+                continue
             # The peers: G64 P R Q R, then the largest P that stays within R as run.
             fair = None
             for k, p in enumerate(self.a.peer_fractions):
@@ -165,6 +167,7 @@ def main():
     ap.add_argument("--tolerances", type=float, nargs="+", default=[0.01, 0.05])
     ap.add_argument("--styles", nargs="+", default=["auto", "g5", "arcs"])
     ap.add_argument("--peer-fractions", type=float, nargs="+", default=[1.0, 0.8, 0.6, 0.4, 0.2])
+    ap.add_argument("--no-peers", action="store_true", help="leave out the G64 P Q peers (tpsmooth's rows only)")
     ap.add_argument("--max-seconds", type=float, default=60.0, help="skip programs the model says take longer")
     ap.add_argument("--timeout", type=float, default=200.0)
     ap.add_argument("--output", help="also write the table to this file")

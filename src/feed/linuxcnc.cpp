@@ -28,6 +28,7 @@ constexpr std::size_t max_merged_points = 100;       // canon's naive-CAM chain
 constexpr int optimization_cutoff = 4;               // TP_OPTIMIZATION_CUTOFF
 constexpr int biarcs_per_control_point = 4;          // canon's NURBS_FEED
 constexpr double reversal_rad = 2.0 * std::numbers::pi / 180.0;
+constexpr double angle_epsilon = 1e-6;  // TP_ANGLE_EPSILON: unit vectors this close to colinear are
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
 // A segment of the planner's queue.
@@ -36,6 +37,7 @@ struct Segment {
     Vec3 t0 = Vec3::UnitX(), t1 = Vec3::UnitX();  // unit tangents at the start and the end
     double radius = infinity;                     // arcs and blends
     bool circular = false;
+    Vec3 axis = Vec3::Zero();  // arcs: the unit normal of their plane
     bool blend = false;  // a blend arc: half the acceleration along it, always
     bool rapid = false;
     double target = 0.0;  // requested speed, capped by the machine along the segment
@@ -103,6 +105,7 @@ public:
         s.t1 = tb.normalized();
         s.radius = r;
         s.circular = true;
+        s.axis = axis.normalized();
         const double a = std::min(in_plane(axis, m_.axis_acceleration), m_.max_acceleration);
         const double vmax = std::min({in_plane(axis, m_.axis_velocity), m_.max_velocity, std::sqrt(a * normal_ratio * r)});
         s.target = std::min(mv.feed, vmax);
@@ -187,7 +190,16 @@ private:
         const double l1 = p.circular ? 2.0 / 3.0 * p.length : std::min(p.length, 0.5 * p.nominal);
         const double l2 = c.circular ? c.length / 3.0 : 0.5 * c.length;
         const bool arc_arc_sharp = p.circular && c.circular && theta < std::numbers::pi / 12.0;
-        if (theta > 1e-6 && std::numbers::pi / 2.0 - theta > 1e-6 && !arc_arc_sharp) {
+        // A blend with an arc lies in the arc's plane: LinuxCNC makes none
+        // where the turn leaves it (blendInit3FromLineArc, ...: "not
+        // coplanar"; a plunge into an XY arc is blended parabolically).
+        bool coplanar = true;
+        if (normal.norm() > 1e-12) {
+            const Vec3 binormal = normal.normalized();
+            for (const Segment* s : {&p, &c})
+                if (s->circular) coplanar = coplanar && std::abs(binormal.dot(s->axis)) > 1.0 - angle_epsilon;
+        }
+        if (theta > 1e-6 && std::numbers::pi / 2.0 - theta > 1e-6 && !arc_arc_sharp && coplanar) {
             const double h = tol / (1.0 - std::sin(theta));
             const double d_geom = std::min({l1, l2, std::cos(theta) * h});
             const double r_geom = std::tan(theta) * d_geom;
@@ -531,23 +543,14 @@ ControllerTime LinuxcncTimer::finish() {
         double v = speed_cap(s, s.length);
         double a = s.acc * (1.0 - s.acc_reduce());
         if (s.parabolic) a *= 0.5;
-        if (s.blend) {
-            // LinuxCNC's blend arcs keep BLEND_ACC_RATIO_TANGENTIAL whatever
-            // their speed (tcInit); arcs of the program get the ratio their
-            // speed leaves (measured: a blend arc slowing at 4000 mm/s^2 in
-            // the model took 2000 on the planner).
+        if (s.circular) {
+            // Arcs, blend arcs and the program's alike, keep BLEND_ACC_RATIO_NORMAL
+            // of the acceleration (halved by a parabolic blend) for the turn and
+            // BLEND_ACC_RATIO_TANGENTIAL along, whatever their speed (measured:
+            // arcs of 10-100 mm radius at 100 and 400 mm/s start at 2000 mm/s^2,
+            // after a parabolic blend at 1000).
             v = std::min(v, std::sqrt(normal_ratio * a * s.radius));
             a *= tangential_ratio;
-        } else if (s.circular) {
-            const double an_cut = normal_ratio * a;
-            if (v * v / s.radius > an_cut) {
-                v = std::sqrt(an_cut * s.radius);
-                a *= tangential_ratio;
-            } else {
-                const double ratio = v * v / s.radius / a;
-                a *= std::sqrt(std::max(0.0, 1.0 - ratio * ratio));
-                a = std::max(a, tangential_ratio * s.acc * (1.0 - s.acc_reduce()));
-            }
         }
         vmax[k] = v;
         acc[k] = a;

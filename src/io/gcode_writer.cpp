@@ -567,7 +567,9 @@ void GcodeItemWriter::pass(const Pass& pass) {
     // exactly (G1 runs, G5 for the cubics of arcs and splines), not redrawn.
     WriteOptions exact = options_;
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
-    PassWriter writer(*out_, state.inch, pass.write_source ? exact : options_, min_g1_move(pass, options_));
+    WriteOptions drawn = options_;
+    if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
+    PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
         use_blend(pass.source_blend->p, pass.source_blend->q, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {

@@ -438,10 +438,30 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
                              .servo_period = options.servo_period};
-    const auto time_of = [&](const BSpline& path) {
-        return feed::linuxcnc_time(io::written_moves(path, pass, w), machine).motion;
+    // The time of a path as written. The automatic style draws a pass in a
+    // plane as arcs where the model runs them no slower than its G1 (beyond
+    // its rounding) in fewer moves: controllers with a short look-ahead run
+    // fewer, longer moves better. Throws Error when the style cannot draw it.
+    struct Drawn {
+        double time;
+        bool arcs;
     };
-    double smoothed = time_of(o.result.path);
+    const auto drawn = [&](const BSpline& path) {
+        const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
+        Drawn d{feed::linuxcnc_time(g1, machine).motion, false};
+        if (options.style != io::GcodeStyle::automatic) return d;
+        io::WriteOptions arcs = w;
+        arcs.gcode_style = io::GcodeStyle::arcs;
+        try {
+            const std::vector<feed::Move> a = io::written_moves(path, pass, arcs);
+            const double t = feed::linuxcnc_time(a, machine).motion;
+            if (t * faster <= d.time && a.size() < g1.size()) d = {t, true};
+        } catch (const Error&) {
+            // not drawn as arcs within the chord: G1 it is
+        }
+        return d;
+    };
+    Drawn best = drawn(o.result.path);
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
     if (options.method == Method::optimal && pass.path.is_planar()) {
@@ -451,22 +471,24 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             paper.smooth.max_iterations = rounds;
             PassOutcome alt = smooth_in_band(pass, paper);
             if (alt.unchanged) continue;
-            double t = 0.0;
+            Drawn d{};
             try {
-                t = time_of(alt.result.path);
+                d = drawn(alt.result.path);
             } catch (const Error&) {
                 continue;  // not drawn in the output's style within the chord: not a candidate
             }
-            if (!(t < smoothed)) continue;
+            if (!(d.time < best.time)) continue;
             o.result = std::move(alt.result);
             o.interpolation_deviation = alt.interpolation_deviation;
             o.deviation_programmed = alt.deviation_programmed;
             o.allowance = alt.allowance;
             o.tolerance_used = alt.tolerance_used;
             o.note = alt.note.empty() ? paper_note : alt.note + "; " + paper_note;
-            smoothed = t;
+            best = d;
         }
     }
+    const double smoothed = best.time;
+    o.draw_arcs = best.arcs;
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).
     if (smoothed < o.time_written * faster) {
@@ -478,6 +500,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
                          o.time_written,
                          o.source_blend ? fmt::format(" within G64 P{:.6g} Q{:.6g}", o.source_blend->p, o.source_blend->q) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
+    o.draw_arcs = false;
     o.unchanged = true;
     o.copy_source = true;
     o.deviation_programmed = 0.0;
@@ -545,6 +568,7 @@ std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptio
     for (std::size_t i = 0; i < n; ++i) {
         program.passes[i].path = slots[i]->result.path;
         program.passes[i].write_source = slots[i]->copy_source;
+        program.passes[i].draw_arcs = slots[i]->draw_arcs;
         program.passes[i].source_blend = slots[i]->source_blend;
         outcomes.push_back(std::move(*slots[i]));
     }

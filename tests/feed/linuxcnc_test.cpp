@@ -15,6 +15,7 @@
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/feed/linuxcnc.hpp"
 #include "tpsmooth/io/gcode.hpp"
+#include "tpsmooth/io/gcode_time.hpp"
 
 using namespace tpsmooth;
 using namespace tpsmooth::feed;
@@ -158,21 +159,20 @@ TEST(LinuxcncModel, ArcRunsAtItsCentripetalLimit) {
 }
 
 TEST(LinuxcncModel, G5IsThirtyTwoSegments) {
-    // A straight G5 of 3.2 mm: 32 biarc pieces of 0.1 mm, each capped at
-    // 0.1 mm / 1.02 ms = 98 mm/s; arcs this flat keep the whole acceleration.
+    // G5 I10 J10 P-10 Q10 X40 Y0 at F24000 in G61: canon sends 32 arcs to
+    // motion (its motion log), which LinuxCNC 2.9 runs in 0.306 s.
     Move g5;
     g5.kind = MoveKind::spline;
     g5.start = {0, 0, 0};
-    g5.end = {3.2, 0, 0};
-    g5.control_points = {{0, 0, 0}, {3.2 / 3, 0, 0}, {6.4 / 3, 0, 0}, {3.2, 0, 0}};
+    g5.end = {40, 0, 0};
+    g5.control_points = {{0, 0, 0}, {10, 10, 0}, {30, 10, 0}, {40, 0, 0}};
     g5.degree = 3;
     g5.feed = 400.0;
     g5.mode = PathMode::exact_stop;
     const std::vector<Move> moves{g5};
     const ControllerTime t = linuxcnc_time(moves, {});
     EXPECT_EQ(t.segments, 32u);
-    const double v = 0.1 / 1.02e-3;
-    EXPECT_NEAR(t.motion, tail_trapezoid(3.2, 0.1, v, 4000), 1e-9);
+    EXPECT_NEAR(t.motion, 0.306, 0.005 * 0.306);
 }
 
 TEST(LinuxcncModel, CornersAgreeWithLinuxcnc) {
@@ -339,4 +339,38 @@ TEST(MergeDeviation, MergingMakesTheModelFasterOnServoCappedMoves) {
     const double merged = linuxcnc_time(polyline(pts, 10.0, PathMode::blend, 0.01, 0.002), {}).motion;
     EXPECT_NEAR(plain, 10.0 / (0.005 / 1.02e-3), 0.05 * plain);
     EXPECT_LT(merged, 0.55 * plain);
+}
+
+namespace {
+
+// The model's time of a short G-code program.
+double program_seconds(const std::string& text) {
+    return io::gcode_text_time(text, "arc.ngc", {}, Machine{}).motion;
+}
+
+}  // namespace
+
+TEST(LinuxcncModel, ArcsAccelerateAtHalfTheLimitAtEverySpeed) {
+    // A half circle from rest in G61 starts at 2000 mm/s^2 (BLEND_ACC_RATIO_TANGENTIAL
+    // of 4000) whatever its radius and feed; LinuxCNC measured these times.
+    const auto half_circle = [](int r, int feed) {
+        return fmt::format("G21 G90 G61\nG0 X0 Y0 Z0\nG2 X{} Y0 I{} J0 F{}\nM2\n", 2 * r, r, feed);
+    };
+    EXPECT_NEAR(program_seconds(half_circle(10, 6000)), 0.365, 0.005 * 0.365);
+    EXPECT_NEAR(program_seconds(half_circle(100, 6000)), 3.192, 0.005 * 3.192);
+    EXPECT_NEAR(program_seconds(half_circle(40, 24000)), 0.524, 0.005 * 0.524);
+    EXPECT_NEAR(program_seconds(half_circle(100, 24000)), 0.986, 0.005 * 0.986);
+}
+
+TEST(LinuxcncModel, APlungeIntoAnArcIsBlendedParabolically) {
+    // A Z plunge into an XY arc leaves the arc's plane: no blend arc, the
+    // parabolic blend halves the arc's acceleration (1000 mm/s^2 along it,
+    // 263 mm/s at most on a 40 mm radius). LinuxCNC measured these times.
+    const auto plunge = [](int r, int feed) {
+        return fmt::format("G21 G90 G64 P0.005 Q0\nG0 X0 Y0 Z1\nG1 Z0 F{}\nG3 X{} Y0 I{} J0\nG1 X{} Y-20\nM2\n", feed,
+                           2 * r, r, 2 * r);
+    };
+    EXPECT_NEAR(program_seconds(plunge(10, 24000)), 0.644, 0.01 * 0.644);
+    EXPECT_NEAR(program_seconds(plunge(40, 24000)), 1.014, 0.01 * 1.014);
+    EXPECT_NEAR(program_seconds(plunge(40, 6000)), 1.680, 0.01 * 1.680);
 }

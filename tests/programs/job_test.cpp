@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -160,4 +162,44 @@ TEST(GcodeJob, ErrorsNameTheFileAndLeaveNoOutput) {
         EXPECT_EQ(e.where(), in.string() + ":3:1");
     }
     EXPECT_FALSE(fs::exists(out));
+}
+
+namespace {
+
+// The lines of a program that move on an arc.
+std::size_t arc_lines(const std::string& text) {
+    std::istringstream in(text);
+    std::size_t n = 0;
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("G2 ", 0) == 0 || line.rfind("G3 ", 0) == 0) ++n;
+    return n;
+}
+
+}  // namespace
+
+// Given the default style for LinuxCNC, then a pass in a plane is drawn as
+// arcs where LinuxCNC runs them no slower than G1: the pocket finish at R =
+// 0.05 as arcs (LinuxCNC measured 22.116 s against 22.121 s all G1, in 102
+// motion lines against 923), the noisy contour at F24000 as G1 (2.217 s
+// against 2.232 s as arcs).
+TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
+    const fs::path dir = test::scratch_dir("gcode-job-arcs");
+    const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
+
+    const fs::path pocket = dir / "pocket.ngc";
+    const auto p = smooth::smooth_gcode_file(TPSMOOTH_SOURCE_DIR "/examples/programs/05_pocket_finish_2d.ngc",
+                                             pocket.string(), job);
+    EXPECT_GT(arc_lines(test::slurp(pocket)), 0u);
+    ASSERT_TRUE(p.time.has_value());
+    EXPECT_LT(p.time->motion_lines_after, p.time->motion_lines_before);
+    EXPECT_TRUE(std::any_of(p.passes.begin(), p.passes.end(), [](const auto& o) { return o.draw_arcs; }));
+
+    std::string fast = test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc");
+    for (std::size_t at; (at = fast.find("F1800")) != std::string::npos;) fast.replace(at, 5, "F24000");
+    write_text(dir / "contour.ngc", fast);
+    const fs::path contour = dir / "contour-out.ngc";
+    const auto c = smooth::smooth_gcode_file((dir / "contour.ngc").string(), contour.string(), job);
+    EXPECT_EQ(arc_lines(test::slurp(contour)), 0u);
+    ASSERT_TRUE(c.time.has_value());
+    EXPECT_LT(c.time->after.motion, c.time->before.motion);
 }

@@ -55,6 +55,9 @@ struct Pass {
     // it was is written back as.
     std::vector<std::string> source_lines;
     bool write_source = false;  // write source_lines instead of `path`
+    // Drawn as G2/G3 arcs (where `path` lies in a plane) whatever the
+    // writer's style: the controller model runs them faster than its G1.
+    bool draw_arcs = false;
     // What the first input line holds besides the pass's own words (`M8` of
     // `G1 X1 F100 M8`): a line of its own before the pass when it is rewritten;
     // inside source_lines otherwise.

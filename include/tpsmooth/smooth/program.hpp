@@ -64,6 +64,9 @@ struct PassOutcome {
     double tolerance_used = 0.0;  // R handed to the smoother, mm (0 when unchanged)
     bool unchanged = false;       // kept: no tolerance left, or not faster on the controller
     bool copy_source = false;     // unchanged: write the pass's own input lines
+    // Written as G2/G3 arcs (io::Pass::draw_arcs): with a controller and the
+    // automatic style, the model runs them faster than the G1 drawing.
+    bool draw_arcs = false;
     // With copy_source and a controller: run them in G64 P Q with these
     // tolerances, because the program's own blending would leave R or runs
     // slower (io::Pass::source_blend).
