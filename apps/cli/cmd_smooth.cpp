@@ -40,7 +40,7 @@ struct SmoothArgs {
     std::string method;  // empty: the job's default (smooth::settle_job)
     smooth::SmoothOptions options;
     int jobs = 0;
-    std::size_t max_memory_mib = 4096;  // --max-memory
+    std::size_t max_memory_mib = smooth::GcodeJob{}.max_memory >> 20;  // --max-memory
     bool fix_ends = false;
     bool free_ends = false;
     bool json = false;

@@ -40,13 +40,13 @@ JobSettings settle_job(const JobRequest& request) {
     s.program.metrics->precision = smooth.precision;
     s.write = request.write;
     if (gcode_out) {
-        s.write.chord = request.chord.value_or(std::max(io::min_chord, R / 10.0));
+        s.write.chord = request.chord.value_or(default_allowance(R));
         s.program.path_control = request.path_control;
         s.program.chord = s.write.chord;
         const io::GcodeStyle style = s.write.gcode_style;
         s.program.chord_everywhere = style == io::GcodeStyle::g1 || style == io::GcodeStyle::automatic ||
                                      style == io::GcodeStyle::arcs;
-        if (gcode_in && request.path_control) s.write.blend = s.program.blend = std::max(io::min_chord, R / 10.0);
+        if (gcode_in && request.path_control) s.write.blend = s.program.blend = default_allowance(R);
     }
     if (gcode_in && gcode_out) {
         s.program.controller = request.machine;

@@ -19,6 +19,8 @@
 
 namespace tpsmooth::smooth {
 
+double default_allowance(double tolerance) { return std::max(io::min_chord, tolerance / 10.0); }
+
 PassUnsupported::PassUnsupported(std::size_t pass, const std::string& message)
     : Unsupported(message), pass_(pass) {}
 
@@ -165,9 +167,9 @@ void OrderedPipeline::finish() {
 
 namespace {
 
-// The G1 drawing's chord error: as given, else R/10 (the command line's default too).
+// The G1 drawing's chord error: as given, else the default.
 double chord_of(const ProgramOptions& options) {
-    return options.chord > 0.0 ? options.chord : std::max(io::min_chord, options.smooth.tolerance / 10.0);
+    return options.chord > 0.0 ? options.chord : default_allowance(options.smooth.tolerance);
 }
 
 // The diagonal of the box around a path's control points, mm.

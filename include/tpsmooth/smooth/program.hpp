@@ -22,6 +22,11 @@
 
 namespace tpsmooth::smooth {
 
+// What of R a rewritten pass spends by default on the chord of its drawing
+// and on the controller's blending of its joints: a tenth each (at least
+// io::min_chord), because longer segments run faster on LinuxCNC.
+double default_allowance(double tolerance);
+
 struct ProgramOptions {
     Method method = Method::optimal;  // keeps end points: joints between passes stay put
     SmoothOptions smooth;             // smooth.tolerance = R (mm); fix_ends defaults to true here
@@ -29,7 +34,7 @@ struct ProgramOptions {
     // smoothed spline; it counts against R for every pass so drawn: non-planar
     // passes always, planar ones too when `chord_everywhere` (--gcode-style
     // auto, g1 or arcs).
-    // 0: R/10, as the command line.
+    // 0: default_allowance(R).
     double chord = 0.0;
     bool chord_everywhere = false;
     // The controller's corner blending (G64 P) the writer allows around a
