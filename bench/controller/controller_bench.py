@@ -38,7 +38,7 @@ class Bench:
 
     def simulate(self, ngc, reference):
         """LinuxCNC's motion time of `ngc` and its as-run deviation from `reference`'s path."""
-        trace = ngc + ".tsv"
+        trace = os.path.join(self.work, os.path.basename(ngc) + ".tsv")  # never beside the program
         r = run([LCNC_PYTHON, "lcnc_sim_time.py", ngc, "--vel", str(self.a.vel), "--acc", str(self.a.acc),
                  "--tool-table", self.tool_table, "--timeout", str(self.a.timeout), "--trace", trace],
                 cwd=self.tools)
