@@ -57,6 +57,21 @@ set_target_properties(tpsmooth_cli PROPERTIES OUTPUT_NAME tpsmooth)
 target_link_libraries(tpsmooth_cli PRIVATE tpsmooth CLI11::CLI11 nlohmann_json::nlohmann_json)
 tpsmooth_warnings(tpsmooth_cli)
 
+# cmake --install BUILD --prefix P: headers, the static library, the command
+# and a CMake package (find_package(tpsmooth) gives tpsmooth::tpsmooth).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS tpsmooth EXPORT tpsmoothTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tpsmooth_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/tpsmooth DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(TPSMOOTH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tpsmooth)
+install(EXPORT tpsmoothTargets NAMESPACE tpsmooth:: DESTINATION ${TPSMOOTH_CMAKE_DIR})
+configure_package_config_file(cmake/tpsmoothConfig.cmake.in ${CMAKE_BINARY_DIR}/tpsmoothConfig.cmake
+                              INSTALL_DESTINATION ${TPSMOOTH_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/tpsmoothConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/tpsmoothConfig.cmake ${CMAKE_BINARY_DIR}/tpsmoothConfigVersion.cmake
+        DESTINATION ${TPSMOOTH_CMAKE_DIR})
+
 if(TPSMOOTH_FUZZ)
   add_subdirectory(tests/fuzz)
   return()

@@ -17,3 +17,12 @@ gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-LinuxcncS
 # LinuxCNC's simulator runs one instance per machine at a time.
 gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "LinuxcncSimulator.*"
                      PROPERTIES TIMEOUT 1500 RESOURCE_LOCK linuxcnc_simulator)
+# The installed CMake package, used by a project outside the tree.
+if(TPSMOOTH_SANITIZE)
+  set(TPSMOOTH_CONSUMER_FLAGS "-fsanitize=address,undefined,float-cast-overflow")
+endif()
+add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_BINARY_DIR}/package-test "-DFLAGS=${TPSMOOTH_CONSUMER_FLAGS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
+set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)
