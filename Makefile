@@ -4,7 +4,8 @@
 # Also: make build, make bench (Google Benchmark, not part of the tests),
 #   make test-sanitize (the whole suite under AddressSanitizer + UBSan),
 #   make controller-bench (LinuxCNC's planner times tpsmooth's output),
-#   make fuzz (each libFuzzer target for FUZZ_SECONDS), make occt-compare
+#   make fuzz (each libFuzzer target for FUZZ_SECONDS), make python (the
+#   Python module in place), make occt-compare
 #   (OpenCASCADE point fitting against the optimal method), make clean.
 
 BUILD_DIR ?= build
@@ -22,9 +23,11 @@ BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-js
 # Also clang and its libFuzzer / sanitizer runtimes for the fuzz targets
 # (with libstdc++, so the Debian fmt and dxflib link as they are).
 FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
-TEST_PACKAGES := linuxcnc-uspace python3-numpy python3-scipy chromium $(FUZZ_PACKAGES)
+# The Python module and its tests, from Debian's python3.
+PYTHON_PACKAGES := pybind11-dev python3-dev python3-numpy python3-setuptools python3-wheel python3-venv python3-pytest
+TEST_PACKAGES := linuxcnc-uspace python3-numpy python3-scipy chromium $(FUZZ_PACKAGES) $(PYTHON_PACKAGES)
 
-.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build bench controller-bench occt-compare clean
+.PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build python bench controller-bench occt-compare clean
 
 all: build
 
@@ -90,6 +93,12 @@ fuzz-build: deps-fuzz
 fuzz: fuzz-build
 	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
 	tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# The Python module, built in place beside python/tpsmooth/__init__.py.
+python: deps
+	$(call apt_install_missing,$(PYTHON_PACKAGES),--no-install-recommends)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_python
 
 bench: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target tpsmooth_bench

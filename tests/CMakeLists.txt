@@ -26,3 +26,10 @@ add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPackage
                  -DWORK=${CMAKE_BINARY_DIR}/package-test "-DFLAGS=${TPSMOOTH_CONSUMER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
 set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)
+# The Python module against the command line (pytest, Debian's python3).
+if(TPSMOOTH_PYTHON)
+  add_test(NAME Python.ModuleGivesTheCommandsNumbers
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.ModuleGivesTheCommandsNumbers PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${TPSMOOTH_PYTHON_OUTPUT}/..;TPSMOOTH_CLI=$<TARGET_FILE:tpsmooth_cli>;TPSMOOTH_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
