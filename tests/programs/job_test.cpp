@@ -180,7 +180,7 @@ std::size_t arc_lines(const std::string& text) {
 // Given the default style for LinuxCNC, then a pass in a plane is drawn as
 // arcs where LinuxCNC runs them no slower than G1: the pocket finish at R =
 // 0.05 as arcs (LinuxCNC measured 22.116 s against 22.121 s all G1, in 102
-// motion lines against 923), the noisy contour at F24000 as G1 (2.217 s
+// motion lines against 906), the noisy contour at F24000 as G1 (2.217 s
 // against 2.232 s as arcs).
 TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     const fs::path dir = test::scratch_dir("gcode-job-arcs");
