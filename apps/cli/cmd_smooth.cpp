@@ -253,9 +253,7 @@ int run_smooth(SmoothArgs& args) {
         try {
             reports = smooth::smooth_program(program, popts);
         } catch (const smooth::PassUnsupported& e) {
-            const std::size_t line = program.passes[e.pass()].source_line;
-            throw Unsupported(line ? fmt::format("{}:{}:1", args.in, line) : fmt::format("{}: pass {}", args.in, e.pass() + 1),
-                              e.what());
+            throw smooth::at_pass(args.in, e, program.passes[e.pass()].source_line);
         }
         // Passes of other formats have no lines of their own to copy.
         if (!gcode_in)

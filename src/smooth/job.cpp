@@ -75,12 +75,6 @@ constexpr std::size_t bytes_per_move = 4096;
 // 10^6 lines).
 constexpr std::size_t max_moves_for_one_blend = 200'000;
 
-[[noreturn]] void throw_at_pass(const std::string& input, const PassUnsupported& e, std::size_t source_line) {
-    const std::string where = source_line ? fmt::format("{}:{}:1", input, source_line)
-                                          : fmt::format("{}: pass {}", input, e.pass() + 1);
-    throw Unsupported(where, e.what());
-}
-
 bool crlf_lines(const std::string& path) {
     std::ifstream first(path, std::ios::binary);
     std::string line;
@@ -140,7 +134,7 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
                         throw PassUnsupported(index, e.what());
                     }
                 } catch (const PassUnsupported& e) {
-                    throw_at_pass(input, e, pass->source_line);
+                    throw at_pass(input, e, pass->source_line);
                 }
             },
             [&, pass, outcome, pass_end_bytes] {

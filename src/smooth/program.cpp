@@ -16,6 +16,7 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/io/gcode.hpp"
+#include "io/arc_drawing.hpp"
 
 namespace tpsmooth::smooth {
 
@@ -23,6 +24,11 @@ double default_allowance(double tolerance) { return std::max(io::min_chord, tole
 
 PassUnsupported::PassUnsupported(std::size_t pass, const std::string& message)
     : Unsupported(message), pass_(pass) {}
+
+Unsupported at_pass(const std::string& input, const PassUnsupported& e, std::size_t source_line) {
+    return Unsupported(source_line ? fmt::format("{}:{}:1", input, source_line) : fmt::format("{}: pass {}", input, e.pass() + 1),
+                       e.what());
+}
 
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
     if (n == 0) return;
@@ -451,7 +457,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     const auto drawn = [&](const BSpline& path) {
         const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
         Drawn d{feed::linuxcnc_time(g1, machine).motion, false};
-        if (options.style != io::GcodeStyle::automatic) return d;
+        if (options.style != io::GcodeStyle::automatic || io::detail::arc_plane(path) == 0) return d;
         io::WriteOptions arcs = w;
         arcs.gcode_style = io::GcodeStyle::arcs;
         try {

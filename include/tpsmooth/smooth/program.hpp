@@ -102,6 +102,10 @@ private:
     std::size_t pass_;
 };
 
+// The error of a pass the method cannot take, placed at the pass's first
+// line in `input` ("FILE:LINE:1"), or by its number when it has none.
+Unsupported at_pass(const std::string& input, const PassUnsupported& e, std::size_t source_line);
+
 // Runs fn(i) for every i in [0, n) on up to `jobs` threads (0: hardware
 // threads). When calls throw, the exception of the lowest i is rethrown after
 // every thread has stopped.
