@@ -20,8 +20,8 @@ void add_output_options(CLI::App& cmd, OutputOptions& options) {
                                                         {"g5.2", io::GcodeStyle::g5_2},
                                                         {"arcs", io::GcodeStyle::arcs}};
     cmd.add_option("--gcode-style", options.write.gcode_style,
-                   "G-code motion: auto (per pass, the form LinuxCNC's model runs fastest: G1, or arcs where they are no slower), g1, g5 (G5 for XY passes, G1 for "
-                   "3-D), g5.2 (NURBS blocks for XY passes), arcs (G2/G3 tangent arcs within the chord for XY passes, G1 for 3-D)")
+                   "G-code motion: auto (per pass, the form LinuxCNC's model runs fastest: G1, or arcs or helices where they are no slower), g1, g5 (G5 for XY passes, G1 for "
+                   "3-D), g5.2 (NURBS blocks for XY passes), arcs (G2/G3 tangent arcs within the chord in the pass's plane, helices where it lies in none)")
         ->transform(CLI::Validator(
             [styles](std::string& s) -> std::string {
                 std::string name = s;

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "tpsmooth/error.hpp"
 #include "tpsmooth/tolerances.hpp"
 
@@ -29,28 +31,114 @@ double binomial(int n, int k) {
     return r;
 }
 
+// Bound of a piece's distance from the move's circle in the plane, from the
+// Bernstein coefficients of |B(u) - c|^2 - r^2.
+double radial_bound(const Bezier& b, const Vec3& start, const ArcMove& m) {
+    const int n = b.degree();
+    const double r = (start - m.center).head<2>().norm();
+    // |B(u) - c|^2 - r^2 in the Bernstein basis of degree 2n.
+    double lo = inf, hi = -inf;
+    for (int k = 0; k <= 2 * n; ++k) {
+        double h = 0.0;
+        for (int i = std::max(0, k - n); i <= std::min(n, k); ++i) {
+            const Vec3 a = flat(b.points[static_cast<std::size_t>(i)] - m.center);
+            const Vec3 c = flat(b.points[static_cast<std::size_t>(k - i)] - m.center);
+            h += binomial(n, i) * binomial(n, k - i) * (a.dot(c) - r * r);
+        }
+        h /= binomial(2 * n, k);
+        lo = std::min(lo, h), hi = std::max(hi, h);
+    }
+    // |rho - r| = |g| / (rho + r) for rho^2 = r^2 + g.
+    const auto off = [r](double g) { return r * r + g < 0.0 ? r : std::abs(g) / (std::sqrt(r * r + g) + r); };
+    return std::max(off(lo), off(hi));
+}
+
+// A move whose ends differ in the normal axis: a helix whose height is
+// linear in the angle about its centre, or a line in space.
+struct Climb {
+    Vec3 start, mid;   // mid: unit radial direction at half the sweep
+    double sign = 1.0, half = 0.0, dz = 0.0;
+
+    Climb(const Vec3& s, const ArcMove& m) : start(s), dz(m.end.z() - s.z()) {
+        if (!m.arc) return;
+        sign = m.ccw ? 1.0 : -1.0;
+        half = 0.5 * m.sweep;
+        const Vec3 u = flat(s - m.center).normalized();
+        const Vec3 v(-u.y(), u.x(), 0.0);
+        mid = std::cos(half) * u + sign * std::sin(half) * v;
+    }
+    // Angle of p about the centre from the middle of the sweep, in the
+    // direction of travel; nullopt at the centre.
+    std::optional<double> angle(const Vec3& center, const Vec3& p) const {
+        const Vec3 v = flat(p - center);
+        if (!(v.norm() > 0.0)) return std::nullopt;
+        return std::atan2(sign * cross(mid, v), mid.dot(v));
+    }
+    // Height of the helix at that angle (extended beyond its ends).
+    double height(double psi) const { return start.z() + dz * (psi + half) / (2.0 * half); }
+};
+
+// Distance of a point from the move's carrier at its own angle (along its
+// own projection onto a line): what the bounds below bound on a piece, so a
+// point of the piece farther than the target fails the piece at once.
+double seen_distance(const Vec3& p, const Vec3& start, const ArcMove& m) {
+    const bool climbs = m.end.z() != start.z();
+    if (!m.arc) {
+        if (climbs) return (m.end - start).normalized().cross(p - start).norm();
+        return std::hypot(cross(flat(m.end - start).normalized(), flat(p - start)), p.z() - start.z());
+    }
+    const double r = flat(start - m.center).norm(), rho = flat(p - m.center).norm();
+    if (!climbs) return std::hypot(rho - r, p.z() - start.z());
+    const Climb c(start, m);
+    const std::optional<double> psi = c.angle(m.center, p);
+    return psi ? std::hypot(rho - r, p.z() - c.height(*psi)) : r;
+}
+
+// Bound of |z(u) - h(psi(u))| on a piece, for the helix's height h, linear
+// in the angle psi: with m the direction of the piece's middle from the
+// centre, s(u) and c(u) its point's coordinates across and along m
+// (polynomials), psi = psi_m + atan(s / c) where c > 0, which is within
+// eps = (s/c)^3 / 3 + |s| |1/c - 1/r| of the polynomial psi_m + s / r; so
+// the bound is the largest Bernstein coefficient of z - h(psi_m + s / r)
+// plus |dh/dpsi| eps, each range from the control points. Infinity where
+// the piece is not in front of the centre.
+double height_bound(const Bezier& b, const Vec3& start, const ArcMove& m) {
+    const Climb climb(start, m);
+    const Vec3 middle = b.eval(0.5);
+    const Vec3 along = flat(middle - m.center);
+    const std::optional<double> psi_m = climb.angle(m.center, middle);
+    if (!psi_m || !(along.norm() > 0.0)) return inf;
+    const Vec3 u = along.normalized();
+    const double r = flat(start - m.center).norm();
+    const double slope = climb.dz / m.sweep;  // dh / dpsi
+    double s_max = 0.0, c_lo = inf, c_hi = -inf, coef = 0.0;
+    for (const Vec3& p : b.points) {
+        const Vec3 v = flat(p - m.center);
+        const double s = climb.sign * cross(u, v), c = u.dot(v);
+        s_max = std::max(s_max, std::abs(s));
+        c_lo = std::min(c_lo, c), c_hi = std::max(c_hi, c);
+        coef = std::max(coef, std::abs(p.z() - climb.height(*psi_m + s / r)));
+    }
+    if (!(c_lo > 0.0)) return inf;
+    const double x = s_max / c_lo;
+    const double eps = x * x * x / 3.0 + s_max * std::max(std::abs(1.0 / c_lo - 1.0 / r), std::abs(1.0 / c_hi - 1.0 / r));
+    return coef + std::abs(slope) * eps;
+}
+
+// Bound of one piece's distance from a climbing move: from a line in space
+// the largest distance of a control point (the distance to a line is
+// convex); from a helix the radial distance (as for an arc in the plane)
+// and the height's (height_bound). Halving while it exceeds target.
+double climb_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth);
+
 // Bound of one piece's distance from the move's carrier (circle or line) and
 // from its z, halving while it exceeds target.
 double piece_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth) {
-    const int n = b.degree();
+    if (m.end.z() != start.z()) return climb_bound(b, start, m, target, depth);
+    if (const double seen = seen_distance(b.eval(0.5), start, m); seen > target) return seen;
     double radial = 0.0;
     if (m.arc) {
-        const double r = (start - m.center).head<2>().norm();
-        // |B(u) - c|^2 - r^2 in the Bernstein basis of degree 2n.
-        double lo = inf, hi = -inf;
-        for (int k = 0; k <= 2 * n; ++k) {
-            double h = 0.0;
-            for (int i = std::max(0, k - n); i <= std::min(n, k); ++i) {
-                const Vec3 a = flat(b.points[static_cast<std::size_t>(i)] - m.center);
-                const Vec3 c = flat(b.points[static_cast<std::size_t>(k - i)] - m.center);
-                h += binomial(n, i) * binomial(n, k - i) * (a.dot(c) - r * r);
-            }
-            h /= binomial(2 * n, k);
-            lo = std::min(lo, h), hi = std::max(hi, h);
-        }
-        // |rho - r| = |g| / (rho + r) for rho^2 = r^2 + g.
-        const auto off = [r](double g) { return r * r + g < 0.0 ? r : std::abs(g) / (std::sqrt(r * r + g) + r); };
-        radial = std::max(off(lo), off(hi));
+        radial = radial_bound(b, start, m);
     } else {
         const Vec3 d = flat(m.end - start).normalized();
         for (const Vec3& p : b.points) radial = std::max(radial, std::abs(cross(d, flat(p - start))));
@@ -65,6 +153,22 @@ double piece_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double 
     return std::max(first, piece_bound(right, start, m, target, depth + 1));
 }
 
+double climb_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth) {
+    if (const double seen = seen_distance(b.eval(0.5), start, m); seen > target) return seen;
+    double bound = 0.0;
+    if (m.arc) {
+        bound = std::hypot(radial_bound(b, start, m), height_bound(b, start, m));
+    } else {
+        const Vec3 d = (m.end - start).normalized();
+        for (const Vec3& p : b.points) bound = std::max(bound, d.cross(p - start).norm());
+    }
+    if (bound <= target || depth >= max_halvings) return bound;
+    const auto [left, right] = b.split(0.5);
+    const double first = climb_bound(left, start, m, target, depth + 1);
+    if (first > target) return first;
+    return std::max(first, climb_bound(right, start, m, target, depth + 1));
+}
+
 // The spline as its Bezier segments, with evaluation and trimming by parameter.
 class Segments {
 public:
@@ -77,9 +181,9 @@ public:
         return b.eval(local(b, t));
     }
 
-    // Unit tangent in the XY plane at t, from the segment after t (ahead) or
-    // before it.
-    Vec3 tangent(double t, bool ahead) const {
+    // Unit tangent in the XY plane at t (in space: `in_space`), from the
+    // segment after t (ahead) or before it.
+    Vec3 tangent(double t, bool ahead, bool in_space = false) const {
         const Bezier& b = segments_[index(t, ahead)];
         const double u = local(b, t);
         Vec3 d;
@@ -91,7 +195,7 @@ public:
             const auto [left, right] = b.split(u);
             d = polygon_direction(right.points, true);
         }
-        d = flat(d);
+        if (!in_space) d = flat(d);
         const double len = d.norm();
         return len > 0.0 ? Vec3(d / len) : Vec3::Zero();
     }
@@ -144,15 +248,19 @@ std::optional<ArcMove> arc_through(const Vec3& a, const Vec3& tangent, const Vec
 
 class Drawing {
 public:
-    Drawing(const BSpline& path, double tolerance) : segments_(path), tolerance_(tolerance), z_(path.front().z()) {}
+    Drawing(const BSpline& path, double tolerance)
+        : segments_(path), tolerance_(tolerance), z_(path.front().z()), climbs_(!path.is_planar()) {}
 
     void draw(const std::function<void(const ArcMove&)>& emit) {
         const auto& segs = segments_.all();
         if (segs.empty()) return;
         std::vector<double> breaks{segs.front().t0};
         for (std::size_t k = 0; k + 1 < segs.size(); ++k) {
-            const Vec3 before = segments_.tangent(segs[k].t1, false), after = segments_.tangent(segs[k].t1, true);
-            if (std::abs(std::atan2(cross(before, after), before.dot(after))) > corner_rad) breaks.push_back(segs[k].t1);
+            const double t = segs[k].t1;
+            const Vec3 before = segments_.tangent(t, false, climbs_), after = segments_.tangent(t, true, climbs_);
+            const double turn = climbs_ ? std::atan2(before.cross(after).norm(), before.dot(after))
+                                        : std::atan2(cross(before, after), before.dot(after));
+            if (std::abs(turn) > corner_rad) breaks.push_back(t);
         }
         breaks.push_back(segs.back().t1);
         for (std::size_t k = 0; k + 1 < breaks.size(); ++k) section(breaks[k], breaks[k + 1], emit);
@@ -161,12 +269,25 @@ public:
 private:
     Vec3 at(double t) const {
         Vec3 p = segments_.point(t);
-        p.z() = z_;
+        if (!climbs_) p.z() = z_;
         return p;
     }
 
-    // The moves from ta to tb (a biarc, or one line), each proven within the tolerance; empty when not.
+    // The moves from ta to tb (a biarc, or one line), each proven within the
+    // tolerance; empty when not. A spline that climbs may also be drawn as
+    // one line in space (where it runs along the normal, say).
     std::vector<ArcMove> fit(double ta, double tb) const {
+        std::vector<ArcMove> moves = biarc(ta, tb);
+        if (moves.empty() && climbs_) {
+            ArcMove line;
+            line.end = at(tb);
+            line.t = tb;
+            if (proven(at(ta), line, ta, tb)) moves.push_back(line);
+        }
+        return moves;
+    }
+
+    std::vector<ArcMove> biarc(double ta, double tb) const {
         const Vec3 p0 = at(ta), p1 = at(tb);
         const Vec3 t0 = segments_.tangent(ta, true), t1 = segments_.tangent(tb, false);
         if (t0.isZero() || t1.isZero()) return {};
@@ -178,7 +299,7 @@ private:
         if (!(root >= 0.0) || !(b + std::sqrt(root) > 0.0)) return {};
         const double d = c / (b + std::sqrt(root));
         const Vec3 q0 = p0 + d * t0, q1 = p1 - d * t1;
-        const Vec3 joint = 0.5 * (q0 + q1);
+        Vec3 joint = 0.5 * (q0 + q1);
         const Vec3 joint_tangent = (q1 - q0).norm() > 0.0 ? Vec3((q1 - q0).normalized()) : t0;
         const std::optional<ArcMove> first = arc_through(p0, t0, joint);
         std::optional<ArcMove> second = arc_through(p1, -t1, joint);  // drawn backwards from p1
@@ -195,7 +316,10 @@ private:
             (side(mid) < 0.0 ? lo : hi) = mid;
         }
         const double tj = 0.5 * (lo + hi);
+        // A climbing drawing rises along each arc from one point of the spline to the next.
+        if (climbs_) joint.z() = segments_.point(tj).z();
         std::vector<ArcMove> moves{*first, *second};
+        moves[0].end = joint;
         moves[0].t = tj, moves[1].t = tb;
         // Both straight: one line, if it is as close.
         if (!moves[0].arc && !moves[1].arc) {
@@ -258,6 +382,7 @@ private:
     Segments segments_;
     double tolerance_;
     double z_;
+    bool climbs_;  // not in one plane: arcs are helices, lines go through space
     double guess_ = inf;
 };
 
@@ -268,6 +393,7 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
     // Points of the move between its end and the projection of the pieces'
     // end onto its circle (line) are within the gap between the two plus
     // the distance of that end from its projection.
+    const bool climbs = move.end.z() != start.z();
     const auto gap = [&](const Vec3& end, const Vec3& p) {
         Vec3 q;
         if (move.arc) {
@@ -275,11 +401,15 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
             const double r = flat(start - move.center).norm();
             if (!(u.norm() > 0.0)) return inf;
             q = move.center + u * (r / u.norm());
+            q.z() = climbs ? Climb(start, move).height(*Climb(start, move).angle(move.center, p)) : start.z();
+        } else if (climbs) {
+            const Vec3 d = (move.end - start).normalized();
+            q = start + d * d.dot(p - start);
         } else {
             const Vec3 d = flat(move.end - start).normalized();
             q = start + d * d.dot(flat(p - start));
+            q.z() = start.z();
         }
-        q.z() = start.z();
         return (end - q).norm() + (p - q).norm();
     };
     const double slop = std::max(gap(start, pieces.front().points.front()), gap(move.end, pieces.back().points.back()));
@@ -294,7 +424,7 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
         for (const Bezier& b : pieces)
             for (std::size_t k = 1; k < b.points.size(); ++k) length += flat(b.points[k] - b.points[k - 1]).norm();
         if (!(length < (r - target) * (2.0 * std::numbers::pi - move.sweep))) return inf;
-    } else if (!(flat(move.end - start).norm() > 0.0)) {
+    } else if (!((climbs ? move.end - start : flat(move.end - start)).norm() > 0.0)) {
         return inf;
     }
     double bound = slop;
@@ -338,19 +468,37 @@ void arc_drawing(const BSpline& path, int plane, double tolerance, const std::fu
     });
 }
 
-int arc_decimals(double chord, bool inch) {
+std::optional<std::vector<ArcMove>> arc_moves(const BSpline& path, double tolerance) {
+    const int plane = arc_plane(path);
+    std::vector<ArcMove> moves;
+    const auto keep = [&](const ArcMove& m) { moves.push_back(m); };
+    if (plane != 0) {
+        arc_drawing(path, plane, tolerance, keep);
+        return moves;
+    }
+    try {
+        Drawing(path, tolerance).draw(keep);
+    } catch (const SolverFailure&) {
+        return std::nullopt;
+    }
+    return moves;
+}
+
+int arc_decimals(double chord, bool inch, bool climbs) {
     int d = inch ? 5 : 4;
-    while (d < 9 && arc_rounding_bound(d, inch) > 0.25 * chord) ++d;
+    while (d < 9 && arc_rounding_bound(d, inch, climbs) > 0.25 * chord) ++d;
     return d;
 }
 
-double arc_fit_tolerance(double chord, bool inch) {
-    return chord - arc_rounding_bound(arc_decimals(chord, inch), inch);
+double arc_fit_tolerance(double chord, bool inch, bool climbs) {
+    return chord - arc_rounding_bound(arc_decimals(chord, inch, climbs), inch, climbs);
 }
 
-double arc_rounding_bound(int decimals, bool inch) {
-    const double delta = std::pow(10.0, -decimals) / std::numbers::sqrt2 * (inch ? 25.4 : 1.0);
-    return 5.0 * delta;
+double arc_rounding_bound(int decimals, bool inch, bool climbs) {
+    const double unit = std::pow(10.0, -decimals) * (inch ? 25.4 : 1.0);
+    const double delta = unit / std::numbers::sqrt2;
+    // A climbing move's height at any angle is between its rounded ends': within half a unit.
+    return 5.0 * delta + (climbs ? 0.5 * unit : 0.0);
 }
 
 }  // namespace tpsmooth::io::detail

@@ -138,7 +138,9 @@ private:
 
     int write_moves(const BSpline& path, std::optional<double> feed) {
         feed_ = feed;
-        if (options_.gcode_style == GcodeStyle::arcs && detail::arc_plane(path) != 0) return write_arcs(path);
+        if (options_.gcode_style == GcodeStyle::arcs) {
+            if (const std::optional<int> mode = write_arcs(path)) return *mode;
+        }
         const bool curves = options_.gcode_style == GcodeStyle::g5 || options_.gcode_style == GcodeStyle::g5_2;
         const bool planar = path.is_planar() && curves;
         if (!planar) return write_polyline(path);
@@ -221,33 +223,44 @@ private:
     }
 
     // Arcs and lines within the chord, rounding included (io/arc_drawing):
-    // each arc's I J from the end the controller is at, as written.
-    int write_arcs(const BSpline& path) {
+    // each arc's I J from the end the controller is at, as written; a pass
+    // in no plane climbs in Z (helices), written where it changes. nullopt
+    // when no drawing fits: nothing is written.
+    std::optional<int> write_arcs(const BSpline& path) {
         check_chord();
         const int plane = detail::arc_plane(path);
-        const int decimals = detail::arc_decimals(options_.chord, inch_);
-        const double fit = detail::arc_fit_tolerance(options_.chord, inch_);
+        const bool climbs = plane == 0;
+        const int decimals = detail::arc_decimals(options_.chord, inch_, climbs);
+        const std::optional<std::vector<detail::ArcMove>> moves =
+            detail::arc_moves(path, detail::arc_fit_tolerance(options_.chord, inch_, climbs));
+        if (!moves) return std::nullopt;
         const double scale = inch_ ? 1.0 / mm_per_inch : 1.0;
         const auto rounded = [&](double mm) { return detail::format_number(mm * scale, decimals); };
         // The plane's two axes, by index, and the letters of their ends and centre offsets.
-        const int a = plane == 190 ? 1 : 0, b = plane == 170 ? 1 : 2;
+        const int a = plane == 190 ? 1 : 0, b = plane == 180 || plane == 190 ? 2 : 1;
         const char end_a = "XYZ"[a], end_b = "XYZ"[b], off_a = "IJK"[a], off_b = "IJK"[b];
         Vec3 at = path.front() * scale;  // program units, as written
+        std::string z = rounded(path.front().z());
         int mode = 10;
-        detail::arc_drawing(path, plane, fit, [&](const detail::ArcMove& m) {
+        for (const detail::ArcMove& m : *moves) {
             const std::string u = rounded(m.end[a]), v = rounded(m.end[b]);
+            std::string climb;
+            if (climbs) {
+                if (std::string w = rounded(m.end.z()); w != z) climb = " Z" + w, z = std::move(w);
+            }
             if (m.arc) {
                 const std::string i = detail::format_number(m.center[a] * scale - at[a], decimals);
                 const std::string j = detail::format_number(m.center[b] * scale - at[b], decimals);
                 mode = m.ccw ? 30 : 20;
-                line(fmt::format("G{} {}{} {}{} {}{} {}{}", mode / 10, end_a, u, end_b, v, off_a, i, off_b, j));
+                line(fmt::format("G{} {}{} {}{}{} {}{} {}{}", mode / 10, end_a, u, end_b, v, climb, off_a, i, off_b,
+                                 j));
             } else {
                 mode = 10;
-                line(fmt::format("G1 {}{} {}{}", end_a, u, end_b, v));
+                line(fmt::format("G1 {}{} {}{}{}", end_a, u, end_b, v, climb));
             }
             at[a] = std::stod(u), at[b] = std::stod(v);
             inner_upto(m.t);
-        });
+        }
         return mode;
     }
 
@@ -664,11 +677,15 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
         }
         return moves;
     }
-    if (const int plane = detail::arc_plane(path); options.gcode_style == GcodeStyle::arcs && plane != 0) {
-        const double fit = detail::arc_fit_tolerance(options.chord, pass.gcode.inch);
+    const int plane = detail::arc_plane(path);
+    const std::optional<std::vector<detail::ArcMove>> arcs =
+        options.gcode_style == GcodeStyle::arcs
+            ? detail::arc_moves(path, detail::arc_fit_tolerance(options.chord, pass.gcode.inch, plane == 0))
+            : std::nullopt;
+    if (arcs) {
         Vec3 at = path.front();
-        const Vec3 normal = plane == 170 ? Vec3::UnitZ() : plane == 180 ? Vec3::UnitY() : Vec3::UnitX();
-        detail::arc_drawing(path, plane, fit, [&](const detail::ArcMove& a) {
+        const Vec3 normal = plane == 180 ? Vec3::UnitY() : plane == 190 ? Vec3::UnitX() : Vec3::UnitZ();
+        for (const detail::ArcMove& a : *arcs) {
             feed::Move m = base;
             m.kind = a.arc ? feed::MoveKind::arc : feed::MoveKind::line;
             m.start = at;
@@ -680,7 +697,7 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
             }
             at = m.end;
             moves.push_back(std::move(m));
-        });
+        }
         return moves;
     }
     Vec3 at = path.front();

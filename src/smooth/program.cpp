@@ -16,7 +16,6 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/io/gcode.hpp"
-#include "io/arc_drawing.hpp"
 
 namespace tpsmooth::smooth {
 
@@ -446,10 +445,11 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
                              .servo_period = options.servo_period};
-    // The time of a path as written. The automatic style draws a pass in a
-    // plane as arcs where the model runs them no slower than its G1 (beyond
-    // its rounding) in fewer moves: controllers with a short look-ahead run
-    // fewer, longer moves better. Throws Error when the style cannot draw it.
+    // The time of a path as written. The automatic style draws a pass as
+    // arcs (helices where it lies in no plane) where the model runs them no
+    // slower than its G1 (beyond its rounding) in fewer moves: controllers
+    // with a short look-ahead run fewer, longer moves better. Throws Error
+    // when the style cannot draw it.
     struct Drawn {
         double time;
         bool arcs;
@@ -457,7 +457,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     const auto drawn = [&](const BSpline& path) {
         const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
         Drawn d{feed::linuxcnc_time(g1, machine).motion, false};
-        if (options.style != io::GcodeStyle::automatic || io::detail::arc_plane(path) == 0) return d;
+        if (options.style != io::GcodeStyle::automatic) return d;
         io::WriteOptions arcs = w;
         arcs.gcode_style = io::GcodeStyle::arcs;
         try {

@@ -362,6 +362,24 @@ TEST(LinuxcncModel, ArcsAccelerateAtHalfTheLimitAtEverySpeed) {
     EXPECT_NEAR(program_seconds(half_circle(100, 24000)), 0.986, 0.005 * 0.986);
 }
 
+TEST(LinuxcncModel, HelicesRunAsArcsOfTheirCurvature) {
+    // A helix accelerates as an arc does and turns with its own curvature,
+    // r / (r^2 + c^2) for a climb of c a radian. LinuxCNC measured these
+    // times (a 10 mm rapid first where the helix starts off the origin).
+    const std::string g61 = "G21 G90 G61\n";
+    EXPECT_NEAR(program_seconds(g61 + "G0 X10 Y0 Z0\nG3 X-10 Y0 Z-2 I-10 J0 F6000\nM2\n"), 0.465, 0.005 * 0.465);
+    EXPECT_NEAR(program_seconds(g61 + "G0 X40 Y0 Z0\nG3 X-40 Y0 Z-5 I-40 J0 F24000\nM2\n"), 0.724, 0.005 * 0.724);
+    // Six half turns falling 0.5 mm each, blended.
+    std::string turns = "G21 G90 G64 P0.005 Q0\nG0 X10 Y0 Z0\nF24000\n";
+    for (int k = 0; k < 6; ++k) {
+        const int x = k % 2 == 0 ? -10 : 10;
+        turns += fmt::format("G3 X{} Y0 Z{} I{} J0\n", x, -0.5 * (k + 1), x);
+    }
+    EXPECT_NEAR(program_seconds(turns + "M2\n"), 1.254, 0.005 * 1.254);
+    // A steep one (32 degrees) the model takes 4 % longer over than LinuxCNC.
+    EXPECT_NEAR(program_seconds(g61 + "G0 X5 Y0 Z0\nG3 X-5 Y0 Z-10 I-5 J0 F24000\nM2\n"), 0.257, 0.05 * 0.257);
+}
+
 TEST(LinuxcncModel, APlungeIntoAnArcIsBlendedParabolically) {
     // A Z plunge into an XY arc leaves the arc's plane: no blend arc, the
     // parabolic blend halves the arc's acceleration (1000 mm/s^2 along it,

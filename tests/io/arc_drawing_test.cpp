@@ -1,16 +1,19 @@
-// The writer's arc drawing of a planar spline (io/arc_drawing): the bound
-// against closed forms (a line's offset, the quarter-circle Bezier's known
-// radial error), every move within the tolerance by a second method (dense
+// The writer's arc drawing of a spline (io/arc_drawing): the bound against
+// closed forms (a line's offset, the quarter-circle Bezier's known radial
+// error) and, for helices, against the same-angle distance found by dense
+// sampling; every move within the tolerance by a second method (dense
 // samples of each arc against the spline), tangent where the spline is, and
 // the rounding the written numbers add.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
 
 #include "io/arc_drawing.hpp"
+#include "io/g1_drawing.hpp"
 #include "support/distance.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 
@@ -27,7 +30,8 @@ std::vector<ArcMove> draw(const BSpline& s, double tolerance) {
     return moves;
 }
 
-// Points along a move: its arc (or line) from `start`.
+// Points along a move: its arc (or line) from `start`; a helix's height
+// linear in the angle.
 std::vector<Vec3> samples(const Vec3& start, const ArcMove& m, int n) {
     std::vector<Vec3> out;
     if (!m.arc) {
@@ -38,7 +42,8 @@ std::vector<Vec3> samples(const Vec3& start, const ArcMove& m, int n) {
     const double r = u.head<2>().norm(), a0 = std::atan2(u.y(), u.x());
     for (int k = 0; k <= n; ++k) {
         const double a = a0 + (m.ccw ? 1.0 : -1.0) * m.sweep * k / n;
-        out.emplace_back(m.center.x() + r * std::cos(a), m.center.y() + r * std::sin(a), start.z());
+        out.emplace_back(m.center.x() + r * std::cos(a), m.center.y() + r * std::sin(a),
+                         start.z() + (m.end.z() - start.z()) * k / n);
     }
     return out;
 }
@@ -225,4 +230,114 @@ TEST(ArcDrawing, DecimalsFollowTheUnitsAndTheChord) {
     EXPECT_EQ(io::detail::arc_decimals(0.001, false), 5);
     EXPECT_NEAR(io::detail::arc_rounding_bound(4, false), 5e-4 / std::sqrt(2.0), 1e-15);
     EXPECT_NEAR(io::detail::arc_rounding_bound(5, true), 25.4 * 5e-5 / std::sqrt(2.0), 1e-15);
+}
+
+TEST(ArcDrawing, BoundOfALineInSpaceIsTheOffsetOfAParallelSegment) {
+    // A straight Bezier 0.003 mm beside a climbing line (offset along the
+    // line's normal in the XZ plane): the bound is the offset.
+    const Vec3 d = Vec3(3, 0, 1).normalized(), n(-d.z(), 0.0, d.x());
+    std::array<Vec3, 4> pts;
+    for (int i = 0; i < 4; ++i) pts[static_cast<std::size_t>(i)] = Vec3(3, 0, 1) * (i / 3.0) + 0.003 * n;
+    const Bezier b{{pts.begin(), pts.end()}, 0.0, 1.0};
+    ArcMove line;
+    line.end = Vec3(3, 0, 1);
+    const Bezier pieces[] = {b};
+    EXPECT_NEAR(io::detail::move_to_spline_bound(Vec3(0, 0, 0), line, pieces, 0.01), 0.003, 1e-12);
+    EXPECT_TRUE(std::isinf(io::detail::move_to_spline_bound(Vec3(0, 0, 0), line, pieces, 0.0029)));
+}
+
+TEST(ArcDrawing, BoundOfAHelixIsTheSameAngleDistance) {
+    // The quarter-circle cubic climbing 0.2 mm, linearly in its parameter,
+    // against the helix climbing 0.2 mm linearly in the angle: the bound is
+    // at least the largest distance between points of the two at the same
+    // angle (found by dense sampling), and within 5 % of it once halved.
+    const double r = 10.0, k = 4.0 * (std::sqrt(2.0) - 1.0) / 3.0, rise = 0.2;
+    const Bezier b{{Vec3(r, 0, 0), Vec3(r, k * r, rise / 3), Vec3(k * r, r, 2 * rise / 3), Vec3(0, r, rise)}, 0.0, 1.0};
+    ArcMove helix;
+    helix.arc = true;
+    helix.end = Vec3(0, r, rise);
+    helix.center = Vec3::Zero();
+    helix.ccw = true;
+    helix.sweep = 0.5 * pi;
+    double truth = 0.0;
+    for (int i = 0; i <= 100000; ++i) {
+        const Vec3 p = b.eval(i / 100000.0);
+        const double a = std::atan2(p.y(), p.x());
+        const double radial = std::hypot(p.x(), p.y()) - r, height = p.z() - rise * a / (0.5 * pi);
+        truth = std::max(truth, std::hypot(radial, height));
+    }
+    ASSERT_GT(truth, 2.7253e-4 * r);  // the climb adds to the radial error
+    const Bezier pieces[] = {b};
+    const double bound = io::detail::move_to_spline_bound(Vec3(r, 0, 0), helix, pieces, 1.05 * truth);
+    EXPECT_GE(bound, truth * (1.0 - 1e-6));
+    EXPECT_LE(bound, 1.05 * truth);
+    EXPECT_TRUE(std::isinf(io::detail::move_to_spline_bound(Vec3(r, 0, 0), helix, pieces, 0.99 * truth)));
+    // Climbing the other way is not this helix.
+    ArcMove down = helix;
+    down.end.z() = -rise;
+    EXPECT_TRUE(std::isinf(io::detail::move_to_spline_bound(Vec3(r, 0, 0), down, pieces, 0.1)));
+}
+
+TEST(ArcDrawing, HelixIsDrawnAsHelicesOfItsRadius) {
+    // Two turns of radius 10 falling 1 mm a turn, as quarter-circle cubics
+    // (within 2.7253e-3 mm of the circle) falling linearly in their
+    // parameter: a drawing within 0.01 mm is helices about the axis.
+    const double r = 10.0, k = 4.0 * (std::sqrt(2.0) - 1.0) / 3.0, fall = 0.25;
+    std::vector<Bezier> quarters;
+    for (int q = 0; q < 8; ++q) {
+        const double a = 0.5 * pi * q, z = -fall * q;
+        const Vec3 u(std::cos(a), std::sin(a), 0), v(-std::sin(a), std::cos(a), 0), dz(0, 0, -fall / 3);
+        quarters.push_back({{r * u + Vec3(0, 0, z), r * u + k * r * v + Vec3(0, 0, z) + dz,
+                             r * v + k * r * u + Vec3(0, 0, z) + 2 * dz, r * v + Vec3(0, 0, z - fall)},
+                            double(q), double(q + 1)});
+    }
+    const BSpline s = from_bezier(quarters, 3);
+    ASSERT_EQ(io::detail::arc_plane(s), 0);
+    const auto moves = io::detail::arc_moves(s, 0.01);
+    ASSERT_TRUE(moves);
+    EXPECT_LE(moves->size(), 16u);
+    Vec3 at = s.front();
+    for (const ArcMove& m : *moves) {
+        ASSERT_TRUE(m.arc);
+        EXPECT_TRUE(m.ccw);
+        EXPECT_NEAR((at - m.center).head<2>().norm(), r, 0.01);
+        EXPECT_LT(m.end.z(), at.z());
+        at = m.end;
+    }
+    EXPECT_LT((at - s.back()).norm(), 1e-12);
+    EXPECT_LE(sampled_distance(s, *moves), 0.01);
+}
+
+TEST(ArcDrawing, SplinesInSpaceAreDrawnWithinTheTolerance) {
+    // Random walks that climb and fall, with a vertical plunge in each (a
+    // part where the drawing in XY has no direction).
+    std::mt19937 rng(11);
+    for (int k = 0; k < 4; ++k) {
+        SCOPED_TRACE(k);
+        std::vector<Vec3> pts;
+        std::uniform_real_distribution<double> step(0.3, 2.0), turn(-0.6, 0.6), climb(-0.3, 0.3);
+        Vec3 p(0, 0, 0);
+        double heading = 0;
+        for (int i = 0; i < 30; ++i) {
+            pts.push_back(p);
+            heading += turn(rng);
+            p += step(rng) * Vec3(std::cos(heading), std::sin(heading), climb(rng));
+        }
+        std::vector<Vec3> plunge{pts.back(), pts.back() - Vec3(0, 0, 1), pts.back() - Vec3(0, 0, 2)};
+        const BSpline s = concatenate(std::vector<BSpline>{interpolate_cubic(pts, 3), interpolate_cubic(plunge, 3)});
+        for (const double tol : {0.002, 0.02}) {
+            const auto moves = io::detail::arc_moves(s, tol);
+            ASSERT_TRUE(moves);
+            std::size_t lines = 0;  // the G1 drawing's within the same tolerance
+            io::detail::g1_polyline(s, tol, 0.0, [&](const Vec3&) { ++lines; });
+            EXPECT_LT(moves->size(), lines);
+            EXPECT_LE(sampled_distance(s, *moves), tol * (1.0 + 1e-9));
+            EXPECT_LT((moves->back().end - s.back()).norm(), 1e-12);
+        }
+    }
+}
+
+TEST(ArcDrawing, HeightsAddHalfAUnitOfRounding) {
+    EXPECT_NEAR(io::detail::arc_rounding_bound(4, false, true), 5e-4 / std::sqrt(2.0) + 0.5e-4, 1e-15);
+    EXPECT_NEAR(io::detail::arc_rounding_bound(5, true, true), 25.4 * (5e-5 / std::sqrt(2.0) + 0.5e-5), 1e-15);
 }

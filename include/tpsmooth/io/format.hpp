@@ -42,7 +42,8 @@ enum class GcodeStyle {
     g1,         // G1 polylines everywhere
     g5,         // G5 for XY passes (cubic; other degrees G5.2), G1 for 3-D passes
     g5_2,       // G5.2 NURBS blocks for XY passes
-    arcs,       // G2/G3 arcs and G1 lines for XY passes (tangent biarcs within `chord`), G1 for 3-D passes
+    arcs,       // G2/G3 arcs and G1 lines in a pass's plane (tangent biarcs within `chord`); helices
+                // and lines in space for a pass in no plane
 };
 
 struct WriteOptions {
