@@ -25,7 +25,10 @@ BUILD_PACKAGES := cmake make g++ pkg-config libeigen3-dev libfmt-dev nlohmann-js
 FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
 # The Python module and its tests, from Debian's python3.
 PYTHON_PACKAGES := pybind11-dev python3-dev python3-numpy python3-setuptools python3-wheel python3-venv python3-pytest
-TEST_PACKAGES := linuxcnc-uspace python3-numpy python3-scipy chromium $(FUZZ_PACKAGES) $(PYTHON_PACKAGES)
+# FreeCAD 0.20, whose freecadcmd runs the FreeCAD post-processor's test
+# (freecad/, tests/freecad).
+FREECAD_PACKAGES := freecad
+TEST_PACKAGES := linuxcnc-uspace python3-numpy python3-scipy chromium $(FUZZ_PACKAGES) $(PYTHON_PACKAGES) $(FREECAD_PACKAGES)
 
 .PHONY: all deps deps-test deps-fuzz configure build demo test test-sanitize fuzz fuzz-build python bench controller-bench occt-compare clean
 
