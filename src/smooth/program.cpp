@@ -329,6 +329,11 @@ double own_blending(const io::Pass& pass) {
 namespace {
 
 constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
+// Arcs in fewer moves are taken over G1 the model puts up to 0.3 % faster:
+// the model runs arcs slower against G1 than LinuxCNC does (measured on
+// whole programs: by 0.06 % on pcb2gcode-d1mini, 0.1 % on the trochoidal
+// program, 0.7 % on 04 at F24000).
+constexpr double arcs_margin = 1.0 + 3e-3;
 
 // The paper's rules tried beside the optimal method: a few rounds always, and
 // as many as `limit` (as --method paper runs them) on passes where that is
@@ -445,31 +450,34 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     if (o.unchanged) return o;
     const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
                              .servo_period = options.servo_period};
-    // The time of a path as written. The automatic style draws a pass as
-    // arcs (helices where it lies in no plane) where the model runs them no
-    // slower than its G1 (beyond its rounding) in fewer moves: controllers
-    // with a short look-ahead run fewer, longer moves better. Throws Error
-    // when the style cannot draw it.
+    // The time of a path as written, as G1 and (the automatic style) as arcs,
+    // helices where it lies in no plane, when they take fewer moves
+    // (infinity otherwise). Throws Error when the style cannot draw it.
+    constexpr double never = std::numeric_limits<double>::infinity();
     struct Drawn {
-        double time;
-        bool arcs;
+        double g1 = never, arcs = never;
     };
     const auto drawn = [&](const BSpline& path) {
         const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
-        Drawn d{feed::linuxcnc_time(g1, machine).motion, false};
+        Drawn d{feed::linuxcnc_time(g1, machine).motion};
         if (options.style != io::GcodeStyle::automatic) return d;
         io::WriteOptions arcs = w;
         arcs.gcode_style = io::GcodeStyle::arcs;
         try {
             const std::vector<feed::Move> a = io::written_moves(path, pass, arcs);
-            const double t = feed::linuxcnc_time(a, machine).motion;
-            if (t * faster <= d.time && a.size() < g1.size()) d = {t, true};
+            if (a.size() < g1.size()) d.arcs = feed::linuxcnc_time(a, machine).motion;
         } catch (const Error&) {
             // not drawn as arcs within the chord: G1 it is
         }
         return d;
     };
-    Drawn best = drawn(o.result.path);
+    // The fastest candidate in each form; nullopt: the optimal method's own result.
+    struct Best {
+        std::optional<PassOutcome> alt;
+        double time;
+    };
+    const Drawn own = drawn(o.result.path);
+    Best by_g1{std::nullopt, own.g1}, by_arcs{std::nullopt, own.arcs};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
     if (options.method == Method::optimal && pass.path.is_planar()) {
@@ -485,18 +493,28 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             } catch (const Error&) {
                 continue;  // not drawn in the output's style within the chord: not a candidate
             }
-            if (!(d.time < best.time)) continue;
-            o.result = std::move(alt.result);
-            o.interpolation_deviation = alt.interpolation_deviation;
-            o.deviation_programmed = alt.deviation_programmed;
-            o.allowance = alt.allowance;
-            o.tolerance_used = alt.tolerance_used;
-            o.note = alt.note.empty() ? paper_note : alt.note + "; " + paper_note;
-            best = d;
+            if (d.g1 < by_g1.time) by_g1 = {alt, d.g1};
+            if (d.arcs < by_arcs.time) by_arcs = {std::move(alt), d.arcs};
         }
     }
+    // Arcs where they are within arcs_margin of the fastest G1 and keep at
+    // least half of what it saves on the pass as programmed: controllers
+    // with a short look-ahead run fewer, longer moves better, and a program
+    // whose G1 barely wins stays faster as a whole.
+    const double arcs_limit = std::min(by_g1.time * arcs_margin, by_g1.time + 0.5 * (o.time_written - by_g1.time));
+    const bool arcs = by_arcs.time <= arcs_limit;
+    Best& best = arcs ? by_arcs : by_g1;
+    if (best.alt) {
+        PassOutcome& alt = *best.alt;
+        o.result = std::move(alt.result);
+        o.interpolation_deviation = alt.interpolation_deviation;
+        o.deviation_programmed = alt.deviation_programmed;
+        o.allowance = alt.allowance;
+        o.tolerance_used = alt.tolerance_used;
+        o.note = alt.note.empty() ? paper_note : alt.note + "; " + paper_note;
+    }
     const double smoothed = best.time;
-    o.draw_arcs = best.arcs;
+    o.draw_arcs = arcs;
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).
     if (smoothed < o.time_written * faster) {

@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "support/corpus.hpp"
 #include "support/programs.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
@@ -202,4 +203,20 @@ TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     EXPECT_EQ(arc_lines(test::slurp(contour)), 0u);
     ASSERT_TRUE(c.time.has_value());
     EXPECT_LT(c.time->after.motion, c.time->before.motion);
+}
+
+// Given a trochoidal program whose passes the model runs 0.1-0.2 % faster as
+// G1 than as arcs, then the default style writes many as arcs: the model
+// runs arcs slower against G1 than LinuxCNC does (measured: this output in
+// 152.427 s, all G1 152.436 s), in under half the input's lines.
+TEST(GcodeJob, DefaultStyleTakesArcsTheModelPutsWithinItsBiasOfG1) {
+    const fs::path dir = test::scratch_dir("gcode-job-arcs-margin");
+    const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
+    const fs::path out = dir / "trochoidal.ngc";
+    const auto r = smooth::smooth_gcode_file((test::corpus_dir / "lcnc-trochoidal-gcmc.ngc").string(), out.string(), job);
+    ASSERT_TRUE(r.time.has_value());
+    EXPECT_FALSE(r.kept_whole);
+    EXPECT_LT(r.time->after.motion, r.time->before.motion);
+    EXPECT_LT(r.time->motion_lines_after, r.time->motion_lines_before / 2);
+    EXPECT_GT(arc_lines(test::slurp(out)), 500u);
 }
