@@ -32,4 +32,9 @@ if(TPSMOOTH_PYTHON)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.ModuleGivesTheCommandsNumbers PROPERTIES TIMEOUT 900 ENVIRONMENT
     "PYTHONPATH=${TPSMOOTH_PYTHON_OUTPUT}/..;TPSMOOTH_CLI=$<TARGET_FILE:tpsmooth_cli>;TPSMOOTH_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  # pip install --no-build-isolation into a venv, from a copy of the tree (a full build).
+  add_test(NAME Python.PipInstallsTheModuleIntoAVenv
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/pip-test
+                   -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.cmake)
+  set_tests_properties(Python.PipInstallsTheModuleIntoAVenv PROPERTIES TIMEOUT 1800)
 endif()

@@ -48,6 +48,10 @@ class Bench:
             return {"time": None, "error": (r.stderr or r.stdout).strip()[-200:]}
         if not sim.get("finished"):
             return {"time": None, "error": "did not finish: " + "; ".join(sim.get("errors", []))[:200]}
+        # An error stops the program (the simulator's probe never touches: a
+        # G38.2 ends it): the time is not the program's.
+        if not sim.get("ok", True):
+            return {"time": None, "error": "LinuxCNC stopped it: " + "; ".join(sim.get("errors", []))[:200]}
         d = run([LCNC_PYTHON, "lcnc_trace_deviation.py", reference, trace], cwd=self.tools)
         try:
             dev = json.loads(d.stdout)["max"]
