@@ -31,142 +31,160 @@ double binomial(int n, int k) {
     return r;
 }
 
-// Bound of a piece's distance from the move's circle in the plane, from the
-// Bernstein coefficients of |B(u) - c|^2 - r^2.
-double radial_bound(const Bezier& b, const Vec3& start, const ArcMove& m) {
-    const int n = b.degree();
-    const double r = (start - m.center).head<2>().norm();
-    // |B(u) - c|^2 - r^2 in the Bernstein basis of degree 2n.
-    double lo = inf, hi = -inf;
-    for (int k = 0; k <= 2 * n; ++k) {
-        double h = 0.0;
-        for (int i = std::max(0, k - n); i <= std::min(n, k); ++i) {
-            const Vec3 a = flat(b.points[static_cast<std::size_t>(i)] - m.center);
-            const Vec3 c = flat(b.points[static_cast<std::size_t>(k - i)] - m.center);
-            h += binomial(n, i) * binomial(n, k - i) * (a.dot(c) - r * r);
+// A move as the bounds below measure a piece against it: an arc (a helix
+// whose height is linear in the angle about its centre, where its ends
+// differ in z) or a line (in space where they do), with what every piece
+// shares computed once.
+class Carrier {
+public:
+    Carrier(const Vec3& start, const ArcMove& m) : start_(start), m_(m), climbs_(m.end.z() != start.z()) {
+        if (m.arc) {
+            r_ = flat(start - m.center).norm();
+            sign_ = m.ccw ? 1.0 : -1.0;
+            half_ = 0.5 * m.sweep;
+            if (r_ > 0.0) {
+                const Vec3 u = flat(start - m.center) / r_, v(-u.y(), u.x(), 0.0);
+                mid_ = std::cos(half_) * u + sign_ * std::sin(half_) * v;
+            }
+        } else {
+            dir_ = climbs_ ? Vec3(m.end - start) : flat(m.end - start);
+            dir_.normalize();
         }
-        h /= binomial(2 * n, k);
-        lo = std::min(lo, h), hi = std::max(hi, h);
     }
-    // |rho - r| = |g| / (rho + r) for rho^2 = r^2 + g.
-    const auto off = [r](double g) { return r * r + g < 0.0 ? r : std::abs(g) / (std::sqrt(r * r + g) + r); };
-    return std::max(off(lo), off(hi));
-}
 
-// A move whose ends differ in the normal axis: a helix whose height is
-// linear in the angle about its centre, or a line in space.
-struct Climb {
-    Vec3 start, mid;   // mid: unit radial direction at half the sweep
-    double sign = 1.0, half = 0.0, dz = 0.0;
+    bool climbs() const { return climbs_; }
 
-    Climb(const Vec3& s, const ArcMove& m) : start(s), dz(m.end.z() - s.z()) {
-        if (!m.arc) return;
-        sign = m.ccw ? 1.0 : -1.0;
-        half = 0.5 * m.sweep;
-        const Vec3 u = flat(s - m.center).normalized();
-        const Vec3 v(-u.y(), u.x(), 0.0);
-        mid = std::cos(half) * u + sign * std::sin(half) * v;
+    // The point of the carrier that p projects onto: radially onto the
+    // circle (at the helix's height there), orthogonally onto the line;
+    // nullopt at the centre.
+    std::optional<Vec3> projection(const Vec3& p) const {
+        if (!m_.arc) {
+            if (climbs_) return start_ + dir_ * dir_.dot(p - start_);
+            Vec3 q = start_ + dir_ * dir_.dot(flat(p - start_));
+            q.z() = start_.z();
+            return q;
+        }
+        const Vec3 u = flat(p - m_.center);
+        const std::optional<double> psi = angle(p);
+        if (!psi) return std::nullopt;
+        Vec3 q = m_.center + u * (r_ / u.norm());
+        q.z() = height(*psi);
+        return q;
     }
+
+    // Distance of p from its projection: what bound() bounds on a piece, so
+    // a point of the piece farther than the target fails the piece at once.
+    double seen(const Vec3& p) const {
+        if (!m_.arc) {
+            if (climbs_) return dir_.cross(p - start_).norm();
+            return std::hypot(cross(dir_, flat(p - start_)), p.z() - start_.z());
+        }
+        const std::optional<double> psi = angle(p);
+        return psi ? std::hypot(flat(p - m_.center).norm() - r_, p.z() - height(*psi)) : r_;
+    }
+
+    // Bound of the distance of every point of a piece from its projection.
+    // In the plane: the radial distance (Bernstein coefficients of
+    // |B(u) - c|^2 - r^2) or the cross product's, with the largest z offset.
+    // In space: a line's largest control-point distance (the distance to a
+    // line is convex); a helix's radial distance with height_bound.
+    double bound(const Bezier& b) const {
+        if (!m_.arc) {
+            double d = 0.0;
+            if (climbs_) {
+                for (const Vec3& p : b.points) d = std::max(d, dir_.cross(p - start_).norm());
+                return d;
+            }
+            for (const Vec3& p : b.points) d = std::max(d, std::abs(cross(dir_, flat(p - start_))));
+            return std::hypot(d, z_offset(b));
+        }
+        return std::hypot(radial_bound(b), climbs_ ? height_bound(b) : z_offset(b));
+    }
+
+private:
     // Angle of p about the centre from the middle of the sweep, in the
     // direction of travel; nullopt at the centre.
-    std::optional<double> angle(const Vec3& center, const Vec3& p) const {
-        const Vec3 v = flat(p - center);
+    std::optional<double> angle(const Vec3& p) const {
+        const Vec3 v = flat(p - m_.center);
         if (!(v.norm() > 0.0)) return std::nullopt;
-        return std::atan2(sign * cross(mid, v), mid.dot(v));
+        return std::atan2(sign_ * cross(mid_, v), mid_.dot(v));
     }
     // Height of the helix at that angle (extended beyond its ends).
-    double height(double psi) const { return start.z() + dz * (psi + half) / (2.0 * half); }
+    double height(double psi) const {
+        return climbs_ ? start_.z() + (m_.end.z() - start_.z()) * (psi + half_) / (2.0 * half_) : start_.z();
+    }
+
+    double z_offset(const Bezier& b) const {
+        double dz = 0.0;
+        for (const Vec3& p : b.points) dz = std::max(dz, std::abs(p.z() - start_.z()));
+        return dz;
+    }
+
+    double radial_bound(const Bezier& b) const {
+        const int n = b.degree();
+        // |B(u) - c|^2 - r^2 in the Bernstein basis of degree 2n.
+        double lo = inf, hi = -inf;
+        for (int k = 0; k <= 2 * n; ++k) {
+            double h = 0.0;
+            for (int i = std::max(0, k - n); i <= std::min(n, k); ++i) {
+                const Vec3 a = flat(b.points[static_cast<std::size_t>(i)] - m_.center);
+                const Vec3 c = flat(b.points[static_cast<std::size_t>(k - i)] - m_.center);
+                h += binomial(n, i) * binomial(n, k - i) * (a.dot(c) - r_ * r_);
+            }
+            h /= binomial(2 * n, k);
+            lo = std::min(lo, h), hi = std::max(hi, h);
+        }
+        // |rho - r| = |g| / (rho + r) for rho^2 = r^2 + g.
+        const auto off = [r = r_](double g) { return r * r + g < 0.0 ? r : std::abs(g) / (std::sqrt(r * r + g) + r); };
+        return std::max(off(lo), off(hi));
+    }
+
+    // Bound of |z(u) - h(psi(u))| on a piece, for the helix's height h,
+    // linear in the angle psi: with m the direction of the piece's middle
+    // from the centre, s(u) and c(u) its point's coordinates across and
+    // along m (polynomials), psi = psi_m + atan(s / c) where c > 0, which is
+    // within eps = (s/c)^3 / 3 + |s| |1/c - 1/r| of the polynomial
+    // psi_m + s / r; so the bound is the largest Bernstein coefficient of
+    // z - h(psi_m + s / r) plus |dh/dpsi| eps, each range from the control
+    // points. Infinity where the piece is not in front of the centre.
+    double height_bound(const Bezier& b) const {
+        const Vec3 middle = b.eval(0.5);
+        const std::optional<double> psi_m = angle(middle);
+        if (!psi_m) return inf;
+        const Vec3 u = flat(middle - m_.center).normalized();
+        const double slope = (m_.end.z() - start_.z()) / m_.sweep;  // dh / dpsi
+        double s_max = 0.0, c_lo = inf, c_hi = -inf, coef = 0.0;
+        for (const Vec3& p : b.points) {
+            const Vec3 v = flat(p - m_.center);
+            const double s = sign_ * cross(u, v), c = u.dot(v);
+            s_max = std::max(s_max, std::abs(s));
+            c_lo = std::min(c_lo, c), c_hi = std::max(c_hi, c);
+            coef = std::max(coef, std::abs(p.z() - height(*psi_m + s / r_)));
+        }
+        if (!(c_lo > 0.0)) return inf;
+        const double x = s_max / c_lo;
+        const double eps =
+            x * x * x / 3.0 + s_max * std::max(std::abs(1.0 / c_lo - 1.0 / r_), std::abs(1.0 / c_hi - 1.0 / r_));
+        return coef + std::abs(slope) * eps;
+    }
+
+    Vec3 start_;
+    const ArcMove& m_;
+    bool climbs_;
+    double r_ = 0.0, sign_ = 1.0, half_ = 0.0;  // arcs
+    Vec3 mid_ = Vec3::Zero();                  // arcs: unit radial direction at half the sweep
+    Vec3 dir_ = Vec3::Zero();                  // lines: unit direction (in XY where it does not climb)
 };
 
-// Distance of a point from the move's carrier at its own angle (along its
-// own projection onto a line): what the bounds below bound on a piece, so a
-// point of the piece farther than the target fails the piece at once.
-double seen_distance(const Vec3& p, const Vec3& start, const ArcMove& m) {
-    const bool climbs = m.end.z() != start.z();
-    if (!m.arc) {
-        if (climbs) return (m.end - start).normalized().cross(p - start).norm();
-        return std::hypot(cross(flat(m.end - start).normalized(), flat(p - start)), p.z() - start.z());
-    }
-    const double r = flat(start - m.center).norm(), rho = flat(p - m.center).norm();
-    if (!climbs) return std::hypot(rho - r, p.z() - start.z());
-    const Climb c(start, m);
-    const std::optional<double> psi = c.angle(m.center, p);
-    return psi ? std::hypot(rho - r, p.z() - c.height(*psi)) : r;
-}
-
-// Bound of |z(u) - h(psi(u))| on a piece, for the helix's height h, linear
-// in the angle psi: with m the direction of the piece's middle from the
-// centre, s(u) and c(u) its point's coordinates across and along m
-// (polynomials), psi = psi_m + atan(s / c) where c > 0, which is within
-// eps = (s/c)^3 / 3 + |s| |1/c - 1/r| of the polynomial psi_m + s / r; so
-// the bound is the largest Bernstein coefficient of z - h(psi_m + s / r)
-// plus |dh/dpsi| eps, each range from the control points. Infinity where
-// the piece is not in front of the centre.
-double height_bound(const Bezier& b, const Vec3& start, const ArcMove& m) {
-    const Climb climb(start, m);
-    const Vec3 middle = b.eval(0.5);
-    const Vec3 along = flat(middle - m.center);
-    const std::optional<double> psi_m = climb.angle(m.center, middle);
-    if (!psi_m || !(along.norm() > 0.0)) return inf;
-    const Vec3 u = along.normalized();
-    const double r = flat(start - m.center).norm();
-    const double slope = climb.dz / m.sweep;  // dh / dpsi
-    double s_max = 0.0, c_lo = inf, c_hi = -inf, coef = 0.0;
-    for (const Vec3& p : b.points) {
-        const Vec3 v = flat(p - m.center);
-        const double s = climb.sign * cross(u, v), c = u.dot(v);
-        s_max = std::max(s_max, std::abs(s));
-        c_lo = std::min(c_lo, c), c_hi = std::max(c_hi, c);
-        coef = std::max(coef, std::abs(p.z() - climb.height(*psi_m + s / r)));
-    }
-    if (!(c_lo > 0.0)) return inf;
-    const double x = s_max / c_lo;
-    const double eps = x * x * x / 3.0 + s_max * std::max(std::abs(1.0 / c_lo - 1.0 / r), std::abs(1.0 / c_hi - 1.0 / r));
-    return coef + std::abs(slope) * eps;
-}
-
-// Bound of one piece's distance from a climbing move: from a line in space
-// the largest distance of a control point (the distance to a line is
-// convex); from a helix the radial distance (as for an arc in the plane)
-// and the height's (height_bound). Halving while it exceeds target.
-double climb_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth);
-
-// Bound of one piece's distance from the move's carrier (circle or line) and
-// from its z, halving while it exceeds target.
-double piece_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth) {
-    if (m.end.z() != start.z()) return climb_bound(b, start, m, target, depth);
-    if (const double seen = seen_distance(b.eval(0.5), start, m); seen > target) return seen;
-    double radial = 0.0;
-    if (m.arc) {
-        radial = radial_bound(b, start, m);
-    } else {
-        const Vec3 d = flat(m.end - start).normalized();
-        for (const Vec3& p : b.points) radial = std::max(radial, std::abs(cross(d, flat(p - start))));
-    }
-    double dz = 0.0;
-    for (const Vec3& p : b.points) dz = std::max(dz, std::abs(p.z() - start.z()));
-    const double bound = std::hypot(radial, dz);
+// Bound of one piece's distance from the carrier, halving while it exceeds target.
+double piece_bound(const Bezier& b, const Carrier& c, double target, int depth) {
+    if (const double seen = c.seen(b.eval(0.5)); seen > target) return seen;
+    const double bound = c.bound(b);
     if (bound <= target || depth >= max_halvings) return bound;
     const auto [left, right] = b.split(0.5);
-    const double first = piece_bound(left, start, m, target, depth + 1);
+    const double first = piece_bound(left, c, target, depth + 1);
     if (first > target) return first;
-    return std::max(first, piece_bound(right, start, m, target, depth + 1));
-}
-
-double climb_bound(const Bezier& b, const Vec3& start, const ArcMove& m, double target, int depth) {
-    if (const double seen = seen_distance(b.eval(0.5), start, m); seen > target) return seen;
-    double bound = 0.0;
-    if (m.arc) {
-        bound = std::hypot(radial_bound(b, start, m), height_bound(b, start, m));
-    } else {
-        const Vec3 d = (m.end - start).normalized();
-        for (const Vec3& p : b.points) bound = std::max(bound, d.cross(p - start).norm());
-    }
-    if (bound <= target || depth >= max_halvings) return bound;
-    const auto [left, right] = b.split(0.5);
-    const double first = climb_bound(left, start, m, target, depth + 1);
-    if (first > target) return first;
-    return std::max(first, climb_bound(right, start, m, target, depth + 1));
+    return std::max(first, piece_bound(right, c, target, depth + 1));
 }
 
 // The spline as its Bezier segments, with evaluation and trimming by parameter.
@@ -393,24 +411,10 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
     // Points of the move between its end and the projection of the pieces'
     // end onto its circle (line) are within the gap between the two plus
     // the distance of that end from its projection.
-    const bool climbs = move.end.z() != start.z();
+    const Carrier carrier(start, move);
     const auto gap = [&](const Vec3& end, const Vec3& p) {
-        Vec3 q;
-        if (move.arc) {
-            const Vec3 u = flat(p - move.center);
-            const double r = flat(start - move.center).norm();
-            if (!(u.norm() > 0.0)) return inf;
-            q = move.center + u * (r / u.norm());
-            q.z() = climbs ? Climb(start, move).height(*Climb(start, move).angle(move.center, p)) : start.z();
-        } else if (climbs) {
-            const Vec3 d = (move.end - start).normalized();
-            q = start + d * d.dot(p - start);
-        } else {
-            const Vec3 d = flat(move.end - start).normalized();
-            q = start + d * d.dot(flat(p - start));
-            q.z() = start.z();
-        }
-        return (end - q).norm() + (p - q).norm();
+        const std::optional<Vec3> q = carrier.projection(p);
+        return q ? (end - *q).norm() + (p - *q).norm() : inf;
     };
     const double slop = std::max(gap(start, pieces.front().points.front()), gap(move.end, pieces.back().points.back()));
     if (slop > target) return inf;
@@ -424,12 +428,12 @@ double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<co
         for (const Bezier& b : pieces)
             for (std::size_t k = 1; k < b.points.size(); ++k) length += flat(b.points[k] - b.points[k - 1]).norm();
         if (!(length < (r - target) * (2.0 * std::numbers::pi - move.sweep))) return inf;
-    } else if (!((climbs ? move.end - start : flat(move.end - start)).norm() > 0.0)) {
+    } else if (!((carrier.climbs() ? move.end - start : flat(move.end - start)).norm() > 0.0)) {
         return inf;
     }
     double bound = slop;
     for (const Bezier& b : pieces) {
-        bound = std::max(bound, piece_bound(b, start, move, target, 0));
+        bound = std::max(bound, piece_bound(b, carrier, target, 0));
         if (bound > target) return inf;
     }
     return bound;

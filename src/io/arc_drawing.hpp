@@ -36,11 +36,11 @@ inline constexpr double max_arc_radius = 5000.0;
 // of the move is the radial projection of a point of the pieces, since they
 // run from within `slop` of its start to within `slop` of its end without
 // winding around the centre (their control polygons are shorter than a
-// turn). A move that climbs (ends at another z) is a helix: the height of a
-// piece against the helix's at the same angle is bounded by the ranges of
-// the piece's z and angles; or a line in space, bounded by the control
-// points' distances from it. Infinity when that cannot be shown within
-// `target`.
+// turn). A move that climbs (ends at another z) is a helix, the height of a
+// piece against the helix's at the same angle bounded through a polynomial
+// within a known margin of the angle; or a line in space, bounded by the
+// control points' distances from it. Infinity when that cannot be shown
+// within `target`.
 double move_to_spline_bound(const Vec3& start, const ArcMove& move, std::span<const Bezier> pieces, double target);
 
 // The plane an arc drawing of `path` lies in: 170 (G17) where z is

@@ -331,7 +331,7 @@ namespace {
 constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal geometry
 // Arcs in fewer moves are taken over G1 the model puts up to 0.3 % faster:
 // the model runs arcs slower against G1 than LinuxCNC does (measured on
-// whole programs: by 0.06 % on pcb2gcode-d1mini, 0.1 % on the trochoidal
+// whole programs: by 0.07 % on pcb2gcode-d1mini, 0.1 % on the trochoidal
 // program, 0.7 % on 04 at F24000).
 constexpr double arcs_margin = 1.0 + 3e-3;
 

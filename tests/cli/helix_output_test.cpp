@@ -40,19 +40,6 @@ std::size_t count(const std::string& text, const std::string& pattern) {
     return static_cast<std::size_t>(std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
 }
 
-// |start radius - end radius| of the worst arc of a preview dump.
-double worst_radius_mismatch(const std::string& dump) {
-    double worst = 0.0;
-    for_each_dump_move(dump, [&](const DumpMove& m) {
-        if (m.tag != "A") return;
-        const auto& p = m.plane;
-        const auto& v = m.v;
-        worst = std::max(worst, std::abs(std::hypot(m.start[p[0]] - v[2], m.start[p[1]] - v[3]) -
-                                         std::hypot(v[0] - v[2], v[1] - v[3])));
-    });
-    return worst;
-}
-
 }  // namespace
 
 TEST(HelixOutput, HelicalRampIsWrittenAsHelicesWithinTheBand) {
@@ -81,6 +68,6 @@ TEST(HelixOutput, HelicalRampIsWrittenAsHelicesWithinTheBand) {
         ASSERT_FALSE(seg_out.empty());
         EXPECT_LE(largest_distance(seg_out, grid_in, R / 20), R + 1e-6);
         EXPECT_LE(uncovered_beyond_rounding(seg_in, seg_out, R, R / 20), 1e-6);
-        EXPECT_LE(worst_radius_mismatch(dump), 0.005);
+        for (const double d : arc_radius_mismatches(dump)) EXPECT_LE(d, 0.005);
     }
 }

@@ -97,18 +97,6 @@ std::multiset<std::string> comments_of(const std::vector<std::string>& lines) {
     return out;
 }
 
-// |start radius - end radius| of every arc of a preview dump.
-std::vector<double> arc_radius_mismatches(const std::string& dump) {
-    std::vector<double> out;
-    for_each_dump_move(dump, [&](const DumpMove& m) {
-        if (m.tag != "A") return;
-        const auto& p = m.plane;
-        const auto& v = m.v;
-        out.push_back(std::abs(std::hypot(m.start[p[0]] - v[2], m.start[p[1]] - v[3]) - std::hypot(v[0] - v[2], v[1] - v[3])));
-    });
-    return out;
-}
-
 // A corpus program and the --gcode-style it is written in.
 class Corpus : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 

@@ -118,6 +118,19 @@ inline std::vector<Segment> feed_segments(const std::string& dump) {
     return out;
 }
 
+// |start radius - end radius| of every arc of a preview dump (Grbl refuses
+// one over 0.005 mm).
+inline std::vector<double> arc_radius_mismatches(const std::string& dump) {
+    std::vector<double> out;
+    for_each_dump_move(dump, [&](const DumpMove& m) {
+        if (m.tag != "A") return;
+        const auto& p = m.plane;
+        const auto& v = m.v;
+        out.push_back(std::abs(std::hypot(m.start[p[0]] - v[2], m.start[p[1]] - v[3]) - std::hypot(v[0] - v[2], v[1] - v[3])));
+    });
+    return out;
+}
+
 // Runs the preview dump on `program` (with T, M6, G43, H and D words
 // removed: the preview stops at a tool change and has no tool table, which
 // G43 H and G41/G42 D look up). Empty on failure.
