@@ -103,22 +103,48 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
     // same first error for any number of them.
     OrderedPipeline pipeline(popts.jobs, std::max(16, 2 * popts.jobs), budget);
     std::size_t passes = 0;
+    // The last pass smoothed waits for the next item: where that is a pass
+    // meeting it, both drawn as polylines in the band, their joint is pulled
+    // (pull_joint) before the first is written.
+    struct Waiting {
+        std::shared_ptr<io::Pass> pass;
+        PassOutcome outcome;
+        std::size_t end_bytes = 0;
+    };
+    std::optional<Waiting> waiting;
+    const auto write_waiting = [&] {
+        if (!waiting) return;
+        io::Pass& pass = *waiting->pass;
+        PassOutcome& o = waiting->outcome;
+        if (job.on_pass) job.on_pass(pass, o);
+        pass.path = o.result.path;
+        pass.write_source = o.copy_source;
+        pass.draw_arcs = o.draw_arcs;
+        pass.source_blend = o.source_blend;
+        writer.pass(pass);
+        // Written: only its figures are kept (a two-point placeholder path).
+        o.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
+        o.polyline.reset();
+        outcomes.push_back(std::move(o));
+        if (job.progress) job.progress(outcomes.size(), waiting->end_bytes, file_bytes);
+        waiting.reset();
+    };
     const auto smooth_item = [&](io::GcodeItem&& item) {
         if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
-            pipeline.submit({}, [&writer, text = std::move(v->text)] { writer.verbatim(text); });
+            pipeline.submit({}, [&, text = std::move(v->text)] { write_waiting(), writer.verbatim(text); });
             return;
         }
         if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
-            pipeline.submit({}, [&writer, begin = std::move(*e)] { writer.expansion_begin(begin); });
+            pipeline.submit({}, [&, begin = std::move(*e)] { write_waiting(), writer.expansion_begin(begin); });
             return;
         }
         if (std::holds_alternative<io::ExpansionEnd>(item)) {
-            pipeline.submit({}, [&writer] { writer.expansion_end(); });
+            pipeline.submit({}, [&] { write_waiting(), writer.expansion_end(); });
             return;
         }
         auto pass = std::make_shared<io::Pass>(std::move(std::get<io::Pass>(item)));
         if (pass->corner) {  // an arc made here: written as it is
-            pipeline.submit({}, [&writer, pass] { writer.pass(*pass); });
+            pipeline.submit({}, [&, pass] { write_waiting(), writer.pass(*pass); });
             return;
         }
         const std::size_t index = passes++;
@@ -143,16 +169,9 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
                     o.unchanged = false;  // its lines are replaced by its moves to the arc
                     o.note = "cut short at the corner rounded after it; " + o.note;
                 }
-                if (job.on_pass) job.on_pass(*pass, o);
-                pass->path = o.result.path;
-                pass->write_source = o.copy_source;
-                pass->draw_arcs = o.draw_arcs;
-                pass->source_blend = o.source_blend;
-                writer.pass(*pass);
-                // Written: only its figures are kept (a two-point placeholder path).
-                o.result.path = BSpline::line(Vec3::Zero(), Vec3::UnitX());
-                outcomes.push_back(std::move(o));
-                if (job.progress) job.progress(outcomes.size(), pass_end_bytes, file_bytes);
+                if (waiting) pull_joint(*waiting->pass, waiting->outcome, *pass, o, popts);
+                write_waiting();
+                waiting = Waiting{pass, std::move(o), pass_end_bytes};
             },
             moves * bytes_per_move);
     };
@@ -174,6 +193,7 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
     if (corners) corners->finish();
     corners_rounded = corners ? corners->rounded() : 0;
     pipeline.finish();
+    write_waiting();
     check_not_swallowed(input, popts.smooth.tolerance, outcomes);
     writer.finish();
     return outcomes;

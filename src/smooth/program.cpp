@@ -16,6 +16,7 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/io/gcode.hpp"
+#include "smooth/taut_polyline.hpp"
 
 namespace tpsmooth::smooth {
 
@@ -436,6 +437,94 @@ std::vector<feed::BlendTolerance> HeldBlends::candidates() const {
 
 namespace {
 
+// Where the pass as programmed takes less than this over its length at its
+// feeds, the feed sets its time: its joints then cost little, and the pass
+// judged alone (from rest to rest) is judged as it runs between others.
+constexpr double feed_bound_share = 0.97;
+
+bool feed_sets_time(const io::Pass& pass, const feed::Machine& machine, double time_programmed) {
+    double at_feed = 0.0;
+    for (const feed::Move& m : pass.moves) {
+        if (m.kind != feed::MoveKind::line || !(m.feed > 0.0)) return false;
+        at_feed += (m.end - m.start).norm() / std::min(m.feed, machine.max_velocity);
+    }
+    return time_programmed > 0.0 && at_feed >= feed_bound_share * time_programmed;
+}
+
+// How a rewritten pass is written (and timed).
+io::WriteOptions write_options(const ProgramOptions& options) {
+    return {.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
+            .servo_period = options.servo_period};
+}
+
+// Shares of the band the taut polyline's merge may take (the pull takes the
+// rest); the model picks the faster.
+constexpr double taut_merge_shares[] = {0.1, 0.3};
+// A polyline up to this much slower than what a pass is written as stands
+// by for pull_joint (a pulled corner between passes is worth more).
+constexpr double standby_margin = 1.02;
+constexpr const char* taut_note = "the shortest polyline found within the band: faster on LinuxCNC than the smoothed spline";
+
+// Drawn vertices on one line within this of each other are one move; the
+// bound counts it.
+constexpr double straight_within = 1e-5;  // mm
+
+// The pass written as its polyline (PassOutcome::polyline): the path through
+// the turning vertices on their programmed parameters, its bound from the
+// vertices' moves (smooth/taut_polyline.hpp).
+void take_polyline(PassOutcome& o, const io::Pass& pass) {
+    const PassOutcome::Polyline& l = *o.polyline;
+    double bound = 0.0, sampled = 0.0;
+    for (std::size_t j = 0; j < l.points.size(); ++j) {
+        sampled = std::max(sampled, (l.points[j] - l.homes[j]).norm());
+        if (j + 1 < l.points.size()) {
+            const double e = std::max((l.points[j] - l.homes[j]).norm(), (l.points[j + 1] - l.homes[j + 1]).norm());
+            bound = std::max(bound, l.merged[j] + e);
+        }
+    }
+    const std::vector<std::size_t> turning = detail::turning_vertices(l.points, straight_within);
+    if (turning.size() < l.points.size()) bound += straight_within;
+    std::vector<Vec3> pts;
+    std::vector<double> t{l.params[turning.front()]};
+    for (const std::size_t j : turning) pts.push_back(l.points[j]), t.push_back(l.params[j]);
+    t.push_back(t.back());
+    // The interpolating cubic passes through the programmed vertices at their
+    // parameters, so the vertex moves are samples of the distance; a polyline
+    // has no curvature between its vertices.
+    o.result = SmoothResult{BSpline(1, std::move(t), std::move(pts), pass.path.dimension()), 0, sampled, bound,
+                            o.result.curvature_avg_before, 0.0, false, taut_note};
+    o.deviation_programmed = bound + pass.programmed_error;
+}
+
+// A G1 pass whose feed sets its time as the shortest polyline found within the band
+// (smooth/taut_polyline.hpp), on the programmed vertices' parameters; what
+// is left of R after the writer's merge of short moves (half the chord: a
+// polyline's own pieces are exact), the blend and the programmed error.
+// nullopt: not a G1 pass, or no band left.
+std::optional<PassOutcome> taut_outcome(const io::Pass& pass, const ProgramOptions& options, const PassOutcome& smoothed,
+                                        double merge_share) {
+    if (!pass.programmed || pass.programmed->degree() != 1) return std::nullopt;
+    const BSpline& prog = *pass.programmed;
+    const std::vector<Vec3>& points = prog.control_points();
+    const std::vector<double>& knots = prog.knots();
+    if (points.size() < 2 || knots.size() != points.size() + 2) return std::nullopt;
+    // Written numbers round to 1e-10 mm (io/gcode_writer.cpp): 1e-8 covers them.
+    const double allowance = 0.5 * chord_of(options) + options.blend + pass.programmed_error;
+    const double band = options.smooth.tolerance - allowance - 1e-8 - straight_within;
+    if (!(band > 0.0)) return std::nullopt;
+    detail::TautPolyline taut = detail::taut_polyline(points, band, merge_share * band);
+    if (taut.deviation > band) return std::nullopt;
+    PassOutcome o = smoothed;
+    PassOutcome::Polyline data{band, std::move(taut.points), {}, {}, std::move(taut.merged)};
+    for (const std::size_t k : taut.kept) data.homes.push_back(points[k]), data.params.push_back(knots[k + 1]);
+    o.polyline = std::move(data);
+    take_polyline(o, pass);
+    o.allowance = allowance;
+    o.tolerance_used = band;
+    o.note.clear();
+    return o;
+}
+
 // The pass smoothed and judged by the controller: kept where it does not run faster.
 PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
@@ -448,24 +537,24 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.source_blend = o.kept_blend = k.blend;
     o.time_written = k.time;
     if (o.unchanged) return o;
-    const io::WriteOptions w{.gcode_style = options.style, .chord = chord_of(options), .blend = options.blend,
-                             .servo_period = options.servo_period};
+    const io::WriteOptions w = write_options(options);
     // The time of a path as written, as G1 and (the automatic style) as arcs,
     // helices where it lies in no plane, when they take fewer moves
     // (infinity otherwise). Throws Error when the style cannot draw it.
     constexpr double never = std::numeric_limits<double>::infinity();
     struct Drawn {
         double g1 = never, arcs = never;
+        std::size_t g1_moves = 0, arcs_moves = 0;
     };
     const auto drawn = [&](const BSpline& path) {
         const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
-        Drawn d{feed::linuxcnc_time(g1, machine).motion};
-        if (options.style != io::GcodeStyle::automatic) return d;
+        Drawn d{feed::linuxcnc_time(g1, machine).motion, never, g1.size()};
+        if (options.style != io::GcodeStyle::automatic || path.degree() == 1) return d;
         io::WriteOptions arcs = w;
         arcs.gcode_style = io::GcodeStyle::arcs;
         try {
             const std::vector<feed::Move> a = io::written_moves(path, pass, arcs);
-            if (a.size() < g1.size()) d.arcs = feed::linuxcnc_time(a, machine).motion;
+            if (a.size() < g1.size()) d.arcs = feed::linuxcnc_time(a, machine).motion, d.arcs_moves = a.size();
         } catch (const Error&) {
             // not drawn as arcs within the chord: G1 it is
         }
@@ -475,9 +564,11 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     struct Best {
         std::optional<PassOutcome> alt;
         double time;
+        std::size_t moves = 0;
+        const char* why = paper_note;  // with alt: why it was taken
     };
     const Drawn own = drawn(o.result.path);
-    Best by_g1{std::nullopt, own.g1}, by_arcs{std::nullopt, own.arcs};
+    Best by_g1{std::nullopt, own.g1, own.g1_moves}, by_arcs{std::nullopt, own.arcs, own.arcs_moves};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
     if (options.method == Method::optimal && pass.path.is_planar()) {
@@ -493,16 +584,34 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             } catch (const Error&) {
                 continue;  // not drawn in the output's style within the chord: not a candidate
             }
-            if (d.g1 < by_g1.time) by_g1 = {alt, d.g1};
-            if (d.arcs < by_arcs.time) by_arcs = {std::move(alt), d.arcs};
+            if (d.g1 < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves};
+            if (d.arcs < by_arcs.time) by_arcs = {std::move(alt), d.arcs, d.arcs_moves};
         }
     }
-    // Arcs where they are within arcs_margin of the fastest G1 and keep at
-    // least half of what it saves on the pass as programmed: controllers
+    // Where the feed sets the time, the shortest path in the band is the
+    // fastest: a G1 candidate of its own, in fewer moves than any drawing.
+    // Kept, the fastest of them stands by for pull_joint.
+    Best taut{std::nullopt, never};
+    if ((options.style == io::GcodeStyle::automatic || options.style == io::GcodeStyle::g1) &&
+        feed_sets_time(pass, machine, k.time_programmed)) {
+        for (const double share : taut_merge_shares) {
+            std::optional<PassOutcome> alt = taut_outcome(pass, options, o, share);
+            if (!alt) continue;
+            const Drawn d = drawn(alt->result.path);
+            // The program's own polyline is no rewrite of its own, only a stand-by.
+            const bool as_programmed = alt->polyline->points == alt->polyline->homes &&
+                                       alt->polyline->points.size() == pass.programmed->size();
+            if (d.g1 < taut.time) taut = {alt, d.g1, d.g1_moves, taut_note};
+            if (d.g1 < by_g1.time && !as_programmed) by_g1 = {std::move(alt), d.g1, d.g1_moves, taut_note};
+        }
+    }
+    // Arcs where they are within arcs_margin of the fastest G1, keep at
+    // least half of what it saves on the pass as programmed and take fewer
+    // moves than it (or are faster): controllers
     // with a short look-ahead run fewer, longer moves better, and a program
     // whose G1 barely wins stays faster as a whole.
     const double arcs_limit = std::min(by_g1.time * arcs_margin, by_g1.time + 0.5 * (o.time_written - by_g1.time));
-    const bool arcs = by_arcs.time <= arcs_limit;
+    const bool arcs = by_arcs.time <= arcs_limit && (by_arcs.time < by_g1.time || by_arcs.moves < by_g1.moves);
     Best& best = arcs ? by_arcs : by_g1;
     if (best.alt) {
         PassOutcome& alt = *best.alt;
@@ -511,21 +620,34 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         o.deviation_programmed = alt.deviation_programmed;
         o.allowance = alt.allowance;
         o.tolerance_used = alt.tolerance_used;
-        o.note = alt.note.empty() ? paper_note : alt.note + "; " + paper_note;
+        o.polyline = std::move(alt.polyline);
+        o.note = alt.note.empty() ? best.why : alt.note + "; " + best.why;
     }
     const double smoothed = best.time;
     o.draw_arcs = arcs;
+    // The polyline not taken stands by: where a joint to the next pass is
+    // pulled, the pass may run faster as it (pull_joint checks).
+    const bool taut_taken = !arcs && taut.alt && best.alt && best.why == taut_note;
+    const auto stand_by = [&](bool written_as_taut) {
+        if (written_as_taut || !taut.alt || taut.time > o.time_written * standby_margin) return;
+        o.polyline = std::move(taut.alt->polyline);
+        o.polyline->standby = true;
+    };
     // Faster by more than the model's rounding of equal geometry (a rewrite
     // that saves under 0.01 % is not worth its lines).
     if (smoothed < o.time_written * faster) {
         o.source_blend.reset();
         o.time_written = smoothed;
+        if (!taut_taken) o.polyline.reset();
+        stand_by(taut_taken);
         return o;
     }
     o.note = fmt::format("kept: not faster on LinuxCNC ({:.6f} s smoothed, {:.6f} s as programmed{})", smoothed,
                          o.time_written,
                          o.source_blend ? fmt::format(" within G64 P{:.6g} Q{:.6g}", o.source_blend->p, o.source_blend->q) : "");
     o.result = kept(pass.programmed ? *pass.programmed : pass.path, o.note);
+    o.polyline.reset();
+    stand_by(false);
     o.draw_arcs = false;
     o.unchanged = true;
     o.copy_source = true;
@@ -558,6 +680,95 @@ PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.last_line = pass.source_line_end;
     o.cpu_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return o;
+}
+
+namespace {
+
+// The moves a pass's outcome is written as, as the controller receives them:
+// its own (in their G64 P Q wrap, when it has one) where it is kept.
+std::vector<feed::Move> written_run(const io::Pass& pass, const PassOutcome& o, const ProgramOptions& options) {
+    if (o.unchanged) {
+        std::vector<feed::Move> moves = pass.moves;
+        if (o.source_blend)
+            for (feed::Move& m : moves) m.mode = feed::PathMode::blend, m.p = o.source_blend->p, m.q = o.source_blend->q;
+        return moves;
+    }
+    io::WriteOptions w = write_options(options);
+    if (o.draw_arcs) w.gcode_style = io::GcodeStyle::arcs;
+    return io::written_moves(o.result.path, pass, w);
+}
+
+// The polyline a pass's joints may be pulled on: what it is written as, or
+// the one standing by; none otherwise.
+const PassOutcome::Polyline* pullable(const io::Pass& pass, const PassOutcome& o) {
+    if (!o.polyline || pass.cut_short || pass.corner) return nullptr;
+    return &*o.polyline;
+}
+
+}  // namespace
+
+bool pull_joint(const io::Pass& pass_a, PassOutcome& a, const io::Pass& pass_b, PassOutcome& b,
+                const ProgramOptions& options) {
+    const PassOutcome::Polyline* la = pullable(pass_a, a);
+    const PassOutcome::Polyline* lb = pullable(pass_b, b);
+    if (!la || !lb || la->points.back() != lb->points.front() || la->homes.back() != lb->homes.front()) return false;
+    // Both polylines as one chain through the joint, pulled again with its
+    // outer ends fixed: each vertex within what its two segments leave of
+    // their bands (the joint's are one of each pass).
+    std::vector<Vec3> chain(la->points.begin(), la->points.end() - 1), homes(la->homes.begin(), la->homes.end() - 1);
+    chain.insert(chain.end(), lb->points.begin(), lb->points.end());
+    homes.insert(homes.end(), lb->homes.begin(), lb->homes.end());
+    std::vector<double> merged = la->merged;
+    merged.insert(merged.end(), lb->merged.begin(), lb->merged.end());
+    const std::size_t joint = la->points.size() - 1, n = chain.size();
+    std::vector<double> band(n - 1);  // per segment
+    for (std::size_t s = 0; s + 1 < n; ++s) band[s] = s < joint ? la->band : lb->band;
+    std::array<bool, 3> fixed{};
+    for (int k = 0; k < 3; ++k)
+        fixed[k] = std::all_of(homes.begin(), homes.end(), [&](const Vec3& p) { return p[k] == homes.front()[k]; });
+    std::vector<double> reach(n, 0.0);
+    for (std::size_t j = 1; j + 1 < n; ++j)
+        reach[j] = std::max(0.0, std::min(band[j - 1] - merged[j - 1], band[j] - merged[j]) * (1.0 - 1e-12));
+    if (!detail::pull_vertices(chain, homes, reach, fixed, std::min(la->band, lb->band))) return false;
+    // Each pass as its part of the chain; taken only where the two run
+    // faster than they did.
+    const io::WriteOptions w = write_options(options);
+    const auto rebuilt = [&](const io::Pass& pass, const PassOutcome& o, std::size_t first) {
+        PassOutcome r = o;
+        PassOutcome::Polyline& l = *r.polyline;
+        std::copy_n(chain.begin() + static_cast<std::ptrdiff_t>(first), l.points.size(), l.points.begin());
+        take_polyline(r, pass);
+        if (l.standby) {  // written now as the polyline, not as programmed or smoothed
+            l.standby = false;
+            r.unchanged = r.copy_source = r.draw_arcs = false;
+            r.source_blend.reset();
+            r.note.clear();
+            r.allowance = 0.5 * chord_of(options) + options.blend + pass.programmed_error;
+            r.tolerance_used = l.band;
+        }
+        if (options.controller)
+            r.time_written = feed::linuxcnc_time(io::written_moves(r.result.path, pass, w), *options.controller).motion;
+        if (options.metrics) {
+            r.after = analysis::measure(r.result.path, *options.metrics);
+            if (options.controller) r.after = with_time(r.after, r.time_written);
+        }
+        return r;
+    };
+    PassOutcome new_a = rebuilt(pass_a, a, 0);
+    PassOutcome new_b = rebuilt(pass_b, b, joint);
+    // Each pass alone starts and ends at rest: the two are timed as one run,
+    // through the joint, as written before and after.
+    if (options.controller) {
+        const auto run_of = [&](const io::Pass& pass, const PassOutcome& o) { return written_run(pass, o, options); };
+        std::vector<feed::Move> before = run_of(pass_a, a), after = run_of(pass_a, new_a);
+        for (feed::Move& m : run_of(pass_b, b)) before.push_back(std::move(m));
+        for (feed::Move& m : run_of(pass_b, new_b)) after.push_back(std::move(m));
+        const feed::Machine& machine = *options.controller;
+        if (!(feed::linuxcnc_time(after, machine).motion < feed::linuxcnc_time(before, machine).motion * faster)) return false;
+    }
+    a = std::move(new_a);
+    b = std::move(new_b);
+    return true;
 }
 
 void check_not_swallowed(const std::string& input, double tolerance, std::span<const PassOutcome> passes) {

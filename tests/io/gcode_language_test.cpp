@@ -205,10 +205,11 @@ TEST(GcodeLanguage, ControlFlowIsExpandedWhereRewrittenAndCopiedOtherwise) {
     ASSERT_FALSE(run.moves.empty());
     EXPECT_NEAR(run.moves.back().end.x(), 200.0, 1e-4);  // G0 X#1 reads the loop's last #1
 
-    // Strokes back and forth drawn by a loop: each reversal stops, nothing to
-    // gain (G64 would only halve the last braking); copied byte for byte.
+    // Strokes back and forth drawn by a loop at the machine's speed: each
+    // reversal stops and braking sets the time, nothing to gain (G64 would
+    // only halve the last braking); copied byte for byte.
     const std::string square =
-        "G21 G90 G61\nG0 X0 Y0 Z0\nF600\n#1 = 0\n"
+        "G21 G90 G61\nG0 X0 Y0 Z0\nF24000\n#1 = 0\n"
         "o200 repeat [4]\n  G1 X[10 * [[#1 MOD 2] EQ 0]] Y0\n  #1 = [#1 + 1]\no200 endrepeat\nM2\n";
     { std::ofstream(dir / "square.ngc") << square; }
     ASSERT_EQ(t::run_cli("smooth square.ngc -o square-out.ngc -R 0.05", dir.string()).status, 0);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/corpus.hpp"
+#include "support/distance.hpp"
 #include "support/programs.hpp"
 #include "support/run_cli.hpp"
 #include "tpsmooth/band/difference.hpp"
@@ -245,11 +246,57 @@ TEST(ControllerJudge, OptimalMethodRunsNoSlowerThanThePapersOnEveryPass) {
         for (std::size_t i = 0; i < optimal_outcomes.size(); ++i) {
             if (!program.passes[i].path.is_planar()) continue;
             if (optimal_outcomes[i].time_written > paper_outcomes[i].time_written) ADD_FAILURE() << "pass " << i << " " << optimal_outcomes[i].time_written << " " << paper_outcomes[i].time_written;
-            EXPECT_LE(optimal_outcomes[i].deviation_programmed + o.chord + o.blend, R) << "pass " << i;
+            const double spent = optimal_outcomes[i].allowance - program.passes[i].programmed_error;  // chord, blend
+            EXPECT_LE(optimal_outcomes[i].deviation_programmed + spent, R) << "pass " << i;
             optimal_total += optimal_outcomes[i].time_written;
             paper_total += paper_outcomes[i].time_written;
         }
         EXPECT_GT(optimal_total, 0.0);
         EXPECT_LE(optimal_total, paper_total);
+    }
+}
+
+// Where the feed sets the time, a G1 pass is written as the shortest
+// polyline in the band, and where two such passes meet at a corner the joint
+// is pulled inside the band too: the corner cut as LinuxCNC's widest blend
+// would, within R of the programmed legs both ways.
+TEST(ControllerJudge, PolylinePassesMeetingAtACornerHaveTheirJointPulledInsideTheBand) {
+    std::ostringstream g;
+    g << "G21 G90 G17 G64 P0.01\nG0 X0 Y0 Z-1\nG1 F600 X0 Y0\n";
+    for (int i = 1; i <= 500; ++i) g << fmt::format("X{:.4f} Y{:.4f}\n", 0.01 * i, i % 2 ? 0.002 : 0.0);
+    for (int i = 1; i <= 500; ++i) g << fmt::format("X{:.4f} Y{:.4f}\n", 5.0 + (i % 2 ? 0.002 : 0.0), 0.01 * i);
+    g << "M2\n";
+    const io::Program program = io::read_gcode(g.str(), "corner.ngc");
+    ASSERT_EQ(program.passes.size(), 2u);  // split at the corner
+    const smooth::ProgramOptions o = judge_options();
+    smooth::PassOutcome a = smooth::smooth_pass(program.passes[0], o);
+    smooth::PassOutcome b = smooth::smooth_pass(program.passes[1], o);
+    ASSERT_TRUE(a.polyline && b.polyline);
+    const auto length = [](const smooth::PassOutcome& out) {
+        const std::vector<Vec3>& v = out.polyline->points;
+        double l = 0.0;
+        for (std::size_t k = 1; k < v.size(); ++k) l += (v[k] - v[k - 1]).norm();
+        return l;
+    };
+    const double length_before = length(a) + length(b);
+    const double time_before = a.time_written + b.time_written;
+    ASSERT_TRUE(smooth::pull_joint(program.passes[0], a, program.passes[1], b, o));
+    const Vec3 joint = a.result.path.control_points().back();
+    EXPECT_EQ(joint, b.result.path.control_points().front());
+    const Vec3 corner(5, 0, -1);
+    EXPECT_GT((joint - corner).norm(), 0.5 * (R - R / 20 - R / 10));  // cut towards the inside
+    EXPECT_LT(joint.x(), 5.0);
+    EXPECT_GT(joint.y(), 0.0);
+    EXPECT_EQ(joint.z(), -1.0);
+    EXPECT_LT(length(a) + length(b), length_before - 0.02);
+    EXPECT_LT(a.time_written + b.time_written, time_before);
+    EXPECT_FALSE(a.unchanged || b.unchanged);  // both written as their polylines now
+    EXPECT_EQ(a.result.path.degree(), 1);
+    for (const auto& [pass, out] : {std::pair{&program.passes[0], &a}, std::pair{&program.passes[1], &b}}) {
+        const std::vector<Vec3>& drawn = out->result.path.control_points();
+        const std::vector<Vec3>& programmed = pass->programmed->control_points();
+        EXPECT_LE(test::polyline_one_way(drawn, programmed, 20), out->deviation_programmed + 1e-12);
+        EXPECT_LE(test::polyline_one_way(programmed, drawn, 20), out->deviation_programmed + 1e-12);
+        EXPECT_LE(out->deviation_programmed + out->allowance - pass->programmed_error, R);
     }
 }

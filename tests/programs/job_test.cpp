@@ -130,7 +130,12 @@ TEST(GcodeJob, WritesWhatTheCommandWrites) {
         EXPECT_DOUBLE_EQ(res.time->before.motion, j["program_time"]["before"].get<double>());
         EXPECT_DOUBLE_EQ(res.time->after.motion, j["program_time"]["after"].get<double>());
         EXPECT_EQ(res.kept_whole, j["program_time"]["kept_whole"].get<bool>());
-        EXPECT_LE(res.time->after.motion, res.time->before.motion) << "never slower than the input";
+        // Never slower than the input where its own modes keep it within R,
+        // else than the input held within R (the probing program's plain G64
+        // blends its plunge into the pass without bound: held, and written,
+        // with a stop there).
+        const double baseline = res.time->within_band ? res.time->within_band->motion : res.time->before.motion;
+        EXPECT_LE(res.time->after.motion, baseline) << "never slower than the input (within R)";
     }
 }
 
@@ -179,20 +184,20 @@ std::size_t arc_lines(const std::string& text) {
 }  // namespace
 
 // Given the default style for LinuxCNC, then a pass in a plane is drawn as
-// arcs where LinuxCNC runs them no slower than G1: the pocket finish at R =
-// 0.05 as arcs (LinuxCNC measured 22.116 s against 22.121 s all G1, in 102
-// motion lines against 906), the noisy contour at F24000 as G1 (2.217 s
+// arcs where LinuxCNC runs them no slower than G1: the engraving at R =
+// 0.05 as arcs (LinuxCNC measured 29.681 s against 30.287 s all G1, in 1 075
+// motion lines against 3 310), the noisy contour at F24000 as G1 (2.217 s
 // against 2.232 s as arcs).
 TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     const fs::path dir = test::scratch_dir("gcode-job-arcs");
     const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
 
-    const fs::path pocket = dir / "pocket.ngc";
-    const auto p = smooth::smooth_gcode_file(TPSMOOTH_SOURCE_DIR "/examples/programs/05_pocket_finish_2d.ngc",
-                                             pocket.string(), job);
-    EXPECT_GT(arc_lines(test::slurp(pocket)), 0u);
+    const fs::path engraving = dir / "engraving.ngc";
+    const auto p = smooth::smooth_gcode_file((test::corpus_dir / "lcnc-systems-g5.1-engrave.ngc").string(),
+                                             engraving.string(), job);
+    EXPECT_GT(arc_lines(test::slurp(engraving)), 100u);
     ASSERT_TRUE(p.time.has_value());
-    EXPECT_LT(p.time->motion_lines_after, p.time->motion_lines_before);
+    EXPECT_LT(p.time->after.motion, p.time->before.motion);
     EXPECT_TRUE(std::any_of(p.passes.begin(), p.passes.end(), [](const auto& o) { return o.draw_arcs; }));
 
     std::string fast = test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc");
@@ -206,9 +211,11 @@ TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
 }
 
 // Given a trochoidal program whose passes the model runs 0.1-0.2 % faster as
-// G1 than as arcs, then the default style writes many as arcs: the model
-// runs arcs slower against G1 than LinuxCNC does (measured: this output in
-// 152.427 s, all G1 152.436 s), in under half the input's lines.
+// G1 than as arcs, then the default style writes those as arcs: the model
+// runs arcs slower against G1 than LinuxCNC does (measured: all arcs
+// 152.424 s, all G1 152.436 s). Its passes that the feed sets the time of
+// are the shortest polylines in the band (this output on LinuxCNC: 152.403
+// s; 152.900 s as programmed), in fewer lines than the input.
 TEST(GcodeJob, DefaultStyleTakesArcsTheModelPutsWithinItsBiasOfG1) {
     const fs::path dir = test::scratch_dir("gcode-job-arcs-margin");
     const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
@@ -217,6 +224,34 @@ TEST(GcodeJob, DefaultStyleTakesArcsTheModelPutsWithinItsBiasOfG1) {
     ASSERT_TRUE(r.time.has_value());
     EXPECT_FALSE(r.kept_whole);
     EXPECT_LT(r.time->after.motion, r.time->before.motion);
-    EXPECT_LT(r.time->motion_lines_after, r.time->motion_lines_before / 2);
-    EXPECT_GT(arc_lines(test::slurp(out)), 500u);
+    EXPECT_LT(r.time->motion_lines_after, r.time->motion_lines_before);
+    EXPECT_GT(arc_lines(test::slurp(out)), 300u);
+}
+
+// Given a PCB isolation program at a modest feed (F600), whose time is its
+// length, then the default style writes its G1 passes as the shortest
+// polylines in the band and cuts the corners between them inside it:
+// measured on LinuxCNC, 19.94 s against 20.474 s as programmed and 20.030 s
+// for the fair peer (G64 P0.05 Q0.05), in a few per cent of the input's lines.
+TEST(GcodeJob, DefaultStyleWritesTheShortestPolylineWhereTheFeedSetsTheTime) {
+    const fs::path dir = test::scratch_dir("gcode-job-polyline");
+    smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
+    std::size_t polylines = 0, pulled = 0;
+    job.on_pass = [&](const io::Pass&, const smooth::PassOutcome& o) {
+        if (!o.polyline || o.unchanged || o.polyline->standby) return;
+        ++polylines;
+        if (o.polyline->points.front() != o.polyline->homes.front() || o.polyline->points.back() != o.polyline->homes.back())
+            ++pulled;
+    };
+    const fs::path out = dir / "d1mini.ngc";
+    const auto r =
+        smooth::smooth_gcode_file((test::corpus_dir / "pcb2gcode-d1mini-isolation.ngc").string(), out.string(), job);
+    ASSERT_TRUE(r.time.has_value());
+    EXPECT_FALSE(r.kept_whole);
+    EXPECT_LT(r.time->after.motion, r.time->before.motion * 0.98);
+    EXPECT_LT(r.time->motion_lines_after, r.time->motion_lines_before / 10);
+    EXPECT_GT(polylines, 20u);
+    EXPECT_GT(pulled, 20u);
+    EXPECT_EQ(arc_lines(test::slurp(out)), 0u);
+    for (const smooth::PassOutcome& o : r.passes) EXPECT_LE(o.deviation_programmed + o.allowance, 0.05 + 1e-12);
 }

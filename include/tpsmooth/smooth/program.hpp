@@ -85,6 +85,21 @@ struct PassOutcome {
     double time_programmed = 0.0;  // controller model's time of the pass as programmed, s (with `controller`)
     double time_written = 0.0;     // ... of what is written, s
     std::string note = {};        // why the tolerance was reduced or the pass kept
+    // Written as the shortest polyline in the band (result.path of degree 1):
+    // what its proof needs for its vertices to move again where it meets
+    // another such pass (pull_joint).
+    struct Polyline {
+        double band = 0.0;           // mm
+        std::vector<Vec3> points;    // its vertices before those on a line are dropped
+        std::vector<Vec3> homes;     // the programmed vertex each follows
+        std::vector<double> params;  // and that vertex's parameter on the pass
+        std::vector<double> merged;  // each segment's merge deviation, mm
+        // On a pass written otherwise (kept as programmed, or smoothed) that
+        // the polyline runs nearly as fast as: written as the polyline once a
+        // joint is pulled and it then runs no slower.
+        bool standby = false;
+    };
+    std::optional<Polyline> polyline = std::nullopt;
     // With ProgramOptions::metrics: the pass as programmed and as written (a
     // kept pass claims no change).
     analysis::PathMetrics before = {}, after = {};
@@ -166,6 +181,16 @@ private:
 // it; `pass` is not modified. Every way of smoothing a program runs its
 // passes through this function.
 PassOutcome smooth_pass(const io::Pass& pass, const ProgramOptions& options);
+
+// Where pass `a` ends and pass `b` begins at the same point, both written as
+// polylines in the band (PassOutcome::polyline) with nothing between
+// them, pulls both again as one polyline through that joint, its outer ends
+// fixed (the corner between two passes cut inside R, as LinuxCNC's widest
+// blend would), and measures both again. Taken (true) where the two then run
+// faster together on the controller model.
+// Axes constant over both passes stay.
+bool pull_joint(const io::Pass& pass_a, PassOutcome& a, const io::Pass& pass_b, PassOutcome& b,
+                const ProgramOptions& options);
 
 // Throws InvalidArgument naming `input` when R swallows every pass (a
 // tolerance in the wrong units), before anything is written. Needs the

@@ -287,6 +287,7 @@ private:
     int line_number_ = 0;
     bool any_text_ = false;
     bool ended_ = false;
+    bool copied_feed_ = false;  // the last motion was a feed move on a line copied as it was
 
     bool inch_ = false;
     bool incremental_ = false;

@@ -493,6 +493,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         ended_ = program_end;
         close_run();
         verbatim(text);
+        copied_feed_ = mode != mode_rapid && start_known && (end - start).norm() >= tol::same_point;
         return;
     }
     require_feed(column);
@@ -508,6 +509,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         } else {
             close_run();
             verbatim(text);
+            if (z_moves) copied_feed_ = true;  // a plunge
         }
         return;
     }

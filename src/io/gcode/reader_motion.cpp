@@ -289,6 +289,7 @@ void GcodeLineReader::Reader::settle_g10(const std::array<const Word*, 26>& w) {
 // A canned cycle, probe or spindle-synchronized move: copied as written,
 // the position it leaves followed where RS274NGC defines it.
 void GcodeLineReader::Reader::copied_motion(int mode, bool explicit_code, const std::array<const Word*, 26>& w) {
+    copied_feed_ = false;  // cycles, probes and threads end at rest
     const auto word = [&](char c) { return w[static_cast<std::size_t>(c - 'A')]; };
     copied(is_cycle(mode) ? "canned-cycle moves" : is_probe(mode) ? "probing moves (G38)" : "spindle-synchronized moves (G33, G76)");
     bool runtime = false;
@@ -329,6 +330,7 @@ void GcodeLineReader::Reader::copied_motion(int mode, bool explicit_code, const 
 }
 
 void GcodeLineReader::Reader::move(feed::Move m) {
+    if (m.kind == feed::MoveKind::rapid) copied_feed_ = false;  // rapids end at rest
     m.mode = path_mode_;
     const double p = std::max(blend_p_, 0.0);
     m.p = p * scale();
@@ -342,7 +344,6 @@ void GcodeLineReader::Reader::move(feed::Move m) {
 // What makes LinuxCNC's task wait for the motion queue to run empty
 // (measured on its planner: G4, M3 and M8 between G1 moves each add a stop).
 void GcodeLineReader::Reader::stop_events(const std::array<const Word*, 26>& w) {
-    if (!options_.on_move) return;
     bool stop = false;
     for (const Word& x : line_.words) {
         if (x.letter != 'M') continue;
@@ -350,6 +351,8 @@ void GcodeLineReader::Reader::stop_events(const std::array<const Word*, 26>& w) 
         stop = stop || c == 0 || c == 10 || c == 30 || c == 40 || c == 50 || c == 60 || c == 70 || c == 80 ||
                c == 90 || c == 600;
     }
+    if (stop || g_word(40)) copied_feed_ = false;  // the machine comes to rest there
+    if (!options_.on_move) return;
     if (g_word(40)) {
         const Word* p = w[static_cast<std::size_t>('P' - 'A')];
         feed::Move m = motion(feed::MoveKind::dwell, pos_, pos_);
@@ -412,6 +415,8 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         run_.state.path_mode = path_mode_;
         run_.state.blend_p = blend_p_;
         run_.state.blend_q = blend_q_;
+        run_.state.follows_copied_feed = copied_feed_;
+        copied_feed_ = false;  // what follows in the pass is the pass's own
         run_.first_line = first_line;
         run_.state.inch = inch_;
         run_.state.incremental = incremental_;
