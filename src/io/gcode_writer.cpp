@@ -475,13 +475,12 @@ void GcodeItemWriter::use_blend(double p, double q, const GcodeState& state) {
     path_mode_restore_ = path_mode_words(state);
 }
 
-void GcodeItemWriter::stop_before(const GcodeState& state, double blend) {
+void GcodeItemWriter::stop_before(const GcodeState& state) {
     // A parabolic blend takes the earlier move's tolerance: a copied feed
-    // move in a mode that blends wider than `blend` (plain G64: without
-    // bound) could carry the machine that far off the pass's first move.
-    if (!state.follows_copied_feed || state.path_mode != feed::PathMode::blend) return;
-    const double p = state.blend_p * (state.inch ? mm_per_inch : 1.0);
-    if (!(state.blend_p > 0) || p > blend) *out_ << "G4 P0\n";  // P0, like no P, has no bound
+    // move in plain G64 (or P0) blends into the pass's first move without
+    // bound (a plunge into an arc ran 0.144 mm off at R = 0.05).
+    if (state.follows_copied_feed && state.path_mode == feed::PathMode::blend && !(state.blend_p > 0))
+        *out_ << "G4 P0\n";
 }
 
 void GcodeItemWriter::restore_path_mode() {
@@ -571,7 +570,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         // the input: no break is needed between the two.
         if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
-            stop_before(pass.gcode, pass.source_blend->p);
+            stop_before(pass.gcode);
             use_blend(pass.source_blend->p, pass.source_blend->q, pass.gcode);
         } else {
             restore_path_mode();
@@ -594,10 +593,10 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
     PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
-        stop_before(state, pass.source_blend->p);
+        stop_before(state);
         use_blend(pass.source_blend->p, pass.source_blend->q, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
-        stop_before(state, options_.blend);
+        stop_before(state);
         use_blend(options_.blend, 0.0, state);
     } else {
         restore_path_mode();

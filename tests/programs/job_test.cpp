@@ -231,7 +231,7 @@ TEST(GcodeJob, DefaultStyleTakesArcsTheModelPutsWithinItsBiasOfG1) {
 // Given a PCB isolation program at a modest feed (F600), whose time is its
 // length, then the default style writes its G1 passes as the shortest
 // polylines in the band and cuts the corners between them inside it:
-// measured on LinuxCNC, 19.94 s against 20.474 s as programmed and 20.030 s
+// measured on LinuxCNC, 19.915 s against 20.474 s as programmed and 20.030 s
 // for the fair peer (G64 P0.05 Q0.05), in a few per cent of the input's lines.
 TEST(GcodeJob, DefaultStyleWritesTheShortestPolylineWhereTheFeedSetsTheTime) {
     const fs::path dir = test::scratch_dir("gcode-job-polyline");

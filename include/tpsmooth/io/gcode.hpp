@@ -89,9 +89,9 @@ private:
     void restore_path_mode();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
-    // `G4 P0` where the copied feed move before a pass could blend into it
-    // wider than `blend` (mm).
-    void stop_before(const GcodeState& state, double blend);
+    // `G4 P0` where the copied feed move before a pass would blend into it
+    // without bound (plain G64).
+    void stop_before(const GcodeState& state);
     std::unique_ptr<std::streambuf> crlf_buffer_;  // options.crlf: '\n' written as "\r\n"
     std::unique_ptr<std::ostream> crlf_stream_;
     std::ostream* out_;

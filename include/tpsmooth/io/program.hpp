@@ -26,7 +26,7 @@ struct GcodeState {
     bool feed_word_in_pass = false;  // the pass's first move carried an F word
     // The move before the pass moved at feed on a line copied as it was (a
     // plunge): LinuxCNC may blend it into the pass's first move as far as
-    // that line's own mode lets it.
+    // that line's own mode lets it (without bound in plain G64).
     bool follows_copied_feed = false;
     // Path-control mode in force (G64 P Q in program units; p, q < 0: not
     // given), restored after a rewritten pass that changes it.
