@@ -728,11 +728,12 @@ bool pull_joint(const io::Pass& pass_a, PassOutcome& a, const io::Pass& pass_b, 
         fixed[k] = std::all_of(homes.begin(), homes.end(), [&](const Vec3& p) { return p[k] == homes.front()[k]; });
     std::vector<double> reach(n, 0.0);
     for (std::size_t j = 1; j + 1 < n; ++j)
-        reach[j] = std::max(0.0, std::min(band[j - 1] - merged[j - 1], band[j] - merged[j]) * (1.0 - 1e-12));
+        reach[j] = detail::vertex_reach(band[j - 1], merged[j - 1], band[j], merged[j]);
     if (!detail::pull_vertices(chain, homes, reach, fixed, std::min(la->band, lb->band))) return false;
     // Each pass as its part of the chain; taken only where the two run
     // faster than they did.
     const io::WriteOptions w = write_options(options);
+    // With the moves it is written as.
     const auto rebuilt = [&](const io::Pass& pass, const PassOutcome& o, std::size_t first) {
         PassOutcome r = o;
         PassOutcome::Polyline& l = *r.polyline;
@@ -746,23 +747,22 @@ bool pull_joint(const io::Pass& pass_a, PassOutcome& a, const io::Pass& pass_b, 
             r.allowance = 0.5 * chord_of(options) + options.blend + pass.programmed_error;
             r.tolerance_used = l.band;
         }
-        if (options.controller)
-            r.time_written = feed::linuxcnc_time(io::written_moves(r.result.path, pass, w), *options.controller).motion;
+        std::vector<feed::Move> moves = io::written_moves(r.result.path, pass, w);
+        if (options.controller) r.time_written = feed::linuxcnc_time(moves, *options.controller).motion;
         if (options.metrics) {
             r.after = analysis::measure(r.result.path, *options.metrics);
             if (options.controller) r.after = with_time(r.after, r.time_written);
         }
-        return r;
+        return std::pair{std::move(r), std::move(moves)};
     };
-    PassOutcome new_a = rebuilt(pass_a, a, 0);
-    PassOutcome new_b = rebuilt(pass_b, b, joint);
+    auto [new_a, moves_a] = rebuilt(pass_a, a, 0);
+    auto [new_b, moves_b] = rebuilt(pass_b, b, joint);
     // Each pass alone starts and ends at rest: the two are timed as one run,
     // through the joint, as written before and after.
     if (options.controller) {
-        const auto run_of = [&](const io::Pass& pass, const PassOutcome& o) { return written_run(pass, o, options); };
-        std::vector<feed::Move> before = run_of(pass_a, a), after = run_of(pass_a, new_a);
-        for (feed::Move& m : run_of(pass_b, b)) before.push_back(std::move(m));
-        for (feed::Move& m : run_of(pass_b, new_b)) after.push_back(std::move(m));
+        std::vector<feed::Move> before = written_run(pass_a, a, options), after = std::move(moves_a);
+        for (feed::Move& m : written_run(pass_b, b, options)) before.push_back(std::move(m));
+        for (feed::Move& m : moves_b) after.push_back(std::move(m));
         const feed::Machine& machine = *options.controller;
         if (!(feed::linuxcnc_time(after, machine).motion < feed::linuxcnc_time(before, machine).motion * faster)) return false;
     }

@@ -173,11 +173,8 @@ TautPolyline taut_polyline(std::span<const Vec3> program, double band, double me
     homes.reserve(n);
     for (const std::size_t k : m.kept) homes.push_back(program[k]);
     out.points = homes;
-    // What each vertex may move: the band less the larger merge deviation of
-    // its segments, a hair inside so that rounding of the move stays inside.
     std::vector<double> reach(n, 0.0);
-    for (std::size_t j = 1; j + 1 < n; ++j)
-        reach[j] = std::max(0.0, (band - std::max(m.deviation[j - 1], m.deviation[j])) * (1.0 - 1e-12));
+    for (std::size_t j = 1; j + 1 < n; ++j) reach[j] = vertex_reach(band, m.deviation[j - 1], band, m.deviation[j]);
     std::array<bool, 3> constant{};
     for (int a = 0; a < 3; ++a)
         constant[a] = std::all_of(program.begin(), program.end(), [&](const Vec3& p) { return p[a] == program.front()[a]; });

@@ -23,6 +23,7 @@
 // the program, both ways: the bound returned, computed from the final
 // vertices.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <span>
@@ -38,6 +39,13 @@ struct TautPolyline {
     std::vector<double> merged;     // each segment's merge deviation d, mm
     double deviation = 0.0;         // proven bound of the distance between it and the program, both ways, mm
 };
+
+// How far a vertex between two segments may move: what the band of each
+// leaves beside its merge deviation, the smaller, a hair inside so that
+// rounding of the move stays inside.
+inline double vertex_reach(double band_before, double merged_before, double band_after, double merged_after) {
+    return std::max(0.0, std::min(band_before - merged_before, band_after - merged_after) * (1.0 - 1e-12));
+}
 
 // Pulls the inner vertices of `q` (the ends stay): each to the point within
 // reach[j] of homes[j] nearest the segment between its neighbours, over and
