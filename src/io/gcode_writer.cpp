@@ -356,7 +356,7 @@ void write_items(std::ostream& out, const Program& program, const WriteOptions& 
     for (std::size_t k = 0; k < program.items.size(); ++k) {
         const auto& item = program.items[k];
         if (const auto* v = std::get_if<VerbatimLine>(&item)) {
-            writer.verbatim(v->text);
+            writer.verbatim(v->text, v->role);
             continue;
         }
         if (const auto* e = std::get_if<ExpansionBegin>(&item)) {
@@ -526,8 +526,35 @@ std::string GcodeItemWriter::settle(bool modal_needed) {
     return word;
 }
 
-void GcodeItemWriter::verbatim(const std::string& text) {
-    restore_path_mode();
+void GcodeItemWriter::verbatim(const std::string& text, CopiedRole role) {
+    if (role == CopiedRole::feed_move) {
+        flush_lead();
+        lead_.push_back(text);
+        return;
+    }
+    if (role == CopiedRole::inert && !lead_.empty()) {
+        lead_.push_back(text);
+        return;
+    }
+    flush_lead();
+    // Lines that move nothing keep the wrap of the pass before in force, for
+    // a feed move leading out of it after them.
+    const bool keep = role == CopiedRole::inert && lead_out_;
+    if (!keep) lead_out_.reset();
+    copy_line(text, keep, std::nullopt, lead_out_state_);
+}
+
+void GcodeItemWriter::flush_lead() {
+    if (lead_.empty()) return;
+    const std::vector<std::string> lines = std::exchange(lead_, {});
+    const std::optional<feed::BlendTolerance> out = std::exchange(lead_out_, std::nullopt);
+    for (std::size_t k = 0; k < lines.size(); ++k)
+        copy_line(lines[k], out.has_value(), k == 0 && out ? out : std::nullopt, lead_out_state_);
+}
+
+void GcodeItemWriter::copy_line(const std::string& text, bool keep_mode,
+                                const std::optional<feed::BlendTolerance>& blend, const GcodeState& state) {
+    if (!keep_mode && !blend) restore_path_mode();
     if (after_pass_) {
         try {
             after_pass_ = detail::is_absorbed(detail::lex_line(text, "", 0));
@@ -535,24 +562,65 @@ void GcodeItemWriter::verbatim(const std::string& text) {
             after_pass_ = false;  // not G-code we read: it would not read back as part of a pass
         }
     }
+    // Canon merges none of a copied move with the pass beside it (Q0).
+    const auto put = [&](const std::string& line) {
+        if (blend) use_blend(blend->p, 0.0, state);
+        *out_ << line << '\n';
+    };
     if (restore_) {
         const std::optional<bool> needed = relies_on_modal_motion(text);
-        if (!needed) {
+        if (!needed && !blend) {
             held_.push_back(text);
             return;
         }
-        if (const std::string word = settle(*needed); !word.empty()) {
-            *out_ << with_motion_word(text, word) << '\n';
+        if (const std::string word = settle(needed.value_or(false)); !word.empty()) {
+            put(with_motion_word(text, word));
             return;
         }
     }
-    *out_ << text << '\n';
+    put(text);
 }
+
+namespace {
+
+// The wrap a pass is written in: G64 P Q around its moves, if any.
+std::optional<feed::BlendTolerance> wrap_of(const Pass& pass, bool copy, const WriteOptions& options) {
+    if (copy || pass.write_source) return pass.source_blend;
+    if (options.blend > 0.0) return feed::BlendTolerance{options.blend, 0.0};
+    return std::nullopt;
+}
+
+// The tolerance the program's own mode blends a joint with, mm: none in
+// G61 and G61.1, no bound in plain G64 (or P0).
+double own_tolerance(const GcodeState& state) {
+    if (state.path_mode != feed::PathMode::blend) return 0.0;
+    if (!(state.blend_p > 0.0)) return std::numeric_limits<double>::infinity();
+    return state.blend_p * (state.inch ? mm_per_inch : 1.0);
+}
+
+}  // namespace
 
 void GcodeItemWriter::pass(const Pass& pass) {
     // A pass the next line's modal motion relies on keeps its own lines.
     const bool copy = (pass.write_source || pass.keep_reason) && !pass.source_lines.empty();
     if (!(copy && !pass.source_blend)) expansion_rewritten_ = true;
+    // The feed move leading into a wrapped pass runs in its wrap: the joint
+    // is blended within both moves' tolerances, and a parabolic blend by the
+    // first move's alone (a plunge in plain G64 ran 0.144 mm off into an arc).
+    const std::optional<feed::BlendTolerance> wrap = wrap_of(pass, copy, options_);
+    const bool lead_in_wrap = wrap && pass.gcode.follows_copied_feed && !lead_.empty();
+    if (lead_in_wrap) {
+        const std::vector<std::string> lines = std::exchange(lead_, {});
+        for (std::size_t k = 0; k < lines.size(); ++k)
+            copy_line(lines[k], true, k == 0 ? wrap : std::nullopt, pass.gcode);
+    } else {
+        flush_lead();
+    }
+    // A feed move leading out of the pass runs in its wrap where that is wider.
+    const auto lead_out = [&] {
+        lead_out_.reset();
+        if (wrap && wrap->p > own_tolerance(pass.gcode)) lead_out_ = wrap, lead_out_state_ = pass.gcode;
+    };
     if (pass.lead_in && !pass.lead_in->empty() && !copy) verbatim(*pass.lead_in);
     if (copy) {
         // Its own lines may move by the modal motion the pass before changed.
@@ -570,7 +638,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         // the input: no break is needed between the two.
         if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
         if (pass.source_blend) {
-            stop_before(pass.gcode);
+            if (!lead_in_wrap) stop_before(pass.gcode);
             use_blend(pass.source_blend->p, pass.source_blend->q, pass.gcode);
         } else {
             restore_path_mode();
@@ -579,6 +647,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
             *out_ << (k == relying && !word.empty() ? with_motion_word(pass.source_lines[k], word) : pass.source_lines[k])
                   << '\n';
         after_pass_ = after_copy_ = true;
+        lead_out();
         return;
     }
     settle(false);
@@ -593,10 +662,10 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
     PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
-        stop_before(state);
+        if (!lead_in_wrap) stop_before(state);
         use_blend(pass.source_blend->p, pass.source_blend->q, state);
     } else if (options_.blend > 0.0 && !pass.write_source) {
-        stop_before(state);
+        if (!lead_in_wrap) stop_before(state);
         use_blend(options_.blend, 0.0, state);
     } else {
         restore_path_mode();
@@ -623,10 +692,13 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (after != mode && (after == 0 || after == 10 || after == 20 || after == 30 || after == 50 || after == 51))
         restore_ = after;
     after_pass_ = true;
+    lead_out();
 }
 
 void GcodeItemWriter::expansion_begin(const ExpansionBegin& begin) {
     if (expansion_) expansion_end();
+    flush_lead();
+    lead_out_.reset();
     settle(true);
     restore_path_mode();
     after_pass_ = false;
@@ -639,6 +711,8 @@ void GcodeItemWriter::expansion_begin(const ExpansionBegin& begin) {
 
 void GcodeItemWriter::expansion_end() {
     if (!expansion_) return;
+    flush_lead();
+    lead_out_.reset();
     settle(true);
     restore_path_mode();
     out_ = real_out_;
@@ -655,6 +729,7 @@ void GcodeItemWriter::expansion_end() {
 }
 
 void GcodeItemWriter::finish() {
+    flush_lead();
     settle(false);
     restore_path_mode();
     if (expansion_) expansion_end();

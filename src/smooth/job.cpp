@@ -131,7 +131,7 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
     };
     const auto smooth_item = [&](io::GcodeItem&& item) {
         if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
-            pipeline.submit({}, [&, text = std::move(v->text)] { write_waiting(), writer.verbatim(text); });
+            pipeline.submit({}, [&, text = std::move(v->text), role = v->role] { write_waiting(), writer.verbatim(text, role); });
             return;
         }
         if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
@@ -220,7 +220,7 @@ std::vector<std::string> kept_within_band(const std::string& input, const GcodeJ
         for (std::size_t k = 0; k < variants.size(); ++k) {
             io::GcodeItemWriter& writer = writers[k];
             if (auto* v = std::get_if<io::VerbatimLine>(&item)) {
-                writer.verbatim(v->text);
+                writer.verbatim(v->text, v->role);
             } else if (auto* e = std::get_if<io::ExpansionBegin>(&item)) {
                 writer.expansion_begin(*e);
             } else if (std::holds_alternative<io::ExpansionEnd>(item)) {

@@ -34,7 +34,7 @@ std::string stream_round_trip(const std::string& text, std::size_t chunk, Progra
         in, "t.ngc", {},
         [&](GcodeItem&& item) {
             if (auto* v = std::get_if<VerbatimLine>(&item)) {
-                writer.verbatim(v->text);
+                writer.verbatim(v->text, v->role);
                 program.items.emplace_back(*v);
             } else {
                 const Pass& p = std::get<Pass>(item);

@@ -514,6 +514,82 @@ TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     EXPECT_EQ(write(read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nG0 Z5\nM2\n")).find("\nG1\n"), std::string::npos);
 }
 
+// The moves of a program as the reader gives them to the controller model,
+// with the path-control mode each runs in.
+std::vector<tpsmooth::feed::Move> moves_of(const std::string& text) {
+    std::vector<tpsmooth::feed::Move> moves;
+    ReadOptions o;
+    o.on_move = [&moves](const tpsmooth::feed::Move& m) { moves.push_back(m); };
+    read(text, o);
+    return moves;
+}
+
+// The first move read whose end is `at`.
+tpsmooth::feed::Move move_ending_at(const std::vector<tpsmooth::feed::Move>& moves, const Vec3& at) {
+    for (const auto& m : moves)
+        if ((m.end - at).norm() < 1e-9 && m.kind == tpsmooth::feed::MoveKind::line) return m;
+    ADD_FAILURE() << "no line ends at " << at.transpose();
+    return {};
+}
+
+TEST(GcodeWriter, FeedMovesBesideAWrappedPassRunInItsWrap) {
+    // Given a plunge, a comment and a zero-length move with a feed before a
+    // pass, and a retract after it, in plain G64 (no bound), the pass
+    // rewritten in G64 P0.005 Q0.
+    const std::string program = "G21 G90\nG64\nG0 X0 Y0 Z5\nG1 Z-1 F300\n(cut)\nG1 X0 Y0 F1200\nG1 X10 Y0\nX20 Y1\n"
+                                "X30 Y0\nG1 Z5\nG0 Z10\nM2\n";
+    const WriteOptions wrap{.gcode_style = GcodeStyle::g1, .chord = 0.001, .blend = 0.005};
+    const std::string out = write(read(program), wrap);
+    // Then the plunge is read back in the pass's wrap (a parabolic blend into
+    // the pass takes the plunge's tolerance), with no stop before the pass;
+    // the retract, whose own mode has no bound, stays in it.
+    const auto moves = moves_of(out);
+    const auto plunge = move_ending_at(moves, Vec3(0, 0, -1));
+    EXPECT_EQ(plunge.mode, tpsmooth::feed::PathMode::blend);
+    EXPECT_DOUBLE_EQ(plunge.p, 0.005) << out;
+    EXPECT_DOUBLE_EQ(plunge.q, 0.0) << out;
+    EXPECT_DOUBLE_EQ(move_ending_at(moves, Vec3(30, 0, -1)).p, 0.005) << out;
+    EXPECT_DOUBLE_EQ(move_ending_at(moves, Vec3(30, 0, 5)).p, 0.0) << out;
+    EXPECT_EQ(out.find("G4"), std::string::npos) << out;
+    EXPECT_NE(out.find("G64 P0.005 Q0\nG1 Z-1 F300\n(cut)\nG1 X0 Y0 F1200\n"), std::string::npos) << out;
+
+    // Where the program's own mode is narrower than the wrap, the retract runs
+    // in the wrap too and the own mode comes back after it.
+    std::string narrow = program;
+    narrow.replace(narrow.find("G64\n"), 4, "G64 P0.001\n");
+    const std::string out_narrow = write(read(narrow), wrap);
+    const auto narrow_moves = moves_of(out_narrow);
+    EXPECT_DOUBLE_EQ(move_ending_at(narrow_moves, Vec3(30, 0, 5)).p, 0.005) << out_narrow;
+    EXPECT_NE(out_narrow.find("G1 Z5\nG64 P0.001\nG0 Z10\n"), std::string::npos) << out_narrow;
+
+    // A plunge that sets more than motion (S1000) is not moved into the wrap:
+    // the stop before the pass stays.
+    std::string spindle = program;
+    spindle.replace(spindle.find("G1 Z-1 F300"), 11, "G1 Z-1 F300 S1000");
+    const std::string out_spindle = write(read(spindle), wrap);
+    EXPECT_DOUBLE_EQ(move_ending_at(moves_of(out_spindle), Vec3(0, 0, -1)).p, 0.0) << out_spindle;
+    EXPECT_NE(out_spindle.find("G4 P0\n"), std::string::npos) << out_spindle;
+}
+
+TEST(GcodeWriter, APlungeIntoAPassKeptInGPQRunsInItsPWithoutMerging) {
+    // Given a pass copied as programmed in G64 P0.04 Q0.02.
+    Program p = read("G21 G90\nG64 P0.01\nG0 X0 Y0 Z5\nG1 Z-1 F300\nG1 X10 Y0 F1200\nX20 Y1\nX30 Y0\nG0 Z10\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    p.passes[0].write_source = true;
+    p.passes[0].source_blend = tpsmooth::feed::BlendTolerance{0.04, 0.02};
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g1});
+    // Then the plunge runs in P0.04 Q0 (canon merges none of it into the
+    // pass), the pass in P0.04 Q0.02.
+    const auto moves = moves_of(out);
+    const auto plunge = move_ending_at(moves, Vec3(0, 0, -1));
+    EXPECT_DOUBLE_EQ(plunge.p, 0.04) << out;
+    EXPECT_DOUBLE_EQ(plunge.q, 0.0) << out;
+    const auto first = move_ending_at(moves, Vec3(10, 0, -1));
+    EXPECT_DOUBLE_EQ(first.p, 0.04) << out;
+    EXPECT_DOUBLE_EQ(first.q, 0.02) << out;
+    EXPECT_NE(out.find("G64 P0.04 Q0\nG1 Z-1 F300\nG64 P0.04 Q0.02\nG1 X10 Y0 F1200\n"), std::string::npos) << out;
+}
+
 TEST(GcodeWriter, RestoresModalG1ForAFollowingPassCopiedAsItWas) {
     // Given two passes meeting at a corner, the second copied as programmed:
     // its first line moves by the modal G1.

@@ -132,8 +132,8 @@ TEST(GcodeJob, WritesWhatTheCommandWrites) {
         EXPECT_EQ(res.kept_whole, j["program_time"]["kept_whole"].get<bool>());
         // Never slower than the input where its own modes keep it within R,
         // else than the input held within R (the probing program's plain G64
-        // blends its plunge into the pass without bound: held, and written,
-        // with a stop there).
+        // blends its plunge into the pass without bound: held, and written
+        // with the plunge in the pass's wrap).
         const double baseline = res.time->within_band ? res.time->within_band->motion : res.time->before.motion;
         EXPECT_LE(res.time->after.motion, baseline) << "never slower than the input (within R)";
     }

@@ -225,7 +225,7 @@ TEST(CornerRounder, RoundsTheCornersBetweenG1PassesAndNothingElse) {
     io::GcodeItemWriter writer(out, {});
     for (auto& item : items) {
         if (auto* p = std::get_if<io::Pass>(&item)) writer.pass(*p);
-        else if (auto* l = std::get_if<io::VerbatimLine>(&item)) writer.verbatim(l->text);
+        else if (auto* l = std::get_if<io::VerbatimLine>(&item)) writer.verbatim(l->text, l->role);
     }
     writer.finish();
     const io::Program back = io::read_gcode(out.str(), "back.ngc");

@@ -74,7 +74,7 @@ void write_gcode(std::ostream& out, const Program& program, const WriteOptions& 
 class GcodeItemWriter {
 public:
     GcodeItemWriter(std::ostream& out, const WriteOptions& options);
-    void verbatim(const std::string& text);
+    void verbatim(const std::string& text, CopiedRole role = CopiedRole::other);
     void pass(const Pass& pass);
     // What control flow runs: its source copied, or, when a pass inside it
     // is rewritten, the lines as they run (each value computed).
@@ -87,10 +87,17 @@ private:
     // Writes the held lines; returns the motion word the next line needs written into it (G2, G3, G5, G5.1), if any.
     std::string settle(bool modal_needed);
     void restore_path_mode();
+    // A copied line written: after the program's own mode is restored
+    // unless `keep_mode`; `blend` (G64 P p Q0) written right before it.
+    void copy_line(const std::string& text, bool keep_mode, const std::optional<feed::BlendTolerance>& blend,
+                   const GcodeState& state);
+    // The held lead written as copied lines (in the wrap of the pass before,
+    // where that leads out of it wider than the program's own mode).
+    void flush_lead();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
-    // `G4 P0` where the copied feed move before a pass would blend into it
-    // without bound (plain G64).
+    // `G4 P0` where the copied feed move before a pass, not run in its wrap,
+    // would blend into it without bound (plain G64).
     void stop_before(const GcodeState& state);
     std::unique_ptr<std::streambuf> crlf_buffer_;  // options.crlf: '\n' written as "\r\n"
     std::unique_ptr<std::ostream> crlf_stream_;
@@ -106,6 +113,13 @@ private:
     bool after_copy_ = false;         // the last pass was written as its own lines
     std::optional<std::string> path_mode_set_;      // the G64 P Q0 written for the passes, in force
     std::optional<std::string> path_mode_restore_;  // the program's own mode, to write back
+    // A copied feed move and the inert lines after it, held until the next
+    // item tells whether a pass runs it in its wrap.
+    std::vector<std::string> lead_;
+    // The wrap of the pass just written, where wider than the program's own
+    // mode, with the pass's state: a feed move leading out of it runs in it.
+    std::optional<feed::BlendTolerance> lead_out_;
+    GcodeState lead_out_state_;
 };
 
 }  // namespace tpsmooth::io

@@ -91,10 +91,20 @@ struct Pass {
     bool cut_short = false;
 };
 
+// What a copied line is to a rewritten pass beside it: the writer runs a
+// straight feed move that leads into or out of a pass in the pass's G64 P Q
+// (LinuxCNC blends a joint by the tolerances of the moves on both sides).
+enum class CopiedRole {
+    other,
+    feed_move,  // a straight feed move along Z copied as written: a plunge, a retract
+    inert,      // moves nothing and sets nothing: a comment, a zero-length move
+};
+
 // A line outside the passes (header, comments, tool changes, rapids, ...),
 // copied through unchanged.
 struct VerbatimLine {
     std::string text;
+    CopiedRole role = CopiedRole::other;
 };
 
 // Lines run by O-word control flow (a subroutine call, a loop, a branch):

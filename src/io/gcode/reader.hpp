@@ -224,7 +224,9 @@ private:
             emit_(GcodeItem{std::forward<Item>(item)});
         }
     }
-    void verbatim(std::string_view text) { out(VerbatimLine{std::string(text)}); }
+    void verbatim(std::string_view text, CopiedRole role = CopiedRole::other) {
+        out(VerbatimLine{std::string(text), role});
+    }
     // A line as the program runs it: lexed with the parameters, its settings
     // applied; `expanded`: run by control flow, written with its values.
     void run_line(std::string_view text, bool expanded);
@@ -258,7 +260,7 @@ private:
             pending_.emplace_back(text);
             pending_inner_.push_back(inner);
         } else {
-            verbatim(text);
+            verbatim(text, CopiedRole::inert);
         }
     }
     // `cut`: the run ends inside the line being read (a corner within it).

@@ -313,6 +313,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
     }
     if (!line.assignments.empty()) pure = false;
+    const bool only_motion_words = pure;  // motion, axes, F and N: nothing else set on the line
     const bool feed_word = word('F') != nullptr;
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
     // The words of a pass's first line that the pass does not take (M8 on
@@ -508,7 +509,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             hold(text);  // zero-length move
         } else {
             close_run();
-            verbatim(text);
+            verbatim(text, !only_motion_words ? CopiedRole::other : z_moves ? CopiedRole::feed_move : CopiedRole::inert);
             if (z_moves) copied_feed_ = true;  // a plunge
         }
         return;

@@ -75,7 +75,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         out(std::move(pass));
     }
     run_ = Run{};
-    for (const std::string& line : pending_) verbatim(line);
+    for (const std::string& line : pending_) verbatim(line, CopiedRole::inert);
     pending_.clear();
     pending_inner_.clear();
 }
