@@ -660,6 +660,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.write_source && exact.gcode_style != GcodeStyle::g5_2) exact.gcode_style = GcodeStyle::g5;
     WriteOptions drawn = options_;
     if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
+    if (pass.draw_chord) drawn.chord = *pass.draw_chord;
     PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
     if (pass.write_source && pass.source_blend) {
         if (!lead_in_wrap) stop_before(state);

@@ -120,6 +120,7 @@ std::vector<PassOutcome> stream_passes(const std::string& input, std::ostream& o
         pass.path = o.result.path;
         pass.write_source = o.copy_source;
         pass.draw_arcs = o.draw_arcs;
+        pass.draw_chord = o.draw_chord;
         pass.source_blend = o.source_blend;
         writer.pass(pass);
         // Written: only its figures are kept (a two-point placeholder path).

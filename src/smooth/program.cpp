@@ -464,6 +464,12 @@ constexpr double taut_merge_shares[] = {0.1, 0.3};
 // by for pull_joint (a pulled corner between passes is worth more).
 constexpr double standby_margin = 1.02;
 constexpr const char* taut_note = "the shortest polyline found within the band: faster on LinuxCNC than the smoothed spline";
+// Chords tried, as multiples of the output's, for a pass every drawing of
+// which is over its moves programmed; the chord and the blend take at most
+// this share of R.
+constexpr double coarse_chord_factors[] = {2.0, 4.0};
+constexpr double coarse_chord_share = 0.5;
+constexpr const char* coarse_note = "drawn within a coarser chord: no more moves than programmed";
 
 // Drawn vertices on one line within this of each other are one move; the
 // bound counts it.
@@ -546,7 +552,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         double g1 = never, arcs = never;
         std::size_t g1_moves = 0, arcs_moves = 0;
     };
-    const auto drawn = [&](const BSpline& path) {
+    const auto drawn = [&](const BSpline& path, const io::WriteOptions& w) {
         const std::vector<feed::Move> g1 = io::written_moves(path, pass, w);
         Drawn d{feed::linuxcnc_time(g1, machine).motion, never, g1.size()};
         if (options.style != io::GcodeStyle::automatic || path.degree() == 1) return d;
@@ -567,8 +573,18 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         std::size_t moves = 0;
         const char* why = paper_note;  // with alt: why it was taken
     };
-    const Drawn own = drawn(o.result.path);
-    Best by_g1{std::nullopt, own.g1, own.g1_moves}, by_arcs{std::nullopt, own.arcs, own.arcs_moves};
+    // The default style writes no G1 pass in more moves than it has as
+    // programmed: a controller with a short look-ahead runs fewer moves
+    // better, and a dense program stays no denser. (An arc may become lines:
+    // LinuxCNC runs a line at twice an arc's tangential acceleration.)
+    const bool budgeted = options.style == io::GcodeStyle::automatic &&
+                          std::all_of(pass.moves.begin(), pass.moves.end(),
+                                      [](const feed::Move& m) { return m.kind == feed::MoveKind::line; });
+    const auto over_budget = [&](std::size_t moves) { return budgeted && moves > pass.moves.size(); };
+    const auto budget_time = [&](double time, std::size_t moves) { return over_budget(moves) ? never : time; };
+    const Drawn own = drawn(o.result.path, w);
+    Best by_g1{std::nullopt, budget_time(own.g1, own.g1_moves), own.g1_moves},
+        by_arcs{std::nullopt, budget_time(own.arcs, own.arcs_moves), own.arcs_moves};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
     if (options.method == Method::optimal && pass.path.is_planar()) {
@@ -580,24 +596,50 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             if (alt.unchanged) continue;
             Drawn d{};
             try {
-                d = drawn(alt.result.path);
+                d = drawn(alt.result.path, w);
             } catch (const Error&) {
                 continue;  // not drawn in the output's style within the chord: not a candidate
             }
-            if (d.g1 < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves};
-            if (d.arcs < by_arcs.time) by_arcs = {std::move(alt), d.arcs, d.arcs_moves};
+            if (budget_time(d.g1, d.g1_moves) < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves};
+            if (budget_time(d.arcs, d.arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d.arcs, d.arcs_moves};
+        }
+    }
+    // Every drawing over the moves programmed: the smoothing again within a
+    // coarser chord (less of R for the smoother, fewer moves drawn).
+    const bool all_over = budgeted && by_g1.time == never && by_arcs.time == never;
+    if (all_over) {
+        for (const double factor : coarse_chord_factors) {
+            ProgramOptions coarse = options;
+            coarse.chord = chord_of(options) * factor;
+            if (coarse.chord + options.blend > coarse_chord_share * options.smooth.tolerance) break;
+            PassOutcome alt = smooth_in_band(pass, coarse);
+            if (alt.unchanged) continue;
+            io::WriteOptions wc = w;
+            wc.chord = coarse.chord;
+            Drawn d{};
+            try {
+                d = drawn(alt.result.path, wc);
+            } catch (const Error&) {
+                continue;
+            }
+            alt.draw_chord = coarse.chord;
+            if (budget_time(d.g1, d.g1_moves) < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves, coarse_note};
+            if (budget_time(d.arcs, d.arcs_moves) < by_arcs.time)
+                by_arcs = {std::move(alt), d.arcs, d.arcs_moves, coarse_note};
         }
     }
     // Where the feed sets the time, the shortest path in the band is the
     // fastest: a G1 candidate of its own, in fewer moves than any drawing.
-    // Kept, the fastest of them stands by for pull_joint.
+    // Kept, the fastest of them stands by for pull_joint. Elsewhere it is
+    // one more drawing within the moves programmed where every other is over.
     Best taut{std::nullopt, never};
-    if ((options.style == io::GcodeStyle::automatic || options.style == io::GcodeStyle::g1) &&
-        feed_sets_time(pass, machine, k.time_programmed)) {
+    const bool polyline_style = options.style == io::GcodeStyle::automatic || options.style == io::GcodeStyle::g1;
+    const bool feed_bound = feed_sets_time(pass, machine, k.time_programmed);
+    if (polyline_style && (feed_bound || all_over)) {
         for (const double share : taut_merge_shares) {
             std::optional<PassOutcome> alt = taut_outcome(pass, options, o, share);
             if (!alt) continue;
-            const Drawn d = drawn(alt->result.path);
+            const Drawn d = drawn(alt->result.path, w);
             // The program's own polyline is no rewrite of its own, only a stand-by.
             const bool as_programmed = alt->polyline->points == alt->polyline->homes &&
                                        alt->polyline->points.size() == pass.programmed->size();
@@ -621,6 +663,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         o.allowance = alt.allowance;
         o.tolerance_used = alt.tolerance_used;
         o.polyline = std::move(alt.polyline);
+        o.draw_chord = alt.draw_chord;
         o.note = alt.note.empty() ? best.why : alt.note + "; " + best.why;
     }
     const double smoothed = best.time;
@@ -649,6 +692,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.polyline.reset();
     stand_by(false);
     o.draw_arcs = false;
+    o.draw_chord.reset();
     o.unchanged = true;
     o.copy_source = true;
     o.deviation_programmed = 0.0;
@@ -695,6 +739,7 @@ std::vector<feed::Move> written_run(const io::Pass& pass, const PassOutcome& o, 
     }
     io::WriteOptions w = write_options(options);
     if (o.draw_arcs) w.gcode_style = io::GcodeStyle::arcs;
+    if (o.draw_chord) w.chord = *o.draw_chord;
     return io::written_moves(o.result.path, pass, w);
 }
 
@@ -742,6 +787,7 @@ bool pull_joint(const io::Pass& pass_a, PassOutcome& a, const io::Pass& pass_b, 
         if (l.standby) {  // written now as the polyline, not as programmed or smoothed
             l.standby = false;
             r.unchanged = r.copy_source = r.draw_arcs = false;
+            r.draw_chord.reset();
             r.source_blend.reset();
             r.note.clear();
             r.allowance = 0.5 * chord_of(options) + options.blend + pass.programmed_error;
@@ -806,6 +852,7 @@ std::vector<PassOutcome> smooth_program(io::Program& program, const ProgramOptio
         program.passes[i].path = slots[i]->result.path;
         program.passes[i].write_source = slots[i]->copy_source;
         program.passes[i].draw_arcs = slots[i]->draw_arcs;
+        program.passes[i].draw_chord = slots[i]->draw_chord;
         program.passes[i].source_blend = slots[i]->source_blend;
         outcomes.push_back(std::move(*slots[i]));
     }

@@ -255,3 +255,30 @@ TEST(GcodeJob, DefaultStyleWritesTheShortestPolylineWhereTheFeedSetsTheTime) {
     EXPECT_EQ(arc_lines(test::slurp(out)), 0u);
     for (const smooth::PassOutcome& o : r.passes) EXPECT_LE(o.deviation_programmed + o.allowance, 0.05 + 1e-12);
 }
+
+// Given a dense 3-D ballnose program of G1 moves (LinuxCNC's 3d_chips), then
+// the default style writes no G1 pass in more moves than it has as
+// programmed (smoothed drawings within the chord took 1.49 times the input's
+// motion lines), and the program still runs faster than as programmed within R.
+TEST(GcodeJob, DefaultStyleWritesNoG1PassInMoreMovesThanProgrammed) {
+    const fs::path dir = test::scratch_dir("gcode-job-line-budget");
+    smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
+    std::size_t rewritten = 0, over = 0;
+    job.on_pass = [&](const io::Pass& pass, const smooth::PassOutcome& o) {
+        const bool lines = std::all_of(pass.moves.begin(), pass.moves.end(),
+                                       [](const feed::Move& m) { return m.kind == feed::MoveKind::line; });
+        if (o.unchanged || !lines) return;
+        ++rewritten;
+        io::WriteOptions w = job.write;
+        if (o.draw_arcs) w.gcode_style = io::GcodeStyle::arcs;
+        if (io::written_moves(o.result.path, pass, w).size() > pass.moves.size()) ++over;
+    };
+    const fs::path out = dir / "chips.ngc";
+    const auto r = smooth::smooth_gcode_file((test::corpus_dir / "lcnc-3d-chips-ballnose.ngc").string(), out.string(), job);
+    ASSERT_TRUE(r.time.has_value());
+    EXPECT_GT(rewritten, 10u);
+    EXPECT_EQ(over, 0u);
+    EXPECT_LE(r.time->motion_lines_after, r.time->motion_lines_before);
+    ASSERT_TRUE(r.time->within_band.has_value());  // its own G64 P0.1 blends beyond R
+    EXPECT_LT(r.time->after.motion, r.time->within_band->motion);
+}

@@ -62,6 +62,8 @@ struct Pass {
     // Drawn as G2/G3 arcs (where `path` lies in a plane) whatever the
     // writer's style: the controller model runs them faster than its G1.
     bool draw_arcs = false;
+    // Drawn within this chord (mm) instead of WriteOptions::chord.
+    std::optional<double> draw_chord;
     // What the first input line holds besides the pass's own words (`M8` of
     // `G1 X1 F100 M8`): a line of its own before the pass when it is rewritten;
     // inside source_lines otherwise.

@@ -72,6 +72,10 @@ struct PassOutcome {
     // Written as G2/G3 arcs (io::Pass::draw_arcs): with a controller and the
     // automatic style, the model runs them faster than the G1 drawing.
     bool draw_arcs = false;
+    // Drawn within this chord (mm) instead of the output's: a coarser one
+    // that keeps the pass within the moves it has as programmed (the
+    // smoothing left room for it). io::Pass::draw_chord.
+    std::optional<double> draw_chord = {};
     // With copy_source and a controller: run them in G64 P Q with these
     // tolerances, because the program's own blending would leave R or runs
     // slower (io::Pass::source_blend).
