@@ -544,12 +544,15 @@ void GcodeItemWriter::verbatim(const std::string& text, CopiedRole role) {
     copy_line(text, keep, std::nullopt, lead_out_state_);
 }
 
+void GcodeItemWriter::write_lead(const std::optional<feed::BlendTolerance>& blend, const GcodeState& state) {
+    const std::vector<std::string> lines = std::exchange(lead_, {});
+    for (std::size_t k = 0; k < lines.size(); ++k)
+        copy_line(lines[k], blend.has_value(), k == 0 ? blend : std::nullopt, state);
+}
+
 void GcodeItemWriter::flush_lead() {
     if (lead_.empty()) return;
-    const std::vector<std::string> lines = std::exchange(lead_, {});
-    const std::optional<feed::BlendTolerance> out = std::exchange(lead_out_, std::nullopt);
-    for (std::size_t k = 0; k < lines.size(); ++k)
-        copy_line(lines[k], out.has_value(), k == 0 && out ? out : std::nullopt, lead_out_state_);
+    write_lead(std::exchange(lead_out_, std::nullopt), lead_out_state_);
 }
 
 void GcodeItemWriter::copy_line(const std::string& text, bool keep_mode,
@@ -610,12 +613,20 @@ void GcodeItemWriter::pass(const Pass& pass) {
     const std::optional<feed::BlendTolerance> wrap = wrap_of(pass, copy, options_);
     const bool lead_in_wrap = wrap && pass.gcode.follows_copied_feed && !lead_.empty();
     if (lead_in_wrap) {
-        const std::vector<std::string> lines = std::exchange(lead_, {});
-        for (std::size_t k = 0; k < lines.size(); ++k)
-            copy_line(lines[k], true, k == 0 ? wrap : std::nullopt, pass.gcode);
+        write_lead(wrap, pass.gcode);
     } else {
         flush_lead();
     }
+    // The pass's own wrap, after a stop where a plunge left out of it would
+    // blend into it without bound.
+    const auto enter_wrap = [&] {
+        if (!wrap) {
+            restore_path_mode();
+            return;
+        }
+        if (!lead_in_wrap) stop_before(pass.gcode);
+        use_blend(wrap->p, wrap->q, pass.gcode);
+    };
     // A feed move leading out of the pass runs in its wrap where that is wider.
     const auto lead_out = [&] {
         lead_out_.reset();
@@ -637,12 +648,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
         // After a pass copied as it was, the lines read back as they did in
         // the input: no break is needed between the two.
         if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
-        if (pass.source_blend) {
-            if (!lead_in_wrap) stop_before(pass.gcode);
-            use_blend(pass.source_blend->p, pass.source_blend->q, pass.gcode);
-        } else {
-            restore_path_mode();
-        }
+        enter_wrap();
         for (std::size_t k = 0; k < pass.source_lines.size(); ++k)
             *out_ << (k == relying && !word.empty() ? with_motion_word(pass.source_lines[k], word) : pass.source_lines[k])
                   << '\n';
@@ -662,15 +668,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
     if (pass.draw_chord) drawn.chord = *pass.draw_chord;
     PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
-    if (pass.write_source && pass.source_blend) {
-        if (!lead_in_wrap) stop_before(state);
-        use_blend(pass.source_blend->p, pass.source_blend->q, state);
-    } else if (options_.blend > 0.0 && !pass.write_source) {
-        if (!lead_in_wrap) stop_before(state);
-        use_blend(options_.blend, 0.0, state);
-    } else {
-        restore_path_mode();
-    }
+    enter_wrap();
     if (state.incremental) *out_ << "G90\n";
     // A G1 pass read in the G18/G19 plane may be written as G5, which is G17
     // only; arcs are written in the plane the pass lies in.

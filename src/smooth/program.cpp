@@ -580,8 +580,9 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     const bool budgeted = options.style == io::GcodeStyle::automatic &&
                           std::all_of(pass.moves.begin(), pass.moves.end(),
                                       [](const feed::Move& m) { return m.kind == feed::MoveKind::line; });
-    const auto over_budget = [&](std::size_t moves) { return budgeted && moves > pass.moves.size(); };
-    const auto budget_time = [&](double time, std::size_t moves) { return over_budget(moves) ? never : time; };
+    const auto budget_time = [&](double time, std::size_t moves) {
+        return budgeted && moves > pass.moves.size() ? never : time;
+    };
     const Drawn own = drawn(o.result.path, w);
     Best by_g1{std::nullopt, budget_time(own.g1, own.g1_moves), own.g1_moves},
         by_arcs{std::nullopt, budget_time(own.arcs, own.arcs_moves), own.arcs_moves};
@@ -644,7 +645,8 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             const bool as_programmed = alt->polyline->points == alt->polyline->homes &&
                                        alt->polyline->points.size() == pass.programmed->size();
             if (d.g1 < taut.time) taut = {alt, d.g1, d.g1_moves, taut_note};
-            if (d.g1 < by_g1.time && !as_programmed) by_g1 = {std::move(alt), d.g1, d.g1_moves, taut_note};
+            if (budget_time(d.g1, d.g1_moves) < by_g1.time && !as_programmed)
+                by_g1 = {std::move(alt), d.g1, d.g1_moves, taut_note};
         }
     }
     // Arcs where they are within arcs_margin of the fastest G1, keep at

@@ -91,8 +91,11 @@ private:
     // unless `keep_mode`; `blend` (G64 P p Q0) written right before it.
     void copy_line(const std::string& text, bool keep_mode, const std::optional<feed::BlendTolerance>& blend,
                    const GcodeState& state);
-    // The held lead written as copied lines (in the wrap of the pass before,
-    // where that leads out of it wider than the program's own mode).
+    // The held lead written as copied lines, in `blend` (its first line
+    // after G64 P Q0) where given, else in the program's own mode.
+    void write_lead(const std::optional<feed::BlendTolerance>& blend, const GcodeState& state);
+    // The held lead written, in the wrap of the pass before where that leads
+    // out of it wider than the program's own mode.
     void flush_lead();
     // `G64 P<p> Q<q>` (mm) for the next pass (unless in force), the pass's own mode to write back after.
     void use_blend(double p, double q, const GcodeState& state);
