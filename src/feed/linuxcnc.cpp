@@ -296,26 +296,37 @@ double trapezoid_time(double L, double v0, double v1, double vmax, double a) {
     return (vmax - v0) / a + (vmax - v1) / a + (L - ramps) / vmax;
 }
 
-void queue_spline(Queue& q, const Move& mv) {
+// One arc of the biarcs canon makes of a G5, G5.1 or G5.2 move (NURBS_FEED):
+// from a to b through mid, with the curve's tangents at its ends and its
+// radius at its middle.
+struct SplinePiece {
+    Vec3 a, mid, b, ta, tb;
+    double length = 0.0, radius = 0.0;
+};
+
+std::vector<SplinePiece> spline_pieces(const Move& mv) {
     const std::size_t n = mv.control_points.size();
     const std::size_t order = static_cast<std::size_t>(mv.degree) + 1;
-    if (n < order) return;
+    if (n < order) return {};
     std::vector<double> knots;
     for (std::size_t i = 0; i < n + order; ++i)
         knots.push_back(i < order ? 0.0 : i < n ? static_cast<double>(i - order + 1) : static_cast<double>(n - order + 1));
     const BSpline s(mv.degree, std::move(knots), mv.control_points, 3);
     const std::size_t steps = n * biarcs_per_control_point;
     const double t0 = s.t_min(), t1 = s.t_max();
-    // Each step becomes a biarc: two arcs, each with the curve's radius at its middle.
+    // Each step becomes a biarc: two arcs.
+    std::vector<SplinePiece> pieces;
     for (std::size_t k = 0; k < 2 * steps; ++k) {
         const double a = t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(2 * steps);
         const double b = t0 + (t1 - t0) * static_cast<double>(k + 1) / static_cast<double>(2 * steps);
-        const double length = (s.eval(b) - s.eval(a)).norm();
+        SplinePiece p{s.eval(a), s.eval(0.5 * (a + b)), s.eval(b), s.derivative_at(a, 1), s.derivative_at(b, 1)};
+        if (p.ta.norm() < 1e-12 || p.tb.norm() < 1e-12) continue;
+        p.length = (p.b - p.a).norm();
         const double kappa = curvature(s, 0.5 * (a + b));
-        const Vec3 ta = s.derivative_at(a, 1), tb = s.derivative_at(b, 1);
-        if (ta.norm() < 1e-12 || tb.norm() < 1e-12) continue;
-        q.arc(length, ta, tb, kappa > 1e-12 ? 1.0 / kappa : 1e12, Vec3::UnitZ(), mv);
+        p.radius = kappa > 1e-12 ? 1.0 / kappa : 1e12;
+        pieces.push_back(p);
     }
+    return pieces;
 }
 
 void queue_arc(Queue& q, const Move& mv) {
@@ -438,6 +449,30 @@ private:
     MergeChain chain_;
 };
 
+// A spline's biarcs as canon sends them on: in G64 with Q > 0 each arc
+// whose chord lies within Q of it (r (1 - cos(sweep / 2)) < Q) as two G1
+// moves through its middle, which chain with the lines around them, as
+// ARC_FEED runs a programmed arc (02_arcs_g5 in G64 P0.04 Q0.04: 52 lines
+// and one arc in canon's motion log, 129 arcs in Q0).
+void queue_spline(Queue& q, LineMerger& merger, const Move& mv) {
+    const bool convert = mv.mode == PathMode::blend && mv.q > 0.0;
+    for (const SplinePiece& p : spline_pieces(mv)) {
+        const Vec3 ta = p.ta.normalized(), tb = p.tb.normalized();
+        const double sweep = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
+        if (convert && p.radius * (1.0 - std::cos(0.5 * sweep)) < mv.q) {
+            Move line = mv;
+            line.kind = MoveKind::line;
+            line.start = p.a, line.end = p.mid;
+            merger.add(line);
+            line.start = p.mid, line.end = p.b;
+            merger.add(line);
+            continue;
+        }
+        merger.flush();
+        q.arc(p.length, p.ta, p.tb, p.radius, Vec3::UnitZ(), mv);
+    }
+}
+
 }  // namespace
 
 void validate(const Machine& m) {
@@ -468,12 +503,16 @@ LinuxcncTimer::~LinuxcncTimer() = default;
 
 void LinuxcncTimer::add(const Move& mv) {
     Queue& queue = state_->queue;
+    if (mv.kind == MoveKind::spline) {
+        queue_spline(queue, state_->merger, mv);
+        return;
+    }
     if (state_->merger.add(mv)) return;
     switch (mv.kind) {
         case MoveKind::rapid: queue.line(mv.start, mv.end, mv, true); break;
         case MoveKind::line: break;  // the merger's
         case MoveKind::arc: queue_arc(queue, mv); break;
-        case MoveKind::spline: queue_spline(queue, mv); break;
+        case MoveKind::spline: break;  // above
         case MoveKind::dwell: queue.stop(); state_->dwell += mv.seconds; break;
         case MoveKind::stop: queue.stop(); break;
     }

@@ -16,6 +16,7 @@
 #include "tpsmooth/feed/linuxcnc.hpp"
 #include "tpsmooth/io/gcode.hpp"
 #include "tpsmooth/io/gcode_time.hpp"
+#include "support/run_cli.hpp"
 
 using namespace tpsmooth;
 using namespace tpsmooth::feed;
@@ -349,6 +350,37 @@ double program_seconds(const std::string& text) {
 }
 
 }  // namespace
+
+TEST(LinuxcncModel, SplineArcsWithinQRunAsCanonsChains) {
+    // G5 X40 Y0 I10 J10 P-10 Q10 from the origin at F24000, then a short
+    // line on: canon's 32 biarc arcs go to motion as they are in G64 P0.002
+    // Q0.002 (32 SET_CIRCLE, LinuxCNC 0.299 s) and as 16 chained lines in
+    // G64 P0.04 Q0.04 (no SET_CIRCLE; LinuxCNC 0.285 s, which the model puts
+    // at 0.256 s: it keeps the first line, which LinuxCNC runs at an arc's
+    // acceleration).
+    const auto g5 = [](const char* mode) {
+        return fmt::format("G21 G90 G17 {}\nG0 X0 Y0 Z0\nF24000\nG5 X40 Y0 I10 J10 P-10 Q10\nG1 X40.001\nM2\n", mode);
+    };
+    const auto segments = [](const std::string& program) {
+        std::vector<Move> moves;
+        io::ReadOptions read;
+        read.on_move = [&](const Move& m) { moves.push_back(m); };
+        io::read_gcode(program, "g5.ngc", read);
+        return linuxcnc_time(moves, {}).segments;
+    };
+    // The 32 arcs, the line and the blend arc between them.
+    EXPECT_EQ(segments(g5("G64 P0.002 Q0.002")), 34u);
+    EXPECT_EQ(segments(g5("G64 P0.04 Q0")), 34u);
+    EXPECT_NEAR(program_seconds(g5("G64 P0.002 Q0.002")), 0.299, 0.005 * 0.299);
+    const std::size_t merged = segments(g5("G64 P0.04 Q0.04"));
+    EXPECT_GE(merged, 14u);  // 16 lines or so, with the blend arcs that consume most of them
+    EXPECT_LT(merged, 25u);
+    // 02_arcs_g5 (G5, G5.1, G5.2) in G64 P0.04 Q0.04: LinuxCNC 10.732 s
+    // (its motion log: 52 lines and one arc where Q0 gives 129 arcs).
+    std::string p02 = test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/02_arcs_g5.ngc");
+    p02.replace(p02.find("G64 P0.005"), 10, "G64 P0.04 Q0.04");
+    EXPECT_NEAR(program_seconds(p02), 10.732, 0.001 * 10.732);
+}
 
 TEST(LinuxcncModel, ArcsAccelerateAtHalfTheLimitAtEverySpeed) {
     // A half circle from rest in G61 starts at 2000 mm/s^2 (BLEND_ACC_RATIO_TANGENTIAL

@@ -185,9 +185,10 @@ std::size_t arc_lines(const std::string& text) {
 
 // Given the default style for LinuxCNC, then a pass in a plane is drawn as
 // arcs where LinuxCNC runs them no slower than G1: the engraving at R =
-// 0.05 as arcs (LinuxCNC measured 29.681 s against 30.287 s all G1, in 1 075
-// motion lines against 3 310), the noisy contour at F24000 as G1 (2.217 s
-// against 2.232 s as arcs).
+// 0.05 in 75 arc lines, its other passes kept as programmed in a G64 P Q
+// whose Q canon runs their G5.1 as merged lines (LinuxCNC measured 28.483 s,
+// 973 motion lines; 29.681 s with every pass drawn, 30.287 s all G1), the
+// noisy contour at F24000 as G1 (2.217 s against 2.232 s as arcs).
 TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     const fs::path dir = test::scratch_dir("gcode-job-arcs");
     const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
@@ -195,7 +196,7 @@ TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     const fs::path engraving = dir / "engraving.ngc";
     const auto p = smooth::smooth_gcode_file((test::corpus_dir / "lcnc-systems-g5.1-engrave.ngc").string(),
                                              engraving.string(), job);
-    EXPECT_GT(arc_lines(test::slurp(engraving)), 100u);
+    EXPECT_GT(arc_lines(test::slurp(engraving)), 50u);
     ASSERT_TRUE(p.time.has_value());
     EXPECT_LT(p.time->after.motion, p.time->before.motion);
     EXPECT_TRUE(std::any_of(p.passes.begin(), p.passes.end(), [](const auto& o) { return o.draw_arcs; }));

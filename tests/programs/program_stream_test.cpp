@@ -41,6 +41,16 @@ std::string smoothed_whole(const std::string& file, double R, const io::WriteOpt
     return out.str();
 }
 
+// The program with every pass written as programmed: its own lines, or,
+// where they are not its alone (a NURBS block), its path exactly.
+std::string as_programmed(const std::string& file, const io::WriteOptions& w) {
+    io::Program p = io::read_gcode(test::slurp(file), file);
+    for (io::Pass& pass : p.passes) pass.write_source = true;
+    std::ostringstream out;
+    io::write_gcode(out, p, w);
+    return out.str();
+}
+
 }  // namespace
 
 // Given every bundled program, when the CLI smooths it (streaming, 2 jobs)
@@ -64,8 +74,8 @@ TEST(ProgramStream, CliWritesWhatTheWholeProgramFunctionsWrite) {
             if (r.out.find("not faster as a whole: written as it was") != std::string::npos) {
                 EXPECT_EQ(test::slurp(out), test::slurp(file));
             } else if (r.out.find("not faster as a whole: written as programmed") != std::string::npos) {
-                // The input's lines, with G64 P Q around its passes.
-                EXPECT_EQ(test::without_path_modes(test::slurp(out)), test::without_path_modes(test::slurp(file)));
+                // The input's passes as programmed, with G64 P Q around them.
+                EXPECT_EQ(test::without_path_modes(test::slurp(out)), test::without_path_modes(as_programmed(file, w)));
             } else {
                 EXPECT_EQ(test::slurp(out), smoothed_whole(file, 0.05, w));
             }
