@@ -336,17 +336,11 @@ constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal g
 // program, 0.7 % on 04 at F24000).
 constexpr double arcs_margin = 1.0 + 3e-3;
 
-// The paper's rules tried beside the optimal method: a few rounds always, and
-// as many as `limit` (as --method paper runs them) on passes where that is
-// cheap. Neither dominates: on real programs each was faster on some passes.
-// Their cost grows with the pass (1.1 s for 1260 G1 moves in full).
+// The paper's rules tried beside the optimal method on a planar pass: a few
+// rounds among its candidates, and the pass judged whole as --method paper
+// judges it (every round), whichever runs faster taken. Neither dominates: on
+// real programs each was faster on some passes.
 constexpr int paper_short_rounds = 20;
-constexpr std::size_t paper_full_max_points = 600;
-std::vector<int> paper_rounds(const io::Pass& pass, int limit) {
-    std::vector<int> rounds{std::min(limit, paper_short_rounds)};
-    if (limit > paper_short_rounds && pass.path.size() <= paper_full_max_points) rounds.push_back(limit);
-    return rounds;
-}
 constexpr const char* paper_note = "the paper's rules: faster on LinuxCNC than the optimal method";
 
 // The pass as programmed, run within the band: in its own mode when that
@@ -531,8 +525,8 @@ std::optional<PassOutcome> taut_outcome(const io::Pass& pass, const ProgramOptio
     return o;
 }
 
-// The pass smoothed and judged by the controller: kept where it does not run faster.
-PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
+// The pass smoothed by one method and judged by the controller: kept where it does not run faster.
+PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
     o.copy_source = o.unchanged;
     if (!options.controller) return o;
@@ -588,8 +582,9 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         by_arcs{std::nullopt, budget_time(own.arcs, own.arcs_moves), own.arcs_moves};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
-    if (options.method == Method::optimal && pass.path.is_planar()) {
-        for (const int rounds : paper_rounds(pass, options.smooth.max_iterations)) {
+    if (options.method == Method::optimal && pass.path.is_planar() &&
+        options.smooth.max_iterations > paper_short_rounds) {
+        for (const int rounds : {paper_short_rounds}) {
             ProgramOptions paper = options;
             paper.method = Method::paper;
             paper.smooth.max_iterations = rounds;
@@ -654,7 +649,11 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     // moves than it (or are faster): controllers
     // with a short look-ahead run fewer, longer moves better, and a program
     // whose G1 barely wins stays faster as a whole.
-    const double arcs_limit = std::min(by_g1.time * arcs_margin, by_g1.time + 0.5 * (o.time_written - by_g1.time));
+    // Against the shortest polyline the model has no such bias (trochoidal
+    // program at R = 0.05: 152.300 s as it on LinuxCNC, 152.362 s as arcs;
+    // the model 152.293 s and 152.360 s): there arcs must be faster.
+    const double margin = by_g1.why == taut_note ? 1.0 : arcs_margin;
+    const double arcs_limit = std::min(by_g1.time * margin, by_g1.time + 0.5 * (o.time_written - by_g1.time));
     const bool arcs = by_arcs.time <= arcs_limit && (by_arcs.time < by_g1.time || by_arcs.moves < by_g1.moves);
     Best& best = arcs ? by_arcs : by_g1;
     if (best.alt) {
@@ -700,6 +699,32 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     o.deviation_programmed = 0.0;
     o.tolerance_used = 0.0;
     return o;
+}
+
+// The pass judged by the controller; with the optimal method on a planar
+// pass, the paper's rules judged the same way beside it, so that it never
+// runs slower than --method paper writes it (arcs counted as in judged_by_method).
+PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
+    PassOutcome o = judged_by_method(pass, options);
+    if (!options.controller || options.method != Method::optimal || !pass.path.is_planar()) return o;
+    ProgramOptions paper = options;
+    paper.method = Method::paper;
+    std::optional<PassOutcome> by_paper;
+    try {
+        by_paper = judged_by_method(pass, paper);
+    } catch (const Error&) {
+        return o;  // the paper's result not drawn in the output's style within the chord
+    }
+    PassOutcome& p = *by_paper;
+    // Arcs against a smoothed G1 drawing as the model's bias leaves them
+    // (arcs_margin); against the shortest polyline as they are.
+    const auto taut = [](const PassOutcome& x) { return x.polyline && !x.polyline->standby && !x.unchanged; };
+    const auto judged = [&](const PassOutcome& x, const PassOutcome& other) {
+        return x.draw_arcs && !other.draw_arcs && !taut(other) ? x.time_written / arcs_margin : x.time_written;
+    };
+    if (!(judged(p, o) < judged(o, p))) return o;
+    p.note = p.note.empty() ? paper_note : p.note + "; " + paper_note;
+    return std::move(p);
 }
 
 // A path's figures with the controller model's time in place of the S-curve planner's.

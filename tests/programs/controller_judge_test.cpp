@@ -230,6 +230,7 @@ TEST(ControllerJudge, ToleranceTooSmallForTheGridRunsKeptLinesInPOfRAlone) {
 TEST(ControllerJudge, OptimalMethodRunsNoSlowerThanThePapersOnEveryPass) {
     for (const std::string& file :
          {(test::corpus_dir / "lcnc-systems-g5.1-engrave.ngc").string(),
+          (test::corpus_dir / "lcnc-trochoidal-gcmc.ngc").string(),
           std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/01_contour_2d.ngc"),
           std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc"),
           std::string(TPSMOOTH_SOURCE_DIR "/examples/programs/05_pocket_finish_2d.ngc")}) {

@@ -211,22 +211,32 @@ TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     EXPECT_LT(c.time->after.motion, c.time->before.motion);
 }
 
-// Given a trochoidal program whose passes the model runs 0.1-0.2 % faster as
-// G1 than as arcs, then the default style writes those as arcs: the model
-// runs arcs slower against G1 than LinuxCNC does (measured: all arcs
-// 152.424 s, all G1 152.436 s). Its passes that the feed sets the time of
-// are the shortest polylines in the band (this output on LinuxCNC: 152.403
-// s; 152.900 s as programmed), in fewer lines than the input.
-TEST(GcodeJob, DefaultStyleTakesArcsTheModelPutsWithinItsBiasOfG1) {
+// Given a trochoidal program, then the default style writes its long pass
+// as the shortest polyline in the band, which the paper's rules leave room
+// for, and not as the arcs the model puts 0.04 % slower: against that
+// polyline the model has no bias for arcs to make up (LinuxCNC measured the
+// polyline 152.300 s, the arcs 152.362 s, the program as programmed
+// 152.900 s), in fewer lines than the input.
+TEST(GcodeJob, DefaultStyleTakesArcsOnlyWhereFasterThanTheShortestPolyline) {
     const fs::path dir = test::scratch_dir("gcode-job-arcs-margin");
     const smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(gcode_request(0.05)));
     const fs::path out = dir / "trochoidal.ngc";
-    const auto r = smooth::smooth_gcode_file((test::corpus_dir / "lcnc-trochoidal-gcmc.ngc").string(), out.string(), job);
+    std::size_t taut_passes = 0, arc_passes = 0;
+    smooth::GcodeJob watched = job;
+    watched.on_pass = [&](const io::Pass&, const smooth::PassOutcome& o) {
+        if (o.unchanged) return;
+        if (o.draw_arcs) ++arc_passes;
+        if (o.polyline && !o.polyline->standby) ++taut_passes;
+    };
+    const auto r =
+        smooth::smooth_gcode_file((test::corpus_dir / "lcnc-trochoidal-gcmc.ngc").string(), out.string(), watched);
     ASSERT_TRUE(r.time.has_value());
     EXPECT_FALSE(r.kept_whole);
     EXPECT_LT(r.time->after.motion, r.time->before.motion);
     EXPECT_LT(r.time->motion_lines_after, r.time->motion_lines_before);
-    EXPECT_GT(arc_lines(test::slurp(out)), 300u);
+    EXPECT_GE(taut_passes, 1u);
+    EXPECT_EQ(arc_passes, 0u);
+    EXPECT_LT(arc_lines(test::slurp(out)), 10u);
 }
 
 // Given a PCB isolation program at a modest feed (F600), whose time is its
