@@ -93,6 +93,24 @@ TEST(GcodeMoves, PassesCarryTheirOwnMovesAndLines) {
     EXPECT_EQ(*pass.lead_in, "N10 M8");
 }
 
+// Given a G5.2 block that is its pass's own lines, then they are the pass's
+// source (a kept pass is written as them); a comment line inside the block,
+// or a corner that cuts it, leaves it written from its path.
+TEST(GcodeMoves, AG52BlockIsItsPassesOwnLines) {
+    const std::string block = "G5.2 X1 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\n";
+    const Program whole = read_gcode("G21 G90\nG0 X0 Y0 Z0\nF100\n" + block + "G1 X5 Y-1\nM2\n", "t.ngc");
+    ASSERT_EQ(whole.passes.size(), 1u);
+    EXPECT_EQ(whole.passes[0].source_lines,
+              (std::vector<std::string>{"G5.2 X1 Y1 P1 L4", "X2 Y0 P1", "X3 Y1 P1", "X4 Y0 P1", "G5.3", "G1 X5 Y-1"}));
+    const Program commented =
+        read_gcode("G21 G90\nG0 X0 Y0 Z0\nF100\nG5.2 X1 Y1 P1 L4\n(c)\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nM2\n", "t.ngc");
+    ASSERT_EQ(commented.passes.size(), 1u);
+    EXPECT_TRUE(commented.passes[0].source_lines.empty());
+    const Program cut = read_gcode("G21 G90\nG0 X0 Y0 Z0\nF100\nG5.2 X3 Y1 P1 L4\nX2 Y0 P1\nX3 Y1 P1\nX4 Y0 P1\nG5.3\nM2\n", "t.ngc");
+    ASSERT_GE(cut.passes.size(), 2u);
+    for (const Pass& pass : cut.passes) EXPECT_TRUE(pass.source_lines.empty());
+}
+
 TEST(MachineIni, LimitsInMillimetresAndSeconds) {
     const std::string ini =
         "# a mill\n[EMCMOT]\nSERVO_PERIOD = 500000\n[TRAJ]\nLINEAR_UNITS = inch\nMAX_LINEAR_VELOCITY = 10\n"

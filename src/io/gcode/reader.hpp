@@ -349,6 +349,8 @@ private:
     bool feed_runtime_ = false;     // F known only when the program runs
     std::vector<std::string> nurbs_lines_;  // the G5.2 block's own lines
     bool nurbs_copied_ = false;             // weighted, or with values known only when it runs
+    bool nurbs_whole_ = false;              // every line of the block is its own, whole
+    bool whole_block_piece_ = false;        // the piece being added is a whole G5.2 block (nurbs_lines_)
     // Per-line scratch, kept to reuse its storage (no allocation per line).
     LexedLine line_;
     std::vector<std::pair<int, const Word*>> g_codes_;

@@ -346,6 +346,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                 own.append(text.substr(r->begin, r->end - r->begin));
             }
             nurbs_lines_.assign(1, pure ? std::string(text) : own);
+            nurbs_whole_ = pure;
             nurbs_copied_ = unknown_since_ != std::array<int, 3>{0, 0, 0} || compensation_ || inverse_time_ ||
                             feed_runtime_;
             begin_pass_line(false);
@@ -430,8 +431,12 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         m.control_points = nurbs_points_;
         m.degree = nurbs_order_ - 1;
         move(std::move(m));
-        add_parts(cut_at_corners(block, options_.break_angle_deg), nurbs_feed_word_,
-                  static_cast<std::size_t>(nurbs_line_));
+        std::vector<BSpline> parts = cut_at_corners(block, options_.break_angle_deg);
+        // Uncut, with no other line inside it (a comment, a blank line), the block is its pass's own lines.
+        const bool contiguous = nurbs_lines_.size() + 1 == static_cast<std::size_t>(line_number_ - nurbs_line_ + 1);
+        whole_block_piece_ = nurbs_whole_ && pure && contiguous && parts.size() == 1;
+        add_parts(std::move(parts), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
+        whole_block_piece_ = false;
         run_.state.motion_after = mode_none;
         ended_ = program_end;
         return;

@@ -394,6 +394,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     DrawnTurns turns = drawn_turns(piece, options_.break_angle_deg);
     if (!turns.cuts.empty()) {
+        whole_block_piece_ = false;
         add_parts(piece.spline->split_at_each(turns.cuts), feed_word, first_line);
         return;
     }
@@ -427,7 +428,8 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     // Comments and zero-length moves inside a pass belong to it.
     const bool opening_line = run_.pieces.empty();  // a split line can only open a run
-    if ((!line_whole_ && !opening_line) || first_line != static_cast<std::size_t>(line_number_)) run_.copyable = false;
+    if ((!line_whole_ && !opening_line) || (first_line != static_cast<std::size_t>(line_number_) && !whole_block_piece_))
+        run_.copyable = false;
     for (std::size_t k = 0; k < pending_.size(); ++k)
         if (pending_inner_[k]) run_.inner.emplace_back(run_.pieces.size(), pending_[k]);
     if (first_line == static_cast<std::size_t>(line_number_) && run_.source_through != first_line) {
@@ -439,6 +441,7 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
     }
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
         for (std::string& held : pending_) run_.source.push_back(std::move(held));
+        if (whole_block_piece_) run_.source.insert(run_.source.end(), nurbs_lines_.begin(), nurbs_lines_.end());
         run_.source.emplace_back(text_);
         run_.source_through = static_cast<std::size_t>(line_number_);
     }
