@@ -584,21 +584,18 @@ PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options
     // into moves the controller runs faster, their result is taken instead.
     if (options.method == Method::optimal && pass.path.is_planar() &&
         options.smooth.max_iterations > paper_short_rounds) {
-        for (const int rounds : {paper_short_rounds}) {
-            ProgramOptions paper = options;
-            paper.method = Method::paper;
-            paper.smooth.max_iterations = rounds;
-            PassOutcome alt = smooth_in_band(pass, paper);
-            if (alt.unchanged) continue;
-            Drawn d{};
-            try {
-                d = drawn(alt.result.path, w);
-            } catch (const Error&) {
-                continue;  // not drawn in the output's style within the chord: not a candidate
-            }
-            if (budget_time(d.g1, d.g1_moves) < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves};
-            if (budget_time(d.arcs, d.arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d.arcs, d.arcs_moves};
+        ProgramOptions paper = options;
+        paper.method = Method::paper;
+        paper.smooth.max_iterations = paper_short_rounds;
+        PassOutcome alt = smooth_in_band(pass, paper);
+        std::optional<Drawn> d;
+        try {
+            if (!alt.unchanged) d = drawn(alt.result.path, w);
+        } catch (const Error&) {
+            // not drawn in the output's style within the chord: not a candidate
         }
+        if (d && budget_time(d->g1, d->g1_moves) < by_g1.time) by_g1 = {alt, d->g1, d->g1_moves};
+        if (d && budget_time(d->arcs, d->arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d->arcs, d->arcs_moves};
     }
     // Every drawing over the moves programmed: the smoothing again within a
     // coarser chord (less of R for the smoother, fewer moves drawn).
@@ -649,9 +646,8 @@ PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options
     // moves than it (or are faster): controllers
     // with a short look-ahead run fewer, longer moves better, and a program
     // whose G1 barely wins stays faster as a whole.
-    // Against the shortest polyline the model has no such bias (trochoidal
-    // program at R = 0.05: 152.300 s as it on LinuxCNC, 152.362 s as arcs;
-    // the model 152.293 s and 152.360 s): there arcs must be faster.
+    // Against the shortest polyline the model has no such bias (measured on
+    // the trochoidal program): there arcs must be faster.
     const double margin = by_g1.why == taut_note ? 1.0 : arcs_margin;
     const double arcs_limit = std::min(by_g1.time * margin, by_g1.time + 0.5 * (o.time_written - by_g1.time));
     const bool arcs = by_arcs.time <= arcs_limit && (by_arcs.time < by_g1.time || by_arcs.moves < by_g1.moves);
