@@ -456,12 +456,13 @@ private:
 // and one arc in canon's motion log, 129 arcs in Q0).
 void queue_spline(Queue& q, LineMerger& merger, const Move& mv) {
     const bool convert = mv.mode == PathMode::blend && mv.q > 0.0;
+    Move line = mv;  // the move's feed and modes, without its control points
+    line.kind = MoveKind::line;
+    line.control_points.clear();
     for (const SplinePiece& p : spline_pieces(mv)) {
         const Vec3 ta = p.ta.normalized(), tb = p.tb.normalized();
         const double sweep = std::atan2(ta.cross(tb).norm(), ta.dot(tb));
         if (convert && p.radius * (1.0 - std::cos(0.5 * sweep)) < mv.q) {
-            Move line = mv;
-            line.kind = MoveKind::line;
             line.start = p.a, line.end = p.mid;
             merger.add(line);
             line.start = p.mid, line.end = p.b;

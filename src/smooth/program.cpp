@@ -337,10 +337,12 @@ constexpr double faster = 1.0 - 1e-4;  // beyond the model's rounding of equal g
 constexpr double arcs_margin = 1.0 + 3e-3;
 
 // The paper's rules tried beside the optimal method on a planar pass: a few
-// rounds among its candidates, and the pass judged whole as --method paper
-// judges it (every round), whichever runs faster taken. Neither dominates: on
-// real programs each was faster on some passes.
+// rounds always, and as many as --method paper runs on passes where that is
+// cheap (in full on every pass they took the optimal method on
+// pcb2gcode-d1mini from 1.3 s to 7.2 s). Neither
+// dominates: on real programs each was faster on some passes.
 constexpr int paper_short_rounds = 20;
+constexpr std::size_t paper_full_max_points = 600;
 constexpr const char* paper_note = "the paper's rules: faster on LinuxCNC than the optimal method";
 
 // The pass as programmed, run within the band: in its own mode when that
@@ -525,8 +527,8 @@ std::optional<PassOutcome> taut_outcome(const io::Pass& pass, const ProgramOptio
     return o;
 }
 
-// The pass smoothed by one method and judged by the controller: kept where it does not run faster.
-PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options) {
+// The pass smoothed and judged by the controller: kept where it does not run faster.
+PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     PassOutcome o = smooth_in_band(pass, options);
     o.copy_source = o.unchanged;
     if (!options.controller) return o;
@@ -582,20 +584,29 @@ PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options
         by_arcs{std::nullopt, budget_time(own.arcs, own.arcs_moves), own.arcs_moves};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
-    if (options.method == Method::optimal && pass.path.is_planar() &&
-        options.smooth.max_iterations > paper_short_rounds) {
-        ProgramOptions paper = options;
-        paper.method = Method::paper;
-        paper.smooth.max_iterations = paper_short_rounds;
-        PassOutcome alt = smooth_in_band(pass, paper);
-        std::optional<Drawn> d;
-        try {
-            if (!alt.unchanged) d = drawn(alt.result.path, w);
-        } catch (const Error&) {
-            // not drawn in the output's style within the chord: not a candidate
+    // Where the paper's own drawing is over the moves programmed, --method
+    // paper also tries the shortest polyline (below): so does this.
+    bool paper_over = false;
+    if (options.method == Method::optimal && pass.path.is_planar()) {
+        const int limit = options.smooth.max_iterations;
+        const bool full = limit > paper_short_rounds && pass.path.size() <= paper_full_max_points;
+        for (const int rounds : {std::min(limit, paper_short_rounds), full ? limit : 0}) {
+            if (rounds == 0) continue;
+            ProgramOptions paper = options;
+            paper.method = Method::paper;
+            paper.smooth.max_iterations = rounds;
+            PassOutcome alt = smooth_in_band(pass, paper);
+            std::optional<Drawn> d;
+            try {
+                if (!alt.unchanged) d = drawn(alt.result.path, w);
+            } catch (const Error&) {
+                // not drawn in the output's style within the chord: not a candidate
+            }
+            if (!d) continue;
+            paper_over = budget_time(d->g1, d->g1_moves) == never && budget_time(d->arcs, d->arcs_moves) == never;
+            if (budget_time(d->g1, d->g1_moves) < by_g1.time) by_g1 = {alt, d->g1, d->g1_moves};
+            if (budget_time(d->arcs, d->arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d->arcs, d->arcs_moves};
         }
-        if (d && budget_time(d->g1, d->g1_moves) < by_g1.time) by_g1 = {alt, d->g1, d->g1_moves};
-        if (d && budget_time(d->arcs, d->arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d->arcs, d->arcs_moves};
     }
     // Every drawing over the moves programmed: the smoothing again within a
     // coarser chord (less of R for the smoother, fewer moves drawn).
@@ -628,7 +639,7 @@ PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options
     Best taut{std::nullopt, never};
     const bool polyline_style = options.style == io::GcodeStyle::automatic || options.style == io::GcodeStyle::g1;
     const bool feed_bound = feed_sets_time(pass, machine, k.time_programmed);
-    if (polyline_style && (feed_bound || all_over)) {
+    if (polyline_style && (feed_bound || all_over || paper_over)) {
         for (const double share : taut_merge_shares) {
             std::optional<PassOutcome> alt = taut_outcome(pass, options, o, share);
             if (!alt) continue;
@@ -695,32 +706,6 @@ PassOutcome judged_by_method(const io::Pass& pass, const ProgramOptions& options
     o.deviation_programmed = 0.0;
     o.tolerance_used = 0.0;
     return o;
-}
-
-// The pass judged by the controller; with the optimal method on a planar
-// pass, the paper's rules judged the same way beside it, so that it never
-// runs slower than --method paper writes it (arcs counted as in judged_by_method).
-PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
-    PassOutcome o = judged_by_method(pass, options);
-    if (!options.controller || options.method != Method::optimal || !pass.path.is_planar()) return o;
-    ProgramOptions paper = options;
-    paper.method = Method::paper;
-    std::optional<PassOutcome> by_paper;
-    try {
-        by_paper = judged_by_method(pass, paper);
-    } catch (const Error&) {
-        return o;  // the paper's result not drawn in the output's style within the chord
-    }
-    PassOutcome& p = *by_paper;
-    // Arcs against a smoothed G1 drawing as the model's bias leaves them
-    // (arcs_margin); against the shortest polyline as they are.
-    const auto taut = [](const PassOutcome& x) { return x.polyline && !x.polyline->standby && !x.unchanged; };
-    const auto judged = [&](const PassOutcome& x, const PassOutcome& other) {
-        return x.draw_arcs && !other.draw_arcs && !taut(other) ? x.time_written / arcs_margin : x.time_written;
-    };
-    if (!(judged(p, o) < judged(o, p))) return o;
-    p.note = p.note.empty() ? paper_note : p.note + "; " + paper_note;
-    return std::move(p);
 }
 
 // A path's figures with the controller model's time in place of the S-curve planner's.

@@ -308,6 +308,18 @@ TEST(MergeDeviation, ArcsCanonRunsAsLinesCountQAndTheirBulge) {
     EXPECT_EQ(MergeDeviation(0.0).largest(), 0.0);
 }
 
+namespace {
+
+// The model's time of a short G-code program, and the planner segments it makes.
+double program_seconds(const std::string& text) {
+    return io::gcode_text_time(text, "arc.ngc", {}, Machine{}).motion;
+}
+std::size_t program_segments(const std::string& text) {
+    return io::gcode_text_time(text, "arc.ngc", {}, Machine{}).segments;
+}
+
+}  // namespace
+
 TEST(LinuxcncModel, ArcsWithinQRunAsCanonsChains) {
     // 180 G3 arcs of 1 degree on radius 20 at F60 in G64 P0.01 Q0.01 (every
     // joint tangent, no blend arcs): LinuxCNC's motion log of this program
@@ -319,16 +331,9 @@ TEST(LinuxcncModel, ArcsWithinQRunAsCanonsChains) {
                             -20 * std::cos(a0), -20 * std::sin(a0));
     }
     text += "G0 Z5\nM2\n";
-    const auto segments = [](const std::string& program) {
-        std::vector<Move> moves;
-        io::ReadOptions read;
-        read.on_move = [&](const Move& m) { moves.push_back(m); };
-        io::read_gcode(program, "arcs.ngc", read);
-        return linuxcnc_time(moves, {}).segments;
-    };
-    EXPECT_EQ(segments(text), 54u);
+    EXPECT_EQ(program_segments(text), 54u);
     text.replace(text.find("Q0.01"), 5, "Q0");
-    EXPECT_EQ(segments(text), 182u);  // Q0: the rapids and the arcs as they are
+    EXPECT_EQ(program_segments(text), 182u);  // Q0: the rapids and the arcs as they are
 }
 
 TEST(MergeDeviation, MergingMakesTheModelFasterOnServoCappedMoves) {
@@ -342,15 +347,6 @@ TEST(MergeDeviation, MergingMakesTheModelFasterOnServoCappedMoves) {
     EXPECT_LT(merged, 0.55 * plain);
 }
 
-namespace {
-
-// The model's time of a short G-code program.
-double program_seconds(const std::string& text) {
-    return io::gcode_text_time(text, "arc.ngc", {}, Machine{}).motion;
-}
-
-}  // namespace
-
 TEST(LinuxcncModel, SplineArcsWithinQRunAsCanonsChains) {
     // G5 X40 Y0 I10 J10 P-10 Q10 from the origin at F24000, then a short
     // line on: canon's 32 biarc arcs go to motion as they are in G64 P0.002
@@ -361,18 +357,11 @@ TEST(LinuxcncModel, SplineArcsWithinQRunAsCanonsChains) {
     const auto g5 = [](const char* mode) {
         return fmt::format("G21 G90 G17 {}\nG0 X0 Y0 Z0\nF24000\nG5 X40 Y0 I10 J10 P-10 Q10\nG1 X40.001\nM2\n", mode);
     };
-    const auto segments = [](const std::string& program) {
-        std::vector<Move> moves;
-        io::ReadOptions read;
-        read.on_move = [&](const Move& m) { moves.push_back(m); };
-        io::read_gcode(program, "g5.ngc", read);
-        return linuxcnc_time(moves, {}).segments;
-    };
     // The 32 arcs, the line and the blend arc between them.
-    EXPECT_EQ(segments(g5("G64 P0.002 Q0.002")), 34u);
-    EXPECT_EQ(segments(g5("G64 P0.04 Q0")), 34u);
+    EXPECT_EQ(program_segments(g5("G64 P0.002 Q0.002")), 34u);
+    EXPECT_EQ(program_segments(g5("G64 P0.04 Q0")), 34u);
     EXPECT_NEAR(program_seconds(g5("G64 P0.002 Q0.002")), 0.299, 0.005 * 0.299);
-    const std::size_t merged = segments(g5("G64 P0.04 Q0.04"));
+    const std::size_t merged = program_segments(g5("G64 P0.04 Q0.04"));
     EXPECT_GE(merged, 14u);  // 16 lines or so, with the blend arcs that consume most of them
     EXPECT_LT(merged, 25u);
     // 02_arcs_g5 (G5, G5.1, G5.2) in G64 P0.04 Q0.04: LinuxCNC 10.732 s

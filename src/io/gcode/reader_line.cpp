@@ -433,7 +433,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         move(std::move(m));
         std::vector<BSpline> parts = cut_at_corners(block, options_.break_angle_deg);
         // Uncut, with no other line inside it (a comment, a blank line), the block is its pass's own lines.
-        const bool contiguous = nurbs_lines_.size() + 1 == static_cast<std::size_t>(line_number_ - nurbs_line_ + 1);
+        const bool contiguous = nurbs_lines_.size() == static_cast<std::size_t>(line_number_ - nurbs_line_);
         whole_block_piece_ = nurbs_whole_ && pure && contiguous && parts.size() == 1;
         add_parts(std::move(parts), nurbs_feed_word_, static_cast<std::size_t>(nurbs_line_));
         whole_block_piece_ = false;
