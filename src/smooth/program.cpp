@@ -584,9 +584,6 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
         by_arcs{std::nullopt, budget_time(own.arcs, own.arcs_moves), own.arcs_moves};
     // The time is the objective: where the paper's rules smooth a planar pass
     // into moves the controller runs faster, their result is taken instead.
-    // Where the paper's own drawing is over the moves programmed, --method
-    // paper also tries the shortest polyline (below): so does this.
-    bool paper_over = false;
     if (options.method == Method::optimal && pass.path.is_planar()) {
         const int limit = options.smooth.max_iterations;
         const bool full = limit > paper_short_rounds && pass.path.size() <= paper_full_max_points;
@@ -603,7 +600,6 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
                 // not drawn in the output's style within the chord: not a candidate
             }
             if (!d) continue;
-            paper_over = budget_time(d->g1, d->g1_moves) == never && budget_time(d->arcs, d->arcs_moves) == never;
             if (budget_time(d->g1, d->g1_moves) < by_g1.time) by_g1 = {alt, d->g1, d->g1_moves};
             if (budget_time(d->arcs, d->arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d->arcs, d->arcs_moves};
         }
@@ -639,7 +635,7 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
     Best taut{std::nullopt, never};
     const bool polyline_style = options.style == io::GcodeStyle::automatic || options.style == io::GcodeStyle::g1;
     const bool feed_bound = feed_sets_time(pass, machine, k.time_programmed);
-    if (polyline_style && (feed_bound || all_over || paper_over)) {
+    if (polyline_style && (feed_bound || all_over)) {
         for (const double share : taut_merge_shares) {
             std::optional<PassOutcome> alt = taut_outcome(pass, options, o, share);
             if (!alt) continue;
