@@ -153,6 +153,8 @@ private:
             return 10;
         }
         if (options_.gcode_style == GcodeStyle::g5_2 || degree >= 4) return write_nurbs(path);
+        // The mode reported after a G5 or G5.1 is that code: LinuxCNC 2.9 leaves G1 in
+        // effect after one, but a bare G1 before a line relying on it reads the same everywhere.
         int mode = degree == 3 ? 50 : 51;
         for (const Bezier& b : path.to_bezier()) {
             const auto& p = b.points;
@@ -518,7 +520,7 @@ std::string GcodeItemWriter::settle(bool modal_needed) {
     std::string word;
     if (restore_ && modal_needed) {
         if (*restore_ == 0 || *restore_ == 10) *out_ << (*restore_ == 0 ? "G0\n" : "G1\n");
-        else word = *restore_ == 51 ? "G5.1" : fmt::format("G{}", *restore_ / 10);
+        else word = fmt::format("G{}", *restore_ / 10);
     }
     restore_.reset();
     for (const std::string& line : held_) *out_ << line << '\n';
@@ -688,7 +690,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (state.plane != plane) *out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) *out_ << "G91\n";
     const int after = state.motion_after;
-    if (after != mode && (after == 0 || after == 10 || after == 20 || after == 30 || after == 50 || after == 51))
+    if (after != mode && (after == 0 || after == 10 || after == 20 || after == 30))
         restore_ = after;
     after_pass_ = true;
     lead_out();

@@ -175,6 +175,19 @@ TEST(Gcode, CommentsInsideAPassAreAbsorbedAfterItStayVerbatim) {
     EXPECT_EQ(verbatim_lines(p), (std::vector<std::string>{"G21", "G0 X0 Y0 Z0", "<pass 0>", "(after)", "G0 Z1", "(MSG, hi)", "M2"}));
 }
 
+TEST(Gcode, AnActiveCommentOnAMoveLineOpensItsPassAheadOfIt) {
+    // Given (MSG, ...) on a move inside a run: LinuxCNC shows it before that
+    // move, and on a line of its own it would end the pass (it runs something).
+    const Program p = read("G21\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nG1 X20 Y1 (MSG, half way)\nG1 X30 Y0\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    EXPECT_EQ(p.passes[1].lead_in, "(MSG, half way)");
+    EXPECT_TRUE(p.passes[1].inner_lines.empty());
+    // Then its rewrite puts the comment ahead of the second pass and reads back the same.
+    const std::string out = write(p, WriteOptions{.gcode_style = GcodeStyle::g5});
+    EXPECT_NE(out.find("X10 Y0 F100\n(MSG, half way)\nG5 X20 Y1 "), std::string::npos) << out;
+    EXPECT_EQ(read(out).passes.size(), 2u) << out;
+}
+
 TEST(Gcode, G5KeepsItsBezierExactlyAndMirrorsTheImplicitControlPoint) {
     const Program p = read("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nG5 X20 Y0 P-2 Q2\nG0 Z5\nM2\n");
     ASSERT_EQ(p.passes.size(), 1u);
@@ -184,6 +197,35 @@ TEST(Gcode, G5KeepsItsBezierExactlyAndMirrorsTheImplicitControlPoint) {
     // first control point mirrors (P, Q) = (-3, -1) about (10, 10): (13, 11).
     EXPECT_EQ(b[0].points, (std::vector<Vec3>{{0, 0, -1}, {3, 0, -1}, {7, 9, -1}, {10, 10, -1}}));
     EXPECT_EQ(b[1].points, (std::vector<Vec3>{{10, 10, -1}, {13, 11, -1}, {18, 2, -1}, {20, 0, -1}}));
+}
+
+TEST(Gcode, AnAxisOnlyLineAfterG5IsAStraightFeed) {
+    // LinuxCNC 2.9 leaves G1 in effect after a G5: X20 Y10 is the line from (10, 10).
+    const Program p = read("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nX20 Y10\nG0 Z5\nM2\n");
+    ASSERT_EQ(p.passes.size(), 1u);
+    const BSpline& path = p.passes[0].path;
+    EXPECT_LT((path.control_points().back() - Vec3(20, 10, -1)).norm(), 1e-12);
+    const double t = path.t_max() - 0.25 * (path.t_max() - path.t_min()) / 2.0;
+    EXPECT_NEAR(path.eval(t).y(), 10.0, 1e-12);
+    EXPECT_GT(path.eval(t).x(), 10.0);
+}
+
+TEST(Gcode, AG5WithoutIJKeepsTheG5ItContinues) {
+    // Given a G5 without I J opening a pass (a feed change) right after a
+    // G5: it mirrors that G5's P Q, so the pass before keeps its lines.
+    const Program adjacent = read("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nG5 X20 Y0 P-2 Q2 F900\nM2\n");
+    ASSERT_EQ(adjacent.passes.size(), 2u);
+    ASSERT_TRUE(adjacent.passes[0].keep_reason);
+    EXPECT_NE(adjacent.passes[0].keep_reason->find("line 4"), std::string::npos) << *adjacent.passes[0].keep_reason;
+    EXPECT_FALSE(adjacent.passes[1].keep_reason);
+    // Given a line between them, the pass before is out already: the G5's
+    // own pass is written from its path (I J included), never copied.
+    const Program between = read("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nM8\nG5 X20 Y0 P-2 Q2\nM2\n");
+    ASSERT_EQ(between.passes.size(), 2u);
+    EXPECT_FALSE(between.passes[0].keep_reason);
+    EXPECT_FALSE(between.passes[0].source_lines.empty());
+    EXPECT_TRUE(between.passes[1].source_lines.empty());
+    EXPECT_EQ(between.passes[1].path.to_bezier().front().points[1], Vec3(13, 11, -1));
 }
 
 TEST(Gcode, G51IsAQuadraticBezier) {

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -111,6 +112,33 @@ TEST(ReaderAgainstRs274, GeneratedProgramsOfParametersControlFlowAndPlanes) {
                                       << listed(c.passed_over) << text;
     }
     EXPECT_GE(compared, 50) << refused << " of the generated programs refused by rs274";
+}
+
+// LinuxCNC 2.9 leaves G1 in effect after G5 and G5.1: rs274 runs a line
+// with axis words only as STRAIGHT_FEED, and refuses G5's I J P Q on it.
+TEST(ReaderAgainstRs274, AnAxisOnlyLineAfterG5OrG51IsAStraightFeed) {
+    const fs::path dir = tpsmooth::test::scratch_dir("rs274-after-g5");
+    const std::string text = "G21 G90 G17 G94\nG0 X0 Y0 Z0\nG1 Z-1 F600\nG5 X10 Y10 I3 J0 P-3 Q-1\nX20 Y10\n"
+                             "G5.1 X30 Y0 I5 J5\nX40 Y0\nG5 X50 Y5 I3 J0 P-3 Q-1\nG4 P0.1 X60 Y5\nM2\n";
+    { std::ofstream(dir / "after.ngc") << text; }
+    const Canon canon = run_rs274(dir / "after.ngc");
+    ASSERT_EQ(canon.status, 0);
+    const Comparison c = compare(text, "after.ngc", canon);
+    EXPECT_EQ(c.matched, c.ours) << c.first_miss;
+    EXPECT_EQ(c.matched, c.canon) << listed(c.passed_over);
+    EXPECT_EQ(c.ours, 8u);  // G0, the plunge, three splines, the three lines after them
+
+    const std::string bad = "G21 G90 G17 G94\nG0 X0 Y0 Z0\nG1 Z-1 F600\nG5 X10 Y10 I3 J0 P-3 Q-1\nX20 Y0 I3 J0 P-3 Q1\nM2\n";
+    { std::ofstream(dir / "bad.ngc") << bad; }
+    EXPECT_NE(run_rs274(dir / "bad.ngc").status, 0);
+    try {
+        (void)io::read_gcode(bad, "bad.ngc");
+        ADD_FAILURE() << "I J P Q after G5 read";
+    } catch (const ParseError& e) {
+        EXPECT_EQ(e.line(), 5);
+        EXPECT_EQ(e.column(), 8);
+        EXPECT_NE(std::string(e.what()).find("I word with G1 (in effect after G5"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

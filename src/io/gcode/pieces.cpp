@@ -144,7 +144,7 @@ Vec3 from_plane(const ArcPlane& pl, const Vec3& q) {
 }
 
 // The line without the characters of `removed` words, spaces collapsed;
-// empty when nothing but N numbers and comments would remain.
+// empty when nothing but N numbers and inactive comments would remain.
 std::string rest_of_line(std::string_view text, const LexedLine& line, const std::vector<const Word*>& removed) {
     std::vector<bool> drop(text.size(), false);
     bool keeps_word = false;
@@ -157,6 +157,7 @@ std::string rest_of_line(std::string_view text, const LexedLine& line, const std
             keeps_word = true;
         }
     }
+    for (const Comment& c : line.comments) keeps_word = keeps_word || is_active_comment(c);
     if (!keeps_word && line.assignments.empty()) return {};
     std::string out;
     for (std::size_t k = 0; k < text.size(); ++k) {

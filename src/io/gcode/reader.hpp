@@ -296,6 +296,7 @@ private:
     bool arc_absolute_ = false;
     int plane_ = 170;
     int motion_ = mode_none;
+    bool g1_after_spline_ = false;  // motion_ is the G1 a G5 or G5.1 left in effect
     std::optional<double> feed_;
     double feed_mm_ = 0.0;    // the same rate in mm/min, as the controller runs it
     int feed_line_ = 0;       // where feed_ was programmed
@@ -303,6 +304,7 @@ private:
     Vec3 pos_ = Vec3::Zero();
     std::array<int, 3> unknown_since_{0, 0, 0};  // line that made an axis unknown, 0 = known
     std::optional<Vec3> g5_mirror_;                // previous G5's (-P, -Q) in mm, right after a G5
+    int mirror_g5_line_ = 0;                       // the line of a G5 without I J being read
     std::optional<std::string> units_;
 
     bool in_nurbs_ = false;

@@ -273,8 +273,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             const bool never_used = l == 'I' || l == 'J' || l == 'K';
             const bool unused = (l == 'P' || l == 'Q' || l == 'R') && !other_codes;
             if (never_used || unused) {
-                fail(x.column, fmt::format("{} word with {}, expected it only with G2, G3, G5, G5.1 or a G-code "
-                                           "that takes it", l, name));
+                fail(x.column, fmt::format("{} word with {}{}, expected it only with G2, G3, G5, G5.1 or a G-code "
+                                           "that takes it", l, name,
+                                           motion_code == mode_none && g1_after_spline_
+                                               ? " (in effect after G5 and G5.1, which leave G1 modal)" : ""));
             }
         }
     }
@@ -313,6 +315,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         }
     }
     if (!line.assignments.empty()) pure = false;
+    // An active comment (MSG, LOG, ...) runs before its line's motion: it
+    // opens the line's pass, ahead of it, as a word the pass does not take.
+    for (const detail::Comment& c : line.comments)
+        if (detail::is_active_comment(c)) pure = false;
     const bool only_motion_words = pure;  // motion, axes, F and N: nothing else set on the line
     const bool feed_word = word('F') != nullptr;
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;
@@ -451,7 +457,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             if (has_g(530) && word(static_cast<char>('X' + a))) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
         }
     };
-    motion_ = mode;
+    // LinuxCNC 2.9 leaves G1 in effect after G5 and G5.1: a following line
+    // with axis words only is a straight feed (rs274: STRAIGHT_FEED).
+    const bool spline_move = mode == mode_cubic || mode == mode_quadratic;
+    motion_ = spline_move ? mode_line : mode;
+    g1_after_spline_ = spline_move;
     line_motion_word_ = motion_word != nullptr;
     const bool start_known = unknown_since_ == std::array<int, 3>{0, 0, 0};
     bool runtime_words = false;
@@ -470,10 +480,11 @@ void GcodeLineReader::Reader::process(std::string_view text) {
                                                     "offset change or a probe)");
     }
     if (mode == mode_rapid || verbatim_move || copy_move) {
-        // A copied line in the modal G2, G3 or G5 of the pass before it: that
+        // A copied line in the modal G2 or G3 of the pass before it: that
         // pass must keep its own last motion word.
         if (motion_word == nullptr && mode != mode_rapid && mode != mode_line && run_.open)
             run_.keep_reason = fmt::format("kept: line {} after it relies on its modal {}", line_number_, g_name(mode));
+        if (mode == mode_cubic && !word('I') && g5_mirror_) mirror_g5_line_ = line_number_;
         if (mode != mode_rapid && !verbatim_move && !inverse_time_ && !feed_runtime_) require_feed(column);
         // A G53 move goes to machine coordinates: where that is is not known here.
         if (start_known && !has_g(530) && !runtime_words && !extra_axes) {
@@ -545,6 +556,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             c1 = start + Vec3(word('I')->value * s, word('J')->value * s, 0.0);
         } else if (mode == mode_cubic && g5_mirror_) {
             c1 = start + *g5_mirror_;  // mirror of the previous G5's second control point
+            mirror_g5_line_ = line_number_;
+            // That G5's pass is already out (a line came between): this line's pass
+            // is written from its path, with its I J, whatever became of that one.
+            if (!run_.open) next_run_cut_ = true;
         } else if (mode == mode_cubic) {
             fail(column, "missing I and J of G5 not right after another G5, expected G5 X Y I J P Q (I J: first "
                          "control point offset from the start)");

@@ -5,6 +5,11 @@
 namespace tpsmooth::io {
 
 void GcodeLineReader::Reader::close_run(bool cut) {
+    // A G5 without I J takes its first control point from the G5 ending this
+    // run: where the G5 opens another pass or is copied, the run keeps its lines.
+    if (mirror_g5_line_ == line_number_ && run_.open && run_.last_line != static_cast<std::size_t>(line_number_) &&
+        !run_.keep_reason)
+        run_.keep_reason = fmt::format("kept: line {} after it continues its last G5 (a G5 without I J)", line_number_);
     if (cut && run_.open && run_.last_line == static_cast<std::size_t>(line_number_)) {
         run_.copyable = false;
         next_run_cut_ = true;
@@ -436,8 +441,10 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         // The move line's N number in front of the moves drawn from it, its comments after them.
         for (const Word& w : line_.words)
             if (w.letter == 'N') run_.inner.emplace_back(run_.pieces.size(), std::string(text_.substr(w.begin, w.end - w.begin)));
+        bool active = false;  // then the comments went ahead of the pass, with the rest of the line
+        for (const detail::Comment& c : line_.comments) active = active || detail::is_active_comment(c);
         for (const detail::Comment& c : line_.comments)
-            run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
+            if (!active) run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
     }
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
         for (std::string& held : pending_) run_.source.push_back(std::move(held));
