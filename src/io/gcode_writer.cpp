@@ -467,7 +467,12 @@ std::string path_mode_words(const GcodeState& state) {
 }  // namespace
 
 void GcodeItemWriter::use_blend(double p, double q, const GcodeState& state) {
-    const auto num = [&](double mm) { return detail::format_number(state.inch ? mm / mm_per_inch : mm, 10); };
+    // Rounded down to a micrometre's decimals (6 in mm, 7 in inches): a narrower blend
+    // stays within what was counted for it (1e-6 of a unit spared for the binary value).
+    const auto num = [&](double mm) {
+        const double scale = state.inch ? 1e7 / mm_per_inch : 1e6;
+        return detail::format_number(std::floor(mm * scale + 1e-6) / (state.inch ? 1e7 : 1e6), state.inch ? 7 : 6);
+    };
     const std::string words = "G64 P" + num(p) + " Q" + num(q);
     if (path_mode_set_ != words) {
         path_mode_restore_.reset();

@@ -178,9 +178,19 @@ void CornerRounder::round(io::Pass& next) {
     const double blend = options_.path_control ? options_.blend : 0.0;
     const double room = R - blend - corner_rounding_bound(decimals, s.inch);
     const double leg_a = (v - a).norm() + (pa.size() == 2 ? held_start_cut_ : 0.0);
-    const std::optional<CornerArc> arc =
+    std::optional<CornerArc> arc =
         corner_arc(a, v, b, room, leg_share * leg_a, leg_share * (b - v).norm(), min_share_of_r * R);
     if (!arc) return;
+    // The arc's ends on the grid of its decimals: the legs end and start
+    // there as written, with no digits beyond the arc's own (the start within
+    // half a unit per axis, as corner_rounding_bound counts it).
+    const double per_mm = std::pow(10.0, decimals) / (s.inch ? 25.4 : 1.0);
+    const auto on_grid = [&](Vec3 q) {
+        for (int k = 0; k < 2; ++k) q[k] = std::round(q[k] * per_mm) / per_mm;
+        return q;
+    };
+    arc->start = arc->move.start = on_grid(arc->start);
+    arc->end = arc->move.end = on_grid(arc->end);
 
     // Judged on the model: the two legs with the corner blended as widely
     // as R allows (LinuxCNC's blend arc, tangent to both legs, comes within

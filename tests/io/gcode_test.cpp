@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -572,6 +573,21 @@ tpsmooth::feed::Move move_ending_at(const std::vector<tpsmooth::feed::Move>& mov
         if ((m.end - at).norm() < 1e-9 && m.kind == tpsmooth::feed::MoveKind::line) return m;
     ADD_FAILURE() << "no line ends at " << at.transpose();
     return {};
+}
+
+TEST(GcodeWriter, AWrapIsRoundedDownToAMicrometresDecimals) {
+    // Given an inch program whose pass is wrapped in G64 P0.025 mm (0.000984251968... in).
+    const std::string program = "G20 G90\nG0 X0 Y0 Z0.2\nG1 Z-0.04 F12\nG1 X0.4 Y0\nX0.8 Y0.04\nX1.2 Y0\nG0 Z0.2\nM2\n";
+    const std::string out = write(read(program), WriteOptions{.gcode_style = GcodeStyle::g1, .chord = 0.001, .blend = 0.025});
+    // Then the wrap has 7 decimals, rounded down: within the 0.025 mm counted for it.
+    const std::smatch m = [&] {
+        std::smatch found;
+        std::regex_search(out, found, std::regex("G64 P([0-9.]+) Q0\n"));
+        return found;
+    }();
+    ASSERT_FALSE(m.empty()) << out;
+    EXPECT_EQ(m[1].str(), "0.0009842") << out;
+    EXPECT_LE(std::stod(m[1].str()) * 25.4, 0.025);
 }
 
 TEST(GcodeWriter, FeedMovesBesideAWrappedPassRunInItsWrap) {

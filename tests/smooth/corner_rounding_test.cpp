@@ -233,5 +233,8 @@ TEST(CornerRounder, RoundsTheCornersBetweenG1PassesAndNothingElse) {
     for (const io::Pass& p : back.passes)
         for (const feed::Move& m : p.moves) arcs += m.kind == feed::MoveKind::arc;
     EXPECT_EQ(arcs, 3u) << out.str();
+    // The legs end and start on the arcs' grid: no coordinate with more than
+    // the 4 decimals of a millimetre program.
+    EXPECT_FALSE(std::regex_search(out.str(), std::regex("[XYIJ]-?[0-9]+\\.[0-9]{5,}"))) << out.str();
     EXPECT_LT((back.passes.back().path.back() - Vec3(-5, 4, 0)).norm(), 1e-9);
 }
