@@ -5,6 +5,7 @@
 // polyline that reads back as one pass. Internal to io.
 
 #include <functional>
+#include <vector>
 
 #include "tpsmooth/bspline/bezier.hpp"
 #include "tpsmooth/bspline/bspline.hpp"
@@ -56,5 +57,31 @@ void g1_polyline(const BSpline& path, double chord, double min_move, const std::
 // The same, each vertex with its parameter on `path`.
 void g1_polyline(const BSpline& path, double chord, double min_move,
                  const std::function<void(const Vec3&, double)>& vertex);
+
+// Decimals of a G1 drawing's coordinates: the unit's usual ones (4 in mm, 5
+// in inches), more while rounding would take over a twentieth of `chord`.
+int g1_decimals(double chord, bool inch);
+// mm: how far rounding to `decimals` moves a vertex (half a unit on each of
+// three axes); the polyline between rounded vertices is within it of the
+// exact one (convexity).
+double g1_rounding_bound(int decimals, bool inch);
+// The chord a G1 drawing is made within so that, rounded to g1_decimals,
+// it stays within `chord`.
+double g1_fit_tolerance(double chord, bool inch);
+
+// How a G1 drawing's vertices are written: the fewest decimals, from
+// `decimals` up to `exact`, at which the polyline from `start` through
+// `vertices` keeps every move (none under 100 units) and sees each corner on
+// the same side of `break_deg` as unrounded, with a hundredth of a degree to
+// spare, so that it reads back as the same passes. The last vertex stays
+// exact (the next line starts there), and so does the first unless its move
+// is over 10^4 units (its direction, the joint with the pass before, then
+// turns by under 1e-4 rad). `exact` where no fewer decimals do.
+struct PolylineRounding {
+    int decimals;
+    bool first_rounded;
+};
+PolylineRounding polyline_rounding(const Vec3& start, const std::vector<Vec3>& vertices, int decimals, int exact,
+                                   bool inch, double break_deg);
 
 }  // namespace tpsmooth::io::detail

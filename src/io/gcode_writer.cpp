@@ -33,9 +33,11 @@
 //   one pass, its corners below the reader's break angle: where the path
 //   bends on a radius under ~0.26 mm the chord rule alone left corners of up
 //   to 72 degrees (a 5 um kink at chord 0.001 mm).
-// - Numbers: fixed point, trailing zeros trimmed, 10 decimals in mm and 12
-//   in inches (round trips keep the geometry to about 1e-10 mm); F with up to
-//   6 decimals.
+// - Numbers: fixed point, trailing zeros trimmed; G1 drawings in the
+//   decimals of detail::g1_decimals (their rounding drawn inside the chord),
+//   arcs in their own (io/arc_drawing), other coordinates in 10 decimals in mm
+//   and 12 in inches (round trips keep the geometry to about 1e-10 mm); F with
+//   up to 6 decimals.
 // - WriteOptions::blend > 0: a rewritten pass is preceded by `G64 P<blend>
 //   Q0` (in the pass's units), so that the controller's corner blending stays
 //   within the allowance counted inside R and no moves are merged; the
@@ -91,8 +93,10 @@ public:
         : out_(out), inch_(inch), options_(options), min_move_(min_move) {}
 
     std::string num(double mm) const {
-        return detail::format_number(inch_ ? mm / mm_per_inch : mm, inch_ ? 12 : 10);
+        return detail::format_number(inch_ ? mm / mm_per_inch : mm, decimals_ > 0 ? decimals_ : exact_decimals());
     }
+    int exact_decimals() const { return inch_ ? 12 : 10; }
+    std::string exact_num(double mm) const { return detail::format_number(inch_ ? mm / mm_per_inch : mm, exact_decimals()); }
     std::string xy(const Vec3& p) const { return fmt::format("X{} Y{}", num(p.x()), num(p.y())); }
     std::string xyz(const Vec3& p) const { return fmt::format("X{} Y{} Z{}", num(p.x()), num(p.y()), num(p.z())); }
 
@@ -206,21 +210,36 @@ private:
         out_ << '\n';
     }
 
+    // Drawn within the chord less the rounding of g1_decimals, its vertices
+    // written with the fewest decimals from those up that keep its moves and
+    // corners as drawn (detail::polyline_rounding).
     int write_polyline(const BSpline& path) {
         check_chord();
+        std::vector<Vec3> vertices;
+        std::vector<double> at;
+        detail::g1_polyline(path, detail::g1_fit_tolerance(options_.chord, inch_), min_move_, [&](const Vec3& p, double t) {
+            vertices.push_back(p);
+            at.push_back(t);
+        });
+        const detail::PolylineRounding rounding = detail::polyline_rounding(
+            path.front(), vertices, detail::g1_decimals(options_.chord, inch_), exact_decimals(), inch_,
+            ReadOptions{}.break_angle_deg);
         // Z only where it changes (after the first move): a pass at one depth
         // reads as the plane it is.
         std::optional<std::string> z;
-        detail::g1_polyline(path, options_.chord, min_move_, [&](const Vec3& p, double t) {
-            std::string pz = num(p.z());
+        for (std::size_t k = 0; k < vertices.size(); ++k) {
+            decimals_ = (k == 0 && !rounding.first_rounded) || k + 1 == vertices.size() ? 0 : rounding.decimals;
+            const Vec3& p = vertices[k];
+            std::string pz = p.z() == path.front().z() ? exact_num(p.z()) : num(p.z());
             if (z == pz) {
                 line(fmt::format("G1 {}", xy(p)));
             } else {
                 line(fmt::format("G1 {} Z{}", xy(p), pz));
                 z = std::move(pz);
             }
-            inner_upto(t);
-        });
+            inner_upto(at[k]);
+        }
+        decimals_ = 0;
         return 10;
     }
 
@@ -306,6 +325,7 @@ private:
     std::size_t next_inner_ = 0;
     std::string line_number_;  // an N number for the next move line (empty: none)
     bool inch_;
+    int decimals_ = 0;  // of the coordinates being written; 0: exact_decimals()
     const WriteOptions& options_;
     double min_move_;
     std::optional<double> feed_;
@@ -793,7 +813,8 @@ std::vector<feed::Move> written_moves(const BSpline& path, const Pass& pass, con
         return moves;
     }
     Vec3 at = path.front();
-    detail::g1_polyline(path, options.chord, min_g1_move(pass, options), [&](const Vec3& p) {
+    detail::g1_polyline(path, detail::g1_fit_tolerance(options.chord, pass.gcode.inch), min_g1_move(pass, options),
+                        [&](const Vec3& p) {
         feed::Move m = base;
         m.kind = feed::MoveKind::line;
         m.start = at;

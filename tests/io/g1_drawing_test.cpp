@@ -82,3 +82,45 @@ TEST(G1Drawing, MovesAreMergedUpToTheServoLengthAndTurnGently) {
         io::detail::g1_pieces(b, 0.0025, 0.0, 0.0, [&](const Bezier&) { ++pieces; });
     EXPECT_EQ(fine.size(), pieces + 1);
 }
+
+TEST(G1Rounding, DecimalsOfTheUnitWhereTheChordAllowsThem) {
+    // Hand values: half a unit on three axes is sqrt(3)/2 10^-d (mm; 25.4 times it in inches),
+    // and the usual decimals hold while that is within a twentieth of the chord.
+    EXPECT_DOUBLE_EQ(io::detail::g1_rounding_bound(4, false), 0.5 * std::sqrt(3.0) * 1e-4);
+    EXPECT_DOUBLE_EQ(io::detail::g1_rounding_bound(5, true), 0.5 * std::sqrt(3.0) * 25.4e-5);
+    EXPECT_EQ(io::detail::g1_decimals(0.005, false), 4);  // 8.7e-5 <= 2.5e-4
+    EXPECT_EQ(io::detail::g1_decimals(0.001, false), 5);  // 8.7e-5 > 5e-5
+    EXPECT_EQ(io::detail::g1_decimals(0.005, true), 5);   // 2.2e-4 <= 2.5e-4
+    EXPECT_DOUBLE_EQ(io::detail::g1_fit_tolerance(0.005, false), 0.005 - 0.5 * std::sqrt(3.0) * 1e-4);
+}
+
+TEST(G1Rounding, FewerDecimalsOnlyWhereMovesAndCornersStayAsDrawn) {
+    // Given a zigzag of 0.5 mm moves turning by 20 degrees, in mm: 4 decimals
+    // keep every corner far from the 30 degree break; the first move is
+    // under 10^4 units, so its vertex stays exact.
+    std::vector<Vec3> zig;
+    Vec3 at(0, 0, 0);
+    for (int k = 0; k < 6; ++k) {
+        const double a = (k % 2 ? 10.0 : -10.0) * std::numbers::pi / 180.0;
+        at += Vec3(std::cos(a), std::sin(a), 0.0) * 0.5000123;
+        zig.push_back(at);
+    }
+    const auto r = io::detail::polyline_rounding(Vec3::Zero(), zig, 4, 10, false, 30.0);
+    EXPECT_EQ(r.decimals, 4);
+    EXPECT_FALSE(r.first_rounded);
+    // Given corners within a hundredth of a degree of the break, no fewer decimals keep them.
+    std::vector<Vec3> edge;
+    at = Vec3::Zero();
+    for (int k = 0; k < 4; ++k) {
+        const double a = (k % 2 ? 14.9975 : -14.9975) * std::numbers::pi / 180.0;
+        at += Vec3(std::cos(a), std::sin(a), 0.0) * 1.0000123;
+        edge.push_back(at);
+    }
+    EXPECT_EQ(io::detail::polyline_rounding(Vec3::Zero(), edge, 4, 10, false, 30.0).decimals, 10);
+    // Given a move of 0.005 mm (50 units of 4 decimals, 500 of 5), the drawing takes 5.
+    std::vector<Vec3> short_move{Vec3(1, 0, 0), Vec3(1.005, 0.0001, 0), Vec3(2, 0.0002, 0)};
+    EXPECT_EQ(io::detail::polyline_rounding(Vec3::Zero(), short_move, 4, 10, false, 30.0).decimals, 5);
+    // Given a first move of 20 mm (over 10^4 units of 1e-4 mm), its vertex is rounded too.
+    std::vector<Vec3> long_first{Vec3(20.000012, 0, 0), Vec3(30.000031, 1.000047, 0), Vec3(40, 2, 0)};
+    EXPECT_TRUE(io::detail::polyline_rounding(Vec3::Zero(), long_first, 4, 10, false, 30.0).first_rounded);
+}

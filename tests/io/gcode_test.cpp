@@ -19,6 +19,7 @@
 #include "support/run_cli.hpp"
 #include "tpsmooth/error.hpp"
 #include "io/gcode/lexer.hpp"
+#include "io/g1_drawing.hpp"
 #include "tpsmooth/io/gcode.hpp"
 
 using tpsmooth::BSpline;
@@ -390,13 +391,19 @@ TEST(GcodeWriter, ThreeDPassIsAG1PolylineWithinChord) {
     const WriteOptions options{.chord = 0.001};
     const std::string out = write(p, options);
     EXPECT_EQ(out.find("G5"), std::string::npos);
-    // Every written point is on the spline; the spline is within chord of
-    // the polyline (midpoints of consecutive written points, checked densely).
+    // Every written point is on the spline but for its rounding (5 decimals at
+    // this chord: within sqrt(3)/2 1e-5 mm, and not all exact); the spline is
+    // within chord of the polyline (checked densely).
+    EXPECT_EQ(tpsmooth::io::detail::g1_decimals(0.001, false), 5);
     const Program back = read(out, ReadOptions{.break_angle_deg = 180});
     const std::vector<Vec3> pts = g1_points(out, Vec3(0, 0, 0));  // the pass starts at the current point
     ASSERT_GT(pts.size(), 10u);
     const BSpline& s = p.passes[0].path;
-    for (const Vec3& q : pts) EXPECT_LT(distance_to(s, q), 1e-9);
+    double farthest = 0.0;
+    for (const Vec3& q : pts) farthest = std::max(farthest, distance_to(s, q));
+    EXPECT_LE(farthest, 0.5 * std::sqrt(3.0) * 1e-5);
+    EXPECT_GT(farthest, 1e-9);
+    EXPECT_EQ(std::regex_search(out, std::regex("[XYZ]-?[0-9]+\\.[0-9]{6,}")), false) << out;
     double worst = 0;
     for (int k = 0; k <= 3000; ++k) {
         const Vec3 c = s.eval(s.t_min() + (s.t_max() - s.t_min()) * k / 3000.0);
@@ -432,7 +439,8 @@ TEST(GcodeWriter, ChordFinerThanANanometreIsAnError) {
     const std::string fine = write(p, WriteOptions{.chord = tpsmooth::io::min_chord});
     const std::vector<Vec3> pts = g1_points(fine, Vec3(0, 0, 0));
     EXPECT_GT(pts.size(), 1000u);  // ~32x the lines of the default 0.001 mm
-    for (const Vec3& q : pts) EXPECT_LT(distance_to(p.passes[0].path, q), 1e-9);
+    // 8 decimals: rounded within sqrt(3)/2 1e-8 mm, a twentieth of the chord.
+    for (const Vec3& q : pts) EXPECT_LT(distance_to(p.passes[0].path, q), 0.5 * std::sqrt(3.0) * 1e-8);
 }
 
 // Found by the gcode fuzz target: a 3-D pass with a kink of radius ~5 um was
