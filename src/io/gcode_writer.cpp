@@ -92,12 +92,14 @@ public:
     PassWriter(std::ostream& out, bool inch, const WriteOptions& options, double min_move = 0.0)
         : out_(out), inch_(inch), options_(options), min_move_(min_move) {}
 
-    std::string num(double mm) const {
-        return detail::format_number(inch_ ? mm / mm_per_inch : mm, decimals_ > 0 ? decimals_ : exact_decimals());
+    // A coordinate in the program's units; decimals 0: exact_decimals().
+    std::string num(double mm, int decimals = 0) const {
+        return detail::format_number(inch_ ? mm / mm_per_inch : mm, decimals > 0 ? decimals : exact_decimals());
     }
     int exact_decimals() const { return inch_ ? 12 : 10; }
-    std::string exact_num(double mm) const { return detail::format_number(inch_ ? mm / mm_per_inch : mm, exact_decimals()); }
-    std::string xy(const Vec3& p) const { return fmt::format("X{} Y{}", num(p.x()), num(p.y())); }
+    std::string xy(const Vec3& p, int decimals = 0) const {
+        return fmt::format("X{} Y{}", num(p.x(), decimals), num(p.y(), decimals));
+    }
     std::string xyz(const Vec3& p) const { return fmt::format("X{} Y{} Z{}", num(p.x()), num(p.y()), num(p.z())); }
 
     // Lines to keep among the moves (Pass::inner_lines), each after the first
@@ -228,18 +230,17 @@ private:
         // reads as the plane it is.
         std::optional<std::string> z;
         for (std::size_t k = 0; k < vertices.size(); ++k) {
-            decimals_ = (k == 0 && !rounding.first_rounded) || k + 1 == vertices.size() ? 0 : rounding.decimals;
+            const int d = (k == 0 && !rounding.first_rounded) || k + 1 == vertices.size() ? 0 : rounding.decimals;
             const Vec3& p = vertices[k];
-            std::string pz = p.z() == path.front().z() ? exact_num(p.z()) : num(p.z());
+            std::string pz = num(p.z(), p.z() == path.front().z() ? 0 : d);
             if (z == pz) {
-                line(fmt::format("G1 {}", xy(p)));
+                line(fmt::format("G1 {}", xy(p, d)));
             } else {
-                line(fmt::format("G1 {} Z{}", xy(p), pz));
+                line(fmt::format("G1 {} Z{}", xy(p, d), pz));
                 z = std::move(pz);
             }
             inner_upto(at[k]);
         }
-        decimals_ = 0;
         return 10;
     }
 
@@ -325,7 +326,6 @@ private:
     std::size_t next_inner_ = 0;
     std::string line_number_;  // an N number for the next move line (empty: none)
     bool inch_;
-    int decimals_ = 0;  // of the coordinates being written; 0: exact_decimals()
     const WriteOptions& options_;
     double min_move_;
     std::optional<double> feed_;

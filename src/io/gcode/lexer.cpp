@@ -1,5 +1,6 @@
 #include "io/gcode/lexer.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -324,6 +325,10 @@ bool is_active_comment(const Comment& comment) {
            head == "PROBEOPEN" || head == "PROBECLOSE" || head == "ABORT";
 }
 
+bool has_active_comment(const LexedLine& line) {
+    return std::any_of(line.comments.begin(), line.comments.end(), [](const Comment& c) { return is_active_comment(c); });
+}
+
 bool is_pass_break(const LexedLine& line) {
     if (!line.empty() || line.block_delete || line.percent || line.comments.size() != 1) return false;
     std::string squeezed;
@@ -335,9 +340,7 @@ bool is_pass_break(const LexedLine& line) {
 bool is_absorbed(const LexedLine& line) {
     if (!line.only_line_numbers() || line.block_delete || line.percent || !line.assignments.empty() || line.oword)
         return false;
-    for (const Comment& c : line.comments)
-        if (is_active_comment(c)) return false;
-    return !is_pass_break(line);
+    return !has_active_comment(line) && !is_pass_break(line);
 }
 
 }  // namespace tpsmooth::io::detail

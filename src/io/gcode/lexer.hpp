@@ -92,6 +92,8 @@ std::string format_number(double value, int decimals);
 // A comment LinuxCNC acts on: (MSG, ...), (DEBUG, ...), (PRINT, ...),
 // (LOG...), (PROBEOPEN...), (PROBECLOSE), (ABORT, ...).
 bool is_active_comment(const Comment& comment);
+// Whether any comment of the line is active.
+bool has_active_comment(const LexedLine& line);
 
 // The line the writer puts between two passes that meet with nothing between
 // them (a feed run split at a corner sharper than the break angle). A comment

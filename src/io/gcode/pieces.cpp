@@ -157,8 +157,7 @@ std::string rest_of_line(std::string_view text, const LexedLine& line, const std
             keeps_word = true;
         }
     }
-    for (const Comment& c : line.comments) keeps_word = keeps_word || is_active_comment(c);
-    if (!keeps_word && line.assignments.empty()) return {};
+    if (!keeps_word && !has_active_comment(line) && line.assignments.empty()) return {};
     std::string out;
     for (std::size_t k = 0; k < text.size(); ++k) {
         if (drop[k]) continue;

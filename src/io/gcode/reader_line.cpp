@@ -36,9 +36,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         return;
     }
     if (line.only_line_numbers()) {  // a line number alone runs nothing: a comment line
-        bool active = false;
-        for (const auto& c : line.comments) active = active || detail::is_active_comment(c);
-        if (active || line.block_delete) {
+        if (detail::has_active_comment(line) || line.block_delete) {
             if (in_nurbs_) fail(1, "active comment inside a G5.2 NURBS block, expected X Y P control points or G5.3");
             close_run();
             verbatim(text);
@@ -317,8 +315,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (!line.assignments.empty()) pure = false;
     // An active comment (MSG, LOG, ...) runs before its line's motion: it
     // opens the line's pass, ahead of it, as a word the pass does not take.
-    for (const detail::Comment& c : line.comments)
-        if (detail::is_active_comment(c)) pure = false;
+    if (detail::has_active_comment(line)) pure = false;
     const bool only_motion_words = pure;  // motion, axes, F and N: nothing else set on the line
     const bool feed_word = word('F') != nullptr;
     if (feed_word && run_.open && !run_.pieces.empty() && feed_before != feed_) pure = false;

@@ -441,10 +441,10 @@ void GcodeLineReader::Reader::add_piece(Piece piece, bool feed_word, std::size_t
         // The move line's N number in front of the moves drawn from it, its comments after them.
         for (const Word& w : line_.words)
             if (w.letter == 'N') run_.inner.emplace_back(run_.pieces.size(), std::string(text_.substr(w.begin, w.end - w.begin)));
-        bool active = false;  // then the comments went ahead of the pass, with the rest of the line
-        for (const detail::Comment& c : line_.comments) active = active || detail::is_active_comment(c);
-        for (const detail::Comment& c : line_.comments)
-            if (!active) run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
+        // With an active one, the comments went ahead of the pass with the rest of the line.
+        if (!detail::has_active_comment(line_))
+            for (const detail::Comment& c : line_.comments)
+                run_.inner.emplace_back(run_.pieces.size() + 1, std::string(text_.substr(c.begin, c.end - c.begin)));
     }
     if (run_.copyable && run_.source_through != static_cast<std::size_t>(line_number_)) {
         for (std::string& held : pending_) run_.source.push_back(std::move(held));
