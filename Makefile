@@ -2,7 +2,7 @@
 #   make demo   install missing packages, build (Release), smooth a bundled example
 #   make test   same set-up, then every test through ctest, then each fuzz target briefly
 # Also: make build, make bench (Google Benchmark, not part of the tests),
-#   make test-sanitize (the whole suite under AddressSanitizer + UBSan),
+#   make test-sanitize (the suite under AddressSanitizer + UBSan, in the fuzz tree),
 #   make controller-bench (LinuxCNC's planner times tpsmooth's output),
 #   make fuzz (each libFuzzer target for FUZZ_SECONDS), make python (the
 #   Python module in place), make occt-compare
@@ -71,14 +71,16 @@ test: deps-test configure
 	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)
 	FUZZ_SEED=1 FUZZ_RUNS=$(FUZZ_TEST_RUNS) tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)
 
-# The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer;
-# any report fails the run.
-SANITIZE_DIR ?= build-sanitize
-test-sanitize: deps-test
-	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_SANITIZE=ON -DTPSMOOTH_BUILD_BENCH=OFF
-	cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	cd $(SANITIZE_DIR) && ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, built
+# in the fuzz targets' tree (clang, the library compiled once for both); any
+# report fails the run. LinuxCNC's simulator tests are left out: they time
+# LinuxCNC in real time and smooth only the bundled programs, which the rest
+# of the suite smooths under the sanitizers too.
+test-sanitize: deps-test fuzz-build
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target tpsmooth_tests tpsmooth_cli
+	cd $(FUZZ_DIR) && ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) \
+	  -E '^LinuxcncSimulator[.]'
 
 # libFuzzer targets (tests/fuzz): the G-code, DXF, JSON and CSV readers and
 # smoothing what they accept, built with clang, ASan and UBSan. `make fuzz`
@@ -91,7 +93,7 @@ FUZZ_TEST_SECONDS ?= 20
 FUZZ_TEST_RUNS    ?= 20000
 fuzz-build: deps-fuzz
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPSMOOTH_FUZZ=ON
-	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS:%=%_fuzz)
 
 fuzz: fuzz-build
 	tests/fuzz/run.sh $(FUZZ_DIR) replay $(FUZZ_TARGETS)

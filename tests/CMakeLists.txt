@@ -20,10 +20,13 @@ gtest_discover_tests(tpsmooth_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "LinuxcncSi
 # The installed CMake package, used by a project outside the tree.
 if(TPSMOOTH_SANITIZE)
   set(TPSMOOTH_CONSUMER_FLAGS "-fsanitize=address,undefined,float-cast-overflow")
+elseif(TPSMOOTH_FUZZ)
+  set(TPSMOOTH_CONSUMER_FLAGS "-fsanitize=address,undefined")
 endif()
 add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
                  -DWORK=${CMAKE_BINARY_DIR}/package-test "-DFLAGS=${TPSMOOTH_CONSUMER_FLAGS}"
+                 -DCOMPILER=${CMAKE_CXX_COMPILER}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
 set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)
 # The Python module against the command line (pytest, Debian's python3).

@@ -34,7 +34,8 @@ TEST(CliTextEncoding, ByteOrderMarkAndCrlfReadLikeThePlainFile) {
         {"lines.dxf", tpsmooth::test::slurp(data + "/dxf/lines.dxf")},
         {"spline.dxf", tpsmooth::test::slurp(data + "/dxf/spline_2d.dxf")},
     };
-    for (const auto& [name, text] : plain) {
+    for (const auto& [file, text] : plain) {
+        const std::string& name = file;  // a lambda captures a variable, not a binding (clang 14)
         SCOPED_TRACE(name);
         const auto read = [&](const std::string& prefix, const std::string& body) {
             const fs::path p = dir / (prefix + name);

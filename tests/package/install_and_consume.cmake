@@ -1,6 +1,7 @@
 # Installs the build tree into a fresh prefix, builds the consumer project
 # against it with find_package(tpsmooth), and runs it. -DBUILD=, -DSOURCE=,
-# -DWORK=, -DFLAGS= (the build's sanitizer flags, which the consumer links too).
+# -DWORK=, -DFLAGS= (the build's sanitizer flags, which the consumer links too),
+# -DCOMPILER= (the build's C++ compiler, whose sanitizer runtime that is).
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -14,6 +15,7 @@ foreach(f include/tpsmooth/smooth/program.hpp bin/tpsmooth)
 endforeach()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE}/tests/package/consumer -B ${WORK}/build
                         -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release
+                        -DCMAKE_CXX_COMPILER=${COMPILER}
                         "-DCMAKE_CXX_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
                 RESULT_VARIABLE rc)
 if(rc)

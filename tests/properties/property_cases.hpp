@@ -35,6 +35,10 @@ inline double property_scale() {
     double scale = 1.0;
 #if defined(__SANITIZE_ADDRESS__)
     scale = 0.1;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    scale = 0.1;
+#endif
 #endif
     if (const char* env = std::getenv("TPSMOOTH_PROPERTY_SCALE")) scale = std::atof(env);
     return scale;
