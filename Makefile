@@ -73,14 +73,17 @@ test: deps-test configure
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, built
 # in the fuzz targets' tree (clang, the library compiled once for both); any
-# report fails the run. LinuxCNC's simulator tests are left out: they time
-# LinuxCNC in real time and smooth only the bundled programs, which the rest
-# of the suite smooths under the sanitizers too.
+# report fails the run. Left out: LinuxCNC's simulator tests (real time, and
+# only the bundled programs, which the rest of the suite smooths under the
+# sanitizers too), the corpus's two large rasters (camotics-tiger-raster-large,
+# gsender-mb23-3d-raster-large: over 20 minutes each instrumented; the
+# sanitized suite still reads them against rs274) and the corpus in style
+# arcs (the arc drawing has its own tests); make test runs them all.
 test-sanitize: deps-test fuzz-build
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target tpsmooth_tests tpsmooth_cli
 	cd $(FUZZ_DIR) && ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) \
-	  -E '^LinuxcncSimulator[.]'
+	  -E '^LinuxcncSimulator[.]|^Real/Corpus[.].*(_raster_large_|_arcs( |$$))'
 
 # libFuzzer targets (tests/fuzz): the G-code, DXF, JSON and CSV readers and
 # smoothing what they accept, built with clang, ASan and UBSan. `make fuzz`
