@@ -163,8 +163,8 @@ void print_pass(std::size_t index, std::size_t count, double tolerance, const sm
     if (programmed) {
         fmt::print("{}deviation from the programmed path {:.6g} mm (certified; interpolation alone {:.6g} mm){}\n",
                    std::string(name.size(), ' '), r.deviation_programmed, r.interpolation_deviation,
-                   r.allowance > 0 ? fmt::format(", {:.6g} mm of R kept for the G1 chord, the controller's blending "
-                                                 "and arc errors", r.allowance) : "");
+                   r.allowance > 0 ? fmt::format(", {:.6g} mm of R kept for the G1 chord or the curves' rounding, the "
+                                                 "controller's blending and arc errors", r.allowance) : "");
         if (!r.note.empty()) fmt::print("{}{}\n", std::string(name.size(), ' '), r.note);
     }
 }

@@ -19,7 +19,7 @@
 //   than the original G1 program; its G1 drawing ran faster than it).
 // - XY passes (BSpline::is_planar()), style g5: degree 1 as G1 (exact),
 //   degree 2 as one G5.1 per Bezier segment, degree 3 as one G5 per Bezier
-//   segment (explicit I J P Q each time: exact), degree >= 4 as G5.2 NURBS
+//   segment (explicit I J P Q each time), degree >= 4 as G5.2 NURBS
 //   blocks. Style g5_2: G5.2 blocks for degree >= 2. A G5.2 block is the whole
 //   spline when its knots are uniform (LinuxCNC builds uniform clamped knots),
 //   else one block per Bezier segment (a Bezier is a NURBS with knots 0 and 1):
@@ -35,9 +35,11 @@
 //   to 72 degrees (a 5 um kink at chord 0.001 mm).
 // - Numbers: fixed point, trailing zeros trimmed; G1 drawings in the
 //   decimals of detail::g1_decimals (their rounding drawn inside the chord),
-//   arcs in their own (io/arc_drawing), other coordinates in 10 decimals in mm
-//   and 12 in inches (round trips keep the geometry to about 1e-10 mm); F with
-//   up to 6 decimals.
+//   arcs in their own (io/arc_drawing), G5, G5.1 and G5.2 control points on the
+//   grid of detail::curve_decimals (within a twentieth of the chord, counted
+//   inside R by the smoother; io/curve_rounding), other coordinates, and those
+//   of a pass kept as it was, in 10 decimals in mm and 12 in inches (round
+//   trips keep the geometry to about 1e-10 mm); F with up to 6 decimals.
 // - WriteOptions::blend > 0: a rewritten pass is preceded by `G64 P<blend>
 //   Q0` (in the pass's units), so that the controller's corner blending stays
 //   within the allowance counted inside R and no moves are merged; the
@@ -61,6 +63,7 @@
 
 #include "tpsmooth/error.hpp"
 #include "io/arc_drawing.hpp"
+#include "io/curve_rounding.hpp"
 #include "io/g1_drawing.hpp"
 #include "io/gcode/lexer.hpp"
 #include "io/gcode/parameters.hpp"
@@ -89,8 +92,11 @@ namespace {
 
 class PassWriter {
 public:
-    PassWriter(std::ostream& out, bool inch, const WriteOptions& options, double min_move = 0.0)
-        : out_(out), inch_(inch), options_(options), min_move_(min_move) {}
+    // round_curves: G5, G5.1 and G5.2 on the grid of detail::curve_decimals
+    // (false: a pass kept as it was, in its exact numbers).
+    PassWriter(std::ostream& out, bool inch, const WriteOptions& options, double min_move = 0.0,
+               bool round_curves = true)
+        : out_(out), inch_(inch), options_(options), min_move_(min_move), round_curves_(round_curves) {}
 
     // A coordinate in the program's units; decimals 0: exact_decimals().
     std::string num(double mm, int decimals = 0) const {
@@ -162,43 +168,72 @@ private:
         // The mode reported after a G5 or G5.1 is that code: LinuxCNC 2.9 leaves G1 in
         // effect after one, but a bare G1 before a line relying on it reads the same everywhere.
         int mode = degree == 3 ? 50 : 51;
-        for (const Bezier& b : path.to_bezier()) {
-            const auto& p = b.points;
+        const std::vector<Bezier> segments = path.to_bezier();
+        const auto d = static_cast<std::size_t>(degree);
+        const auto [chain, decimals] = rounded(segments, d);
+        // An offset between two grid points in the grid's decimals, else exactly.
+        const auto offset = [&, &chain = chain, decimals = decimals](std::size_t from, std::size_t to) {
+            const int places = chain.exact[from] || chain.exact[to] ? 0 : decimals;
+            const Vec3 v = chain.points[to] - chain.points[from];
+            return std::pair{num(v.x(), places), num(v.y(), places)};
+        };
+        for (std::size_t k = 0; k < segments.size(); ++k) {
+            const Bezier& b = segments[k];
+            const std::size_t end = (k + 1) * d;
+            const std::string to = xy(chain.points[end], chain.exact[end] ? 0 : decimals);
             // LinuxCNC 2.9 runs a straight G5 off the path: its biarcs of
             // collinear control points are not the line (measured: a G5 from
             // X70 Y5 to X60 Y10 ran on to X-339 Y207). A straight piece is a G1.
-            if (straight(b)) {
-                line(fmt::format("G1 {}", xy(p.back())));
+            if (detail::straight_segment(b)) {
+                line(fmt::format("G1 {}", to));
                 inner_upto(b.t1);
                 mode = 10;
                 continue;
             }
             mode = degree == 3 ? 50 : 51;
+            const auto [i, j] = offset(k * d, k * d + 1);
             if (degree == 3) {
-                const Vec3 ij = p[1] - p[0];
-                const Vec3 pq = p[2] - p[3];
-                line(fmt::format("G5 {} I{} J{} P{} Q{}", xy(p[3]), num(ij.x()), num(ij.y()), num(pq.x()),
-                                 num(pq.y())));
+                const auto [p, q] = offset(end, end - 1);
+                line(fmt::format("G5 {} I{} J{} P{} Q{}", to, i, j, p, q));
             } else {
-                const Vec3 ij = p[1] - p[0];
-                line(fmt::format("G5.1 {} I{} J{}", xy(p[2]), num(ij.x()), num(ij.y())));
+                line(fmt::format("G5.1 {} I{} J{}", to, i, j));
             }
             inner_upto(b.t1);
         }
         return mode;
     }
 
-    // Every control point within tol::same_point of the chord: the piece is
-    // the line between its ends (as a G1 part of a pass is).
-    static bool straight(const Bezier& b) {
-        const Vec3 a = b.points.front(), d = b.points.back() - a;
-        const double len2 = d.squaredNorm();
-        if (!(len2 > 0)) return false;
-        for (const Vec3& q : b.points) {
-            const double t = (q - a).dot(d) / len2;
-            if (t < -1e-12 || t > 1.0 + 1e-12 || (q - (a + t * d)).norm() > tol::same_point) return false;
+    // Bezier segments of `degree` end to end as one chain of control points,
+    // rounded (rounded_chain_of).
+    std::pair<detail::RoundedChain, int> rounded(const std::vector<Bezier>& segments, std::size_t degree) const {
+        std::vector<Vec3> chain;
+        for (const Bezier& b : segments)
+            chain.insert(chain.end(), b.points.begin() + (chain.empty() ? 0 : 1), b.points.end());
+        return rounded_chain_of(chain, segments, [&](const std::vector<Vec3>& points) {
+            std::vector<Bezier> out = segments;
+            for (std::size_t k = 0; k < out.size(); ++k)
+                std::copy_n(points.begin() + static_cast<std::ptrdiff_t>(k * degree), degree + 1, out[k].points.begin());
+            return out;
+        });
+    }
+
+    // A chain of control points rounded to the fewest decimals, from
+    // detail::curve_decimals up, at which its segments (`segments_of` the
+    // rounded chain) read back as `segments` (detail::reads_back_alike);
+    // exact for a pass kept as it was (its deviation counts no rounding) or
+    // where no fewer decimals do.
+    template <class SegmentsOf>
+    std::pair<detail::RoundedChain, int> rounded_chain_of(const std::vector<Vec3>& chain,
+                                                          const std::vector<Bezier>& segments,
+                                                          const SegmentsOf& segments_of) const {
+        if (round_curves_) {
+            for (int d = detail::curve_decimals(options_.chord, inch_); d < exact_decimals(); ++d) {
+                detail::RoundedChain c = detail::rounded_chain(chain, d, inch_);
+                if (detail::reads_back_alike(segments, segments_of(c.points), d, inch_, ReadOptions{}.break_angle_deg))
+                    return {std::move(c), d};
+            }
         }
-        return true;
+        return {detail::RoundedChain{chain, std::vector<bool>(chain.size(), true)}, exact_decimals()};
     }
 
     void line(const std::string& text) {
@@ -306,17 +341,28 @@ private:
         return true;
     }
 
-    void nurbs_block(const std::vector<Vec3>& p, int degree) {
-        line(fmt::format("G5.2 {} P1 L{}", xy(p[1]), degree + 1));
-        for (std::size_t k = 2; k < p.size(); ++k) out_ << xy(p[k]) << " P1\n";
+    // A G5.2 block of `count` control points from `first` of `chain` (the
+    // first is where the controller is).
+    void nurbs_block(const detail::RoundedChain& chain, int decimals, std::size_t first, std::size_t count, int degree) {
+        const auto point = [&](std::size_t k) {
+            return xy(chain.points[first + k], chain.exact[first + k] ? 0 : decimals);
+        };
+        line(fmt::format("G5.2 {} P1 L{}", point(1), degree + 1));
+        for (std::size_t k = 2; k < count; ++k) out_ << point(k) << " P1\n";
         out_ << "G5.3\n";
     }
 
     int write_nurbs(const BSpline& path) {
+        const std::vector<Bezier> segments = path.to_bezier();
+        const auto d = static_cast<std::size_t>(path.degree());
         if (uniform_knots(path)) {
-            nurbs_block(path.control_points(), path.degree());
+            const auto [chain, decimals] = rounded_chain_of(path.control_points(), segments, [&](const std::vector<Vec3>& p) {
+                return BSpline(path.degree(), path.knots(), p, path.dimension()).to_bezier();
+            });
+            nurbs_block(chain, decimals, 0, chain.points.size(), path.degree());
         } else {
-            for (const Bezier& b : path.to_bezier()) nurbs_block(b.points, path.degree());
+            const auto [chain, decimals] = rounded(segments, d);
+            for (std::size_t k = 0; k < segments.size(); ++k) nurbs_block(chain, decimals, k * d, d + 1, path.degree());
         }
         return mode_none;
     }
@@ -328,6 +374,7 @@ private:
     bool inch_;
     const WriteOptions& options_;
     double min_move_;
+    bool round_curves_;
     std::optional<double> feed_;
 };
 
@@ -694,7 +741,8 @@ void GcodeItemWriter::pass(const Pass& pass) {
     WriteOptions drawn = options_;
     if (pass.draw_arcs) drawn.gcode_style = GcodeStyle::arcs;
     if (pass.draw_chord) drawn.chord = *pass.draw_chord;
-    PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_));
+    PassWriter writer(*out_, state.inch, pass.write_source ? exact : drawn, min_g1_move(pass, options_),
+                      !pass.write_source);
     enter_wrap();
     if (state.incremental) *out_ << "G90\n";
     // A G1 pass read in the G18/G19 plane may be written as G5, which is G17

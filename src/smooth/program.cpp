@@ -16,6 +16,7 @@
 #include "tpsmooth/band/difference.hpp"
 #include "tpsmooth/bspline/interpolate.hpp"
 #include "tpsmooth/io/gcode.hpp"
+#include "io/curve_rounding.hpp"
 #include "smooth/taut_polyline.hpp"
 
 namespace tpsmooth::smooth {
@@ -221,7 +222,11 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     o.fix_joints = true;  // where one move meets the next: corners stay corners, tangent joints tangent
 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
-    const double allowance = (as_polyline ? chord_of(options) : 0.0) + options.blend + pass.programmed_error;
+    // Drawn as G1 or arcs within the chord, or written as curves on a grid (io/curve_rounding).
+    const bool inch = pass.gcode.inch;
+    const double drawing = as_polyline ? chord_of(options)
+                                       : io::detail::curve_rounding_bound(io::detail::curve_decimals(chord_of(options), inch), inch);
+    const double allowance = drawing + options.blend + pass.programmed_error;
     const double budget = R - allowance;
     // A G1 run is smoothed from the cubic through its points. Where that
     // cubic strays from the polyline (long legs, sharp turns: 0.01 mm on a

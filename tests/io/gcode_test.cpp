@@ -6,7 +6,9 @@
 #include "support/error_text.hpp"
 #include "support/distance.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -343,14 +345,64 @@ TEST(Gcode, CamStyleProgramFromCorpus) {
 
 // ---- Writer ------------------------------------------------------------
 
-TEST(GcodeWriter, RoundTripKeepsPlanarGeometryTo1em9) {
+namespace {
+
+// How far the default chord (0.001 mm, of which a curve's rounding may take
+// a twentieth) lets the writer move a G5 control point: half a unit of the
+// fifth decimal on X and Y in mm, of the sixth in inches (the fifth would
+// move it 1.8e-4 mm).
+const double g5_rounding_mm = 0.5 * std::sqrt(2.0) * 1e-5;
+const double g5_rounding_inch = 0.5 * std::sqrt(2.0) * 1e-6 * 25.4;
+
+// Decimals of the number starting at `at` in `line`.
+std::size_t decimals_at(const std::string& line, std::size_t at) {
+    const std::size_t dot = line.find('.', at);
+    const std::size_t end = line.find_first_not_of("-+0123456789.", at);
+    if (dot == std::string::npos || (end != std::string::npos && dot > end)) return 0;
+    return (end == std::string::npos ? line.size() : end) - dot - 1;
+}
+
+// The most decimals of any word's number in `line`.
+std::size_t most_decimals(const std::string& line) {
+    std::size_t most = 0;
+    for (std::size_t k = 0; k < line.size(); ++k)
+        if (std::isalpha(static_cast<unsigned char>(line[k]))) most = std::max(most, decimals_at(line, k + 1));
+    return most;
+}
+
+}  // namespace
+
+// Each G5 inside a pass on the grid the chord allows (5 decimals at 0.001 mm);
+// only the first G5 (its I J from the exact start) and the last (its end, where
+// the next line starts, and its P Q) may have more.
+TEST(GcodeWriter, G5WordsHaveTheDecimalsTheChordAllows) {
+    const std::string text = tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/02_arcs_g5.ngc");
+    const std::string out = write(read(text));
+    std::vector<std::vector<std::string>> runs(1);
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("G5 ", 0) == 0) {
+            runs.back().push_back(line);
+        } else if (!runs.back().empty()) {
+            runs.emplace_back();
+        }
+    }
+    std::size_t inner = 0;
+    for (const auto& run : runs) {
+        for (std::size_t k = 1; k + 1 < run.size(); ++k, ++inner) EXPECT_LE(most_decimals(run[k]), 5u) << run[k];
+    }
+    EXPECT_GE(inner, 10u) << out;
+}
+
+TEST(GcodeWriter, RoundTripKeepsPlanarGeometryWithinTheCurveRounding) {
     const std::string text = tpsmooth::test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/02_arcs_g5.ngc");
     const Program a = read(text);
     const std::string out = write(a);
     const Program b = read(out);
     ASSERT_EQ(a.passes.size(), b.passes.size());
     for (std::size_t k = 0; k < a.passes.size(); ++k) {
-        EXPECT_LT(max_control_point_difference(a.passes[k].path, b.passes[k].path), 1e-9) << "pass " << k;
+        EXPECT_LE(max_control_point_difference(a.passes[k].path, b.passes[k].path), g5_rounding_mm + 1e-12)
+            << "pass " << k;
     }
     EXPECT_EQ(verbatim_lines(a), verbatim_lines(b));
     // A second write is identical: the written form is a fixed point.
@@ -366,7 +418,7 @@ TEST(GcodeWriter, InchIncrementalRoundTrip) {
     EXPECT_NE(out.find("G91\nG0 Z1"), std::string::npos) << out;
     const Program b = read(out);
     ASSERT_EQ(b.passes.size(), 1u);
-    EXPECT_LT(max_control_point_difference(a.passes[0].path, b.passes[0].path), 1e-9);
+    EXPECT_LE(max_control_point_difference(a.passes[0].path, b.passes[0].path), g5_rounding_inch + 1e-12);
     // The wrap lines are verbatim lines of the reread program, whose pass is
     // absolute: writing it again gives the same text.
     EXPECT_EQ(verbatim_lines(b),
@@ -942,7 +994,7 @@ TEST(Gcode, FuzzFoundPassInAnotherPlaneIsWrittenInG17AndThePlaneRestored) {
     ASSERT_EQ(b.passes.size(), 1u);
     EXPECT_NE(out.find("G90\nG17\nG5 "), std::string::npos) << out;
     EXPECT_NE(out.find("\nG19\nG91\n"), std::string::npos) << out;
-    EXPECT_LT(max_control_point_difference(a.passes[0].path, b.passes[0].path), 1e-9);
+    EXPECT_LE(max_control_point_difference(a.passes[0].path, b.passes[0].path), g5_rounding_mm + 1e-12);
 }
 
 // Found by the gcode fuzz target: X61895542145 read, and writing the 3-D pass

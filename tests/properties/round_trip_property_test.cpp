@@ -11,6 +11,7 @@
 //   tolerance, every point of the spline within --chord of the polyline.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -182,7 +183,9 @@ TEST(PropertyRoundTrip, GcodeG5StylesKeepEverySegment) {
             const auto want = segments(p, false);
             const auto got = segments(back, true);
             ASSERT_EQ(want.size(), got.size()) << text;
-            ASSERT_LE(max_segment_difference(want, got), 1e-9) << text;
+            // Control points on the grid of the fifth decimal (the default chord,
+            // 0.001 mm, leaves a curve's rounding a twentieth: io/curve_rounding).
+            ASSERT_LE(max_segment_difference(want, got), 0.5 * std::sqrt(2.0) * 1e-5 + 1e-12) << text;
             ++cases;
         }
     }

@@ -65,7 +65,7 @@ struct PassOutcome {
     // Certified bound of the distance from the new path to the programmed
     // path, mm (includes pass.programmed_error; excludes the writer's chord).
     double deviation_programmed = 0.0;
-    double allowance = 0.0;       // chord + blend + programmed_error spent before smoothing, mm
+    double allowance = 0.0;       // chord (or curve rounding) + blend + programmed_error spent before smoothing, mm
     double tolerance_used = 0.0;  // R handed to the smoother, mm (0 when unchanged)
     bool unchanged = false;       // kept: no tolerance left, or not faster on the controller
     bool copy_source = false;     // unchanged: write the pass's own input lines

@@ -37,9 +37,7 @@ std::vector<BSpline> cut_at_corners(const BSpline& s, double break_angle_deg) {
     return s.split_at_each(cuts);
 }
 
-// Sum of the angles between consecutive nonzero edges of a control polygon:
-// a bound of the curve's own turning.
-static double polygon_turning_deg(const std::vector<Vec3>& p) {
+double polygon_turning_deg(const std::vector<Vec3>& p) {
     double sum = 0.0;
     Vec3 before = Vec3::Zero();
     for (std::size_t k = 1; k < p.size(); ++k) {

@@ -102,6 +102,10 @@ struct Piece {
 // is zero (no direction: treated as a reversal, the safe side of a break).
 double turning_angle_deg(const Vec3& a, const Vec3& b);
 
+// Sum of the angles between consecutive nonzero edges of a control polygon,
+// degrees: a bound of the curve's own turning.
+double polygon_turning_deg(const std::vector<Vec3>& p);
+
 // A G5.2 block cut at its interior corners sharper than break_angle_deg
 // (between two Bezier spans, with the directions the writer's G5 moves give
 // when read back), spans within tol::same_point of their start skipped.
