@@ -39,6 +39,7 @@ JobSettings settle_job(const JobRequest& request) {
     s.program.metrics = request.metrics;
     s.program.metrics->precision = smooth.precision;
     s.write = request.write;
+    s.program.curves_rounded = gcode_out;
     if (gcode_out) {
         s.write.chord = request.chord.value_or(default_allowance(R));
         s.program.path_control = request.path_control;

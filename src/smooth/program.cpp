@@ -224,8 +224,10 @@ PassOutcome smooth_in_band(const io::Pass& pass, const ProgramOptions& options) 
     const bool as_polyline = options.chord_everywhere || !pass.path.is_planar();
     // Drawn as G1 or arcs within the chord, or written as curves on a grid (io/curve_rounding).
     const bool inch = pass.gcode.inch;
-    const double drawing = as_polyline ? chord_of(options)
-                                       : io::detail::curve_rounding_bound(io::detail::curve_decimals(chord_of(options), inch), inch);
+    const double drawing =
+        as_polyline            ? chord_of(options)
+        : options.curves_rounded ? io::detail::curve_rounding_bound(io::detail::curve_decimals(chord_of(options), inch), inch)
+                                 : 0.0;
     const double allowance = drawing + options.blend + pass.programmed_error;
     const double budget = R - allowance;
     // A G1 run is smoothed from the cubic through its points. Where that

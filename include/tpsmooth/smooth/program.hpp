@@ -37,6 +37,11 @@ struct ProgramOptions {
     // 0: default_allowance(R).
     double chord = 0.0;
     bool chord_everywhere = false;
+    // Whether planar passes not drawn within the chord are written as G-code
+    // curves (G5, G5.1, G5.2), whose control points the writer rounds within
+    // a twentieth of the chord (io::WriteOptions::chord): that counts against
+    // R too. false: the output keeps the spline exactly (JSON, CSV, DXF).
+    bool curves_rounded = true;
     // The controller's corner blending (G64 P) the writer allows around a
     // rewritten pass (io::WriteOptions::blend), mm: it counts against R too.
     double blend = 0.0;
