@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -302,6 +303,26 @@ TEST(ProgramSmooth, ChordCountsAgainstTheTolerance) {
     o.chord = R;
     io::Program q = io::read_gcode(tpsmooth::test::slurp(file), file);
     EXPECT_TRUE(smooth::smooth_program(q, o)[0].unchanged) << "a chord of R leaves nothing to smooth with";
+}
+
+// Given a planar pass written as G5 (no chord everywhere), then the smoother
+// gets R less the curves' rounding: at chord 0.01 mm, 4 decimals in mm, half a
+// unit on X and Y (sqrt(2)/2 * 1e-4 mm); none for an output that keeps the spline.
+TEST(ProgramSmooth, CurveRoundingCountsAgainstTheToleranceOfGcodeOutput) {
+    const std::string file = TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc";
+    auto o = options(R);
+    o.chord = 0.01;
+    o.chord_everywhere = false;  // --gcode-style g5
+    for (const bool rounded : {true, false}) {
+        SCOPED_TRACE(rounded);
+        o.curves_rounded = rounded;
+        io::Program p = io::read_gcode(tpsmooth::test::slurp(file), file);
+        const auto out = smooth::smooth_program(p, o);
+        ASSERT_EQ(out.size(), 1u);
+        const double rounding = rounded ? 0.5 * std::sqrt(2.0) * 1e-4 : 0.0;
+        EXPECT_DOUBLE_EQ(out[0].allowance, rounding);
+        EXPECT_LE(out[0].deviation_programmed, R - rounding);
+    }
 }
 
 // Given a failing index among many, parallel_for rethrows the lowest one's.
