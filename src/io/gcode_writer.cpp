@@ -115,6 +115,9 @@ public:
         next_inner_ = 0;
     }
 
+    // A G5 was written: LinuxCNC's offset for a G5 without I J changed.
+    bool wrote_g5() const { return wrote_g5_; }
+
     // The plane the pass's arcs are drawn in (detail::arc_plane); 0: no arcs.
     int arcs_plane(const BSpline& path) const {
         return options_.gcode_style == GcodeStyle::arcs ? detail::arc_plane(path) : 0;
@@ -195,6 +198,7 @@ private:
             if (degree == 3) {
                 const auto [p, q] = offset(end, end - 1);
                 line(fmt::format("G5 {} I{} J{} P{} Q{}", to, i, j, p, q));
+                wrote_g5_ = true;
             } else {
                 line(fmt::format("G5.1 {} I{} J{}", to, i, j));
             }
@@ -375,6 +379,7 @@ private:
     const WriteOptions& options_;
     double min_move_;
     bool round_curves_;
+    bool wrote_g5_ = false;
     std::optional<double> feed_;
 };
 
@@ -588,6 +593,25 @@ std::string with_motion_word(const std::string& text, const std::string& code) {
            rest;
 }
 
+std::string GcodeItemWriter::with_g5_offset(const std::string& text) {
+    if (text.find_first_of("Gg") == std::string::npos) return text;
+    const std::optional<detail::LexedLine> lexed = words_of(text);
+    if (!lexed) return text;
+    const detail::Word* g5 = nullptr;
+    bool ij = false;
+    for (const detail::Word& w : lexed->words) {
+        if (w.letter == 'G' && std::lround(w.value * 10.0) == 50) g5 = &w;
+        ij = ij || w.letter == 'I' || w.letter == 'J';
+    }
+    if (!g5) return text;
+    const bool diverged = std::exchange(g5_diverged_, false);  // this G5 sets it alike in both
+    if (ij || !diverged || !g5_input_offset_) return text;
+    const std::string rest = text.substr(g5->end);
+    return text.substr(0, g5->end) + fmt::format(" I{} J{}", detail::format_number((*g5_input_offset_)[0], 12),
+                                                 detail::format_number((*g5_input_offset_)[1], 12)) +
+           (rest.empty() || rest.front() == ' ' ? "" : " ") + rest;
+}
+
 std::string GcodeItemWriter::settle(bool modal_needed) {
     std::string word;
     if (restore_ && modal_needed) {
@@ -642,7 +666,7 @@ void GcodeItemWriter::copy_line(const std::string& text, bool keep_mode,
     // Canon merges none of a copied move with the pass beside it (Q0).
     const auto put = [&](const std::string& line) {
         if (blend) use_blend(blend->p, 0.0, state);
-        *out_ << line << '\n';
+        *out_ << with_g5_offset(line) << '\n';
     };
     if (restore_) {
         const std::optional<bool> needed = relies_on_modal_motion(text);
@@ -724,7 +748,8 @@ void GcodeItemWriter::pass(const Pass& pass) {
         if (after_pass_ && !after_copy_) *out_ << detail::pass_break_line << '\n';
         enter_wrap();
         for (std::size_t k = 0; k < pass.source_lines.size(); ++k)
-            *out_ << (k == relying && !word.empty() ? with_motion_word(pass.source_lines[k], word) : pass.source_lines[k])
+            *out_ << with_g5_offset(k == relying && !word.empty() ? with_motion_word(pass.source_lines[k], word)
+                                                                  : pass.source_lines[k])
                   << '\n';
         after_pass_ = after_copy_ = true;
         lead_out();
@@ -760,6 +785,10 @@ void GcodeItemWriter::pass(const Pass& pass) {
     }
     writer.keep_inner(&pass.inner_lines);
     const int mode = writer.write(pass.path, feed);
+    if (pass.gcode.sets_g5_offset || writer.wrote_g5()) {
+        g5_diverged_ = true;
+        g5_input_offset_ = pass.gcode.g5_offset_after;
+    }
     if (state.plane != plane) *out_ << "G" << state.plane / 10 << "\n";
     if (state.incremental) *out_ << "G91\n";
     const int after = state.motion_after;

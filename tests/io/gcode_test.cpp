@@ -232,6 +232,28 @@ TEST(Gcode, AG5WithoutIJKeepsTheG5ItContinues) {
     EXPECT_EQ(between.passes[1].path.to_bezier().front().points[1], Vec3(13, 11, -1));
 }
 
+TEST(Gcode, AG5WithoutIJTakesTheOffsetLinuxcncKeeps) {
+    // LinuxCNC 2.9 puts the first control point of a G5 without I J at its
+    // start plus the offset the last G5 left (-P, -Q), whatever moved since,
+    // or a G87's I J, and (0, 0) before either. Its preview of these three
+    // programs samples the curves at t = 1/60 on exactly these points
+    // (lcnc_preview_dump.py: (12.1499954, 10.0417454), (12.0533009, 10.0900926)).
+    const auto second_point = [](const std::string& text) {
+        const Program p = read(text);
+        const auto beziers = p.passes.back().path.to_bezier();
+        return beziers.back().points[1];
+    };
+    EXPECT_EQ(second_point("G21 G90\nG0 X0 Y0 Z-1\nG1 X1 Y0 F600\nG5 X5 Y3 P-1 Q0\nM2\n"), Vec3(1, 0, -1));
+    EXPECT_EQ(second_point("G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nG1 X12 Y10\nG5 X20 Y0 P-2 Q2\nM2\n"),
+              Vec3(15, 11, -1));
+    EXPECT_EQ(second_point("G21 G90 G17 G98\nG0 X0 Y0 Z10\nM3 S1000\nG87 X10 Y10 Z-5 R2 I1 J2 K3 F100\nG80\n"
+                           "G0 Z-1\nG1 X12 Y10 F500\nG5 X20 Y0 P-2 Q2\nM2\n"),
+              Vec3(13, 12, -1));
+    // The offset is in the program's units as written: in inches, 0.1 in is 2.54 mm.
+    EXPECT_EQ(second_point("G20 G90\nG0 X0 Y0 Z-0.1\nG5 X1 Y1 I0.1 J0 P-0.1 Q0 F20\nG1 X2 Y1\nG5 X3 Y0 P0 Q1\nM2\n"),
+              Vec3(2 * 25.4 + 0.1 * 25.4, 25.4, -0.1 * 25.4));
+}
+
 TEST(Gcode, G51IsAQuadraticBezier) {
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG5.1 X10 Y0 I5 J5 F100\nM2\n");
     ASSERT_EQ(p.passes.size(), 1u);
@@ -606,6 +628,24 @@ TEST(GcodeWriter, ThreeDPolylineStopsHalvingAtACuspAboveTheWrittenResolution) {
     }
 }
 
+TEST(GcodeWriter, ACopiedG5WithoutIJGetsTheOffsetARewrittenPassChanged) {
+    // Given a G5 pass rewritten (its last G5's P Q change), then a G5 without
+    // I J copied as it was (its end is a probe result): in the input it
+    // mirrors P-3 Q-1, so I3 J1 is written into it, and the next copied G5
+    // without I J, after a G5 copied alike in both, stays as it was.
+    const std::string program = "G21 G90\nG0 X0 Y0 Z-1\nG5 X10 Y10 I3 J0 P-3 Q-1 F500\nX11 Y9\nM8\n"
+                                "G5 X20 Y[#5061] P-2 Q2\nG5 X30 Y[#5061] P-1 Q1\nM2\n";
+    const std::string out = write(read(program));
+    EXPECT_NE(out.find("\nG5 I3 J1 X20 Y[#5061] P-2 Q2\nG5 X30 Y[#5061] P-1 Q1\n"), std::string::npos) << out;
+    // A G1 pass written as G5 changes the offset from (0, 0): I0 J0 goes in.
+    const std::string g1_pass = "G21 G90\nG0 X0 Y0 Z-1\nG1 X10 Y0 F500\nX20 Y1\nX30 Y0\nM8\n"
+                                "G5 X40 Y[#5061] P-2 Q2\nM2\n";
+    EXPECT_NE(write(read(g1_pass)).find("\nG5 I0 J0 X40 Y[#5061] P-2 Q2\n"), std::string::npos) << write(read(g1_pass));
+    // Written as G1 it leaves the offset alone: the line is copied as it was.
+    const std::string as_g1 = write(read(g1_pass), WriteOptions{.gcode_style = GcodeStyle::g1});
+    EXPECT_NE(as_g1.find("\nG5 X40 Y[#5061] P-2 Q2\n"), std::string::npos) << as_g1;
+}
+
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     // Given a pass followed by a modal (G1) retract "Z5".
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");
@@ -827,9 +867,10 @@ TEST(GcodeBadInput, MissingCoordinates) {
     expect_error("G21\nG0 X0 Y0 Z0\nG5 X10 Y0 I1 J0 F100\n",
                  "t.ngc:3:1: error: missing P and Q of G5, expected G5 X Y I J P Q (P Q: second control point offset "
                  "from the end)");
-    expect_error("G21\nG0 X0 Y0 Z0\nG1 X1 F100\nG5 X10 Y0 P-1 Q0\n",
-                 "t.ngc:4:1: error: missing I and J of G5 not right after another G5, expected G5 X Y I J P Q (I J: "
-                 "first control point offset from the start)");
+    // A G5 without I J after a G5 whose P is a probe result: its first control point is not known here.
+    expect_error("G21\nG0 X0 Y0 Z0\nG5 X5 Y0 I1 J0 P[#5061] Q0 F100\nG5 X10 Y0 P-1 Q0\n",
+                 "t.ngc:4:1: error: G5 without I J after a G5 or G87 whose offsets are known only when the program "
+                 "runs, expected G5 X Y I J P Q");
     // Fuzz finding (timeout): a helix of 104094 turns would take 3.5 M pieces.
     // 10 mm radius: 0.3 * 2 pi * 104094 * (10 / 1e-4)^(1/4) = 3489208.
     expect_error("G21\nG0 X0 Y0 Z0\nG3 J10 P104094 F100\n",

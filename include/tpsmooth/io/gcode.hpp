@@ -102,6 +102,10 @@ private:
     // `G4 P0` where the copied feed move before a pass, not run in its wrap,
     // would blend into it without bound (plain G64).
     void stop_before(const GcodeState& state);
+    // A copied G5 without I J with the input's first-control-point offset
+    // written in, where a rewritten pass since changed what LinuxCNC takes
+    // instead (cycle_i, cycle_j: -P -Q of the last G5 run).
+    std::string with_g5_offset(const std::string& text);
     std::unique_ptr<std::streambuf> crlf_buffer_;  // options.crlf: '\n' written as "\r\n"
     std::unique_ptr<std::ostream> crlf_stream_;
     std::ostream* out_;
@@ -123,6 +127,9 @@ private:
     // mode, with the pass's state: a feed move leading out of it runs in it.
     std::optional<feed::BlendTolerance> lead_out_;
     GcodeState lead_out_state_;
+    // A rewritten pass left the output's G5 offset unlike the input's, which is this.
+    bool g5_diverged_ = false;
+    std::optional<std::array<double, 2>> g5_input_offset_;
 };
 
 }  // namespace tpsmooth::io

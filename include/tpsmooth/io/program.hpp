@@ -3,6 +3,7 @@
 // feed passes of a tool path as B-splines, and, for G-code, every other line
 // in its original place.
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -33,6 +34,12 @@ struct GcodeState {
     feed::PathMode path_mode = feed::PathMode::blend;
     double blend_p = -1.0;
     double blend_q = -1.0;
+    // Where a G5 without I J after the pass puts its first control point
+    // (LinuxCNC's cycle_i, cycle_j: -P -Q of the last G5, program units;
+    // std::nullopt: known only when the program runs), and whether a G5 of
+    // the pass set it: a G5 copied after the pass relies on it.
+    std::optional<std::array<double, 2>> g5_offset_after = std::array<double, 2>{0.0, 0.0};
+    bool sets_g5_offset = false;
 };
 
 // One maximal run of feed moves, held exactly (G5, or within documented

@@ -250,7 +250,6 @@ private:
         const bool axes[3] = {x, y, z};
         for (std::size_t a = 0; a < 3; ++a)
             if (axes[a]) unknown_since_[a] = line_number_;
-        g5_mirror_.reset();
     }
     void settle_g10(const std::array<const Word*, 26>& w);
     void copied(const std::string& why) const {
@@ -278,6 +277,12 @@ private:
     double scale() const { return inch_ ? mm_per_inch : 1.0; }
     Vec3 target(const std::array<const Word*, 26>& w) const;
     void require_feed(int column) const;
+    // A G5 without I J needs its first control point known here.
+    void require_g5_offset(int column) const {
+        if (!g5_offset_known_)
+            fail(column, "G5 without I J after a G5 or G87 whose offsets are known only when the program runs, "
+                         "expected G5 X Y I J P Q");
+    }
     // The word of G code `code10` on the line being read (g_codes_), or null.
     const Word* g_word(int code10) const {
         for (const auto& [c, w] : g_codes_)
@@ -307,8 +312,18 @@ private:
     int feed_zeroed_by_ = -1;  // G94 or G95 (times ten) when that set feed_ to 0, -1 when an F word did
     Vec3 pos_ = Vec3::Zero();
     std::array<int, 3> unknown_since_{0, 0, 0};  // line that made an axis unknown, 0 = known
-    std::optional<Vec3> g5_mirror_;                // previous G5's (-P, -Q) in mm, right after a G5
-    int mirror_g5_line_ = 0;                       // the line of a G5 without I J being read
+    // Where a G5 without I J puts its first control point, from its start:
+    // LinuxCNC's cycle_i and cycle_j, in program units as written: -P -Q of
+    // the last G5 (whatever moved since), I J of a G87, (0, 0) before both.
+    std::array<double, 2> g5_offset_{0.0, 0.0};
+    bool g5_offset_known_ = true;   // false after computed P Q or G87 I J
+    int g5_offset_line_ = 0;        // the G5 that set it (0: none did)
+    int mirror_g5_line_ = 0;        // the line of a G5 without I J being read
+    void set_g5_offset(const Word& p, const Word& q) {
+        g5_offset_ = {-p.value, -q.value};
+        g5_offset_known_ = !p.runtime && !q.runtime;
+        g5_offset_line_ = line_number_;
+    }
     std::optional<std::string> units_;
 
     bool in_nurbs_ = false;

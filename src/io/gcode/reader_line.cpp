@@ -235,7 +235,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             for (int a = 0; a < 3; ++a) {
                 if (!axis_words || word(static_cast<char>('X' + a))) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
             }
-            g5_mirror_.reset();
         }
         if (has_g(920)) {  // G92: the axes named are where it says, whatever the offset was
             for (int a = 0; a < 3; ++a) {
@@ -412,7 +411,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         const BSpline block(nurbs_order_ - 1, std::move(knots), nurbs_points_, 3);
         in_nurbs_ = false;
         motion_ = mode_none;
-        g5_mirror_.reset();
         pos_ = block.back();
         if (nurbs_copied_) {
             copied("G5.2 blocks with weights, or values known only when the program runs");
@@ -481,7 +479,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         // pass must keep its own last motion word.
         if (motion_word == nullptr && mode != mode_rapid && mode != mode_line && run_.open)
             run_.keep_reason = fmt::format("kept: line {} after it relies on its modal {}", line_number_, g_name(mode));
-        if (mode == mode_cubic && !word('I') && g5_mirror_) mirror_g5_line_ = line_number_;
+        if (mode == mode_cubic && !word('I')) mirror_g5_line_ = line_number_;
         if (mode != mode_rapid && !verbatim_move && !inverse_time_ && !feed_runtime_) require_feed(column);
         // A G53 move goes to machine coordinates: where that is is not known here.
         if (start_known && !has_g(530) && !runtime_words && !extra_axes) {
@@ -501,11 +499,10 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             const Word* v = word(static_cast<char>('X' + a));
             if (v && v->runtime) unknown_since_[static_cast<std::size_t>(a)] = line_number_;
         }
-        g5_mirror_.reset();
-        if (mode == mode_cubic && word('P') && word('Q')) g5_mirror_ = Vec3(-word('P')->value * s, -word('Q')->value * s, 0);
         pos_ = end;
         ended_ = program_end;
         close_run();
+        if (mode == mode_cubic && word('P') && word('Q')) set_g5_offset(*word('P'), *word('Q'));
         verbatim(text);
         copied_feed_ = mode != mode_rapid && start_known && (end - start).norm() >= tol::same_point;
         return;
@@ -516,7 +513,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     if (mode == mode_line && !xy_moves) {
         if (start_known) move(motion(feed::MoveKind::line, start, end));  // a zero-length one too, as rs274
         update_known();
-        g5_mirror_.reset();
         pos_ = end;
         if (!z_moves && pure && !feed_word) {
             hold(text);  // zero-length move
@@ -531,7 +527,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
     Piece piece;
     piece.start = start;
     piece.end = end;
-    std::optional<Vec3> mirror;
     if (mode == mode_line) {
         piece.is_line = true;
     } else if (mode == mode_cw || mode == mode_ccw) {
@@ -551,15 +546,13 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         Vec3 c1;
         if (i) {
             c1 = start + Vec3(word('I')->value * s, word('J')->value * s, 0.0);
-        } else if (mode == mode_cubic && g5_mirror_) {
-            c1 = start + *g5_mirror_;  // mirror of the previous G5's second control point
-            mirror_g5_line_ = line_number_;
-            // That G5's pass is already out (a line came between): this line's pass
-            // is written from its path, with its I J, whatever became of that one.
-            if (!run_.open) next_run_cut_ = true;
         } else if (mode == mode_cubic) {
-            fail(column, "missing I and J of G5 not right after another G5, expected G5 X Y I J P Q (I J: first "
-                         "control point offset from the start)");
+            require_g5_offset(column);
+            c1 = start + Vec3(g5_offset_[0] * s, g5_offset_[1] * s, 0.0);
+            mirror_g5_line_ = line_number_;
+            // The G5 before may be in a pass already out (a line came between):
+            // this line's pass is written from its path, with its I J.
+            if (!run_.open) next_run_cut_ = true;
         } else {
             fail(column, "missing I and J of G5.1, expected G5.1 X Y I J (control point offset from the start)");
         }
@@ -571,7 +564,6 @@ void GcodeLineReader::Reader::process(std::string_view text) {
             }
             const Vec3 pq(word('P')->value * s, word('Q')->value * s, 0.0);
             bezier.points = {start, c1, end + pq, end};
-            mirror = -pq;
         } else {
             bezier.points = {start, c1, end};
         }
@@ -594,7 +586,7 @@ void GcodeLineReader::Reader::process(std::string_view text) {
         move(std::move(m));
     }
     update_known();
-    g5_mirror_ = mirror;
+    if (mode == mode_cubic) set_g5_offset(*word('P'), *word('Q'));
     pos_ = end;
     if (!piece.is_line) {
         double reach = 0.0;

@@ -8,7 +8,7 @@ void GcodeLineReader::Reader::close_run(bool cut) {
     // A G5 without I J takes its first control point from the G5 ending this
     // run: where the G5 opens another pass or is copied, the run keeps its lines.
     if (mirror_g5_line_ == line_number_ && run_.open && run_.last_line != static_cast<std::size_t>(line_number_) &&
-        !run_.keep_reason)
+        g5_offset_line_ >= static_cast<int>(run_.first_line) && g5_offset_line_ > 0 && !run_.keep_reason)
         run_.keep_reason = fmt::format("kept: line {} after it continues its last G5 (a G5 without I J)", line_number_);
     if (cut && run_.open && run_.last_line == static_cast<std::size_t>(line_number_)) {
         run_.copyable = false;
@@ -68,6 +68,8 @@ void GcodeLineReader::Reader::close_run(bool cut) {
         pass.source_line = run_.first_line;
         pass.source_line_end = run_.last_line;
         pass.gcode = run_.state;
+        pass.gcode.g5_offset_after = g5_offset_known_ ? std::optional(g5_offset_) : std::nullopt;
+        pass.gcode.sets_g5_offset = g5_offset_line_ > 0 && g5_offset_line_ >= static_cast<int>(run_.first_line);
         pass.moves = std::move(run_.moves);
         pass.lead_in = std::move(run_.lead_in);
         pass.keep_reason = std::move(run_.keep_reason);
@@ -300,7 +302,16 @@ void GcodeLineReader::Reader::copied_motion(int mode, bool explicit_code, const 
     bool runtime = false;
     for (const Word& x : line_.words) runtime = runtime || x.runtime;
     motion_ = mode;
-    g5_mirror_.reset();
+    if (mode == 870 && (word('I') || word('J'))) {
+        // G87 keeps its I J where a G5 without I J looks (interp's cycle_i, cycle_j).
+        for (int k = 0; k < 2; ++k) {
+            const Word* v = word(static_cast<char>('I' + k));
+            if (!v) continue;
+            g5_offset_[static_cast<std::size_t>(k)] = v->value;
+            if (v->runtime || plane_ != 170) g5_offset_known_ = false;
+        }
+        g5_offset_line_ = 0;
+    }
     if (is_cycle(mode)) {
         if (explicit_code) cycle_old_z_ = pos_.z();
         if (const Word* r = word('R')) {
