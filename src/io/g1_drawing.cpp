@@ -171,32 +171,36 @@ PolylineRounding polyline_rounding(const Vec3& start, const std::vector<Vec3>& v
     const auto turn_deg = [](const Vec3& u, const Vec3& v) {
         return std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
     };
-    for (int d = decimals; d < exact; ++d) {
+    const auto rounded = [&](const Vec3& p, int d) {
         const double per_unit = std::pow(10.0, d);
-        const auto rounded = [&](const Vec3& p) {
-            Vec3 q;
-            for (int k = 0; k < 3; ++k) q[k] = std::round(p[k] / unit_mm * per_unit) / per_unit * unit_mm;
-            if (p.z() == start.z()) q.z() = p.z();  // a pass at one depth stays at it, exactly
-            return q;
-        };
+        Vec3 q;
+        for (int k = 0; k < 3; ++k) q[k] = std::round(p[k] / unit_mm * per_unit) / per_unit * unit_mm;
+        if (p.z() == start.z()) q.z() = p.z();  // a pass at one depth stays at it, exactly
+        return q;
+    };
+    for (int d = decimals; d < exact; ++d) {
+        // The first move over 10^4 units of its vertex's decimals: rounding
+        // turns the joint with the move before by under 1e-4 rad.
+        int first = d;
+        const double first_move = vertices.empty() ? 0.0 : (vertices.front() - start).norm();
+        while (first < exact && !(first_move > 1e4 * unit_mm / std::pow(10.0, first))) ++first;
         bool same = true;
         Vec3 at = start, at_exact = start, before = Vec3::Zero(), before_exact = Vec3::Zero();
-        const bool first_rounded = !vertices.empty() && (vertices.front() - start).norm() > 1e4 * unit_mm / per_unit;
         for (std::size_t k = 0; k < vertices.size() && same; ++k) {
-            const bool exact_vertex = (k == 0 && !first_rounded) || k + 1 == vertices.size();
-            const Vec3 to = exact_vertex ? vertices[k] : rounded(vertices[k]);
+            const int places = k == 0 ? first : d;
+            const Vec3 to = k + 1 == vertices.size() || places >= exact ? vertices[k] : rounded(vertices[k], places);
             const Vec3 move = to - at, move_exact = vertices[k] - at_exact;
             // A move shorter than 100 units has a direction rounding can turn by over half a degree.
-            if (!(move.norm() > 100.0 * unit_mm / per_unit) || !(move_exact.norm() > 0.0)) same = false;
+            if (!(move.norm() > 100.0 * unit_mm / std::pow(10.0, places)) || !(move_exact.norm() > 0.0)) same = false;
             if (same && k > 0) {
                 const double exact_turn = turn_deg(before_exact, move_exact), turn = turn_deg(before, move);
                 same = exact_turn > break_deg ? turn > break_deg + 0.01 : turn < break_deg - 0.01;
             }
             before = move, before_exact = move_exact, at = to, at_exact = vertices[k];
         }
-        if (same) return {d, first_rounded};
+        if (same) return {d, first};
     }
-    return {exact, false};
+    return {exact, exact};
 }
 
 }  // namespace tpsmooth::io::detail

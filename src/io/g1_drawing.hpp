@@ -74,12 +74,13 @@ double g1_fit_tolerance(double chord, bool inch);
 // `vertices` keeps every move (none under 100 units) and sees each corner on
 // the same side of `break_deg` as unrounded, with a hundredth of a degree to
 // spare, so that it reads back as the same passes. The last vertex stays
-// exact (the next line starts there), and so does the first unless its move
-// is over 10^4 units (its direction, the joint with the pass before, then
-// turns by under 1e-4 rad). `exact` where no fewer decimals do.
+// exact (the next line starts there); the first takes the decimals at which
+// its move is over 10^4 units, so that rounding turns the joint with the
+// move before (a tangent one, maybe) by under 1e-4 rad. `exact` where no
+// fewer decimals do.
 struct PolylineRounding {
     int decimals;
-    bool first_rounded;
+    int first_decimals;  // of the first vertex: `decimals` or more
 };
 PolylineRounding polyline_rounding(const Vec3& start, const std::vector<Vec3>& vertices, int decimals, int exact,
                                    bool inch, double break_deg);

@@ -269,7 +269,10 @@ private:
         // reads as the plane it is.
         std::optional<std::string> z;
         for (std::size_t k = 0; k < vertices.size(); ++k) {
-            const int d = (k == 0 && !rounding.first_rounded) || k + 1 == vertices.size() ? 0 : rounding.decimals;
+            const int d = k + 1 == vertices.size()                        ? 0
+                          : k == 0 && rounding.first_decimals < exact_decimals() ? rounding.first_decimals
+                          : k == 0                                               ? 0
+                                                                                 : rounding.decimals;
             const Vec3& p = vertices[k];
             std::string pz = num(p.z(), p.z() == path.front().z() ? 0 : d);
             if (z == pz) {

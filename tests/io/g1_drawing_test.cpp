@@ -96,8 +96,9 @@ TEST(G1Rounding, DecimalsOfTheUnitWhereTheChordAllowsThem) {
 
 TEST(G1Rounding, FewerDecimalsOnlyWhereMovesAndCornersStayAsDrawn) {
     // Given a zigzag of 0.5 mm moves turning by 20 degrees, in mm: 4 decimals
-    // keep every corner far from the 30 degree break; the first move is
-    // under 10^4 units, so its vertex stays exact.
+    // keep every corner far from the 30 degree break; the first move of
+    // 0.5 mm is under 10^4 units of 4 decimals (1 mm) and over those of 5,
+    // so its vertex takes 5.
     std::vector<Vec3> zig;
     Vec3 at(0, 0, 0);
     for (int k = 0; k < 6; ++k) {
@@ -107,7 +108,7 @@ TEST(G1Rounding, FewerDecimalsOnlyWhereMovesAndCornersStayAsDrawn) {
     }
     const auto r = io::detail::polyline_rounding(Vec3::Zero(), zig, 4, 10, false, 30.0);
     EXPECT_EQ(r.decimals, 4);
-    EXPECT_FALSE(r.first_rounded);
+    EXPECT_EQ(r.first_decimals, 5);
     // Given corners within a hundredth of a degree of the break, no fewer decimals keep them.
     std::vector<Vec3> edge;
     at = Vec3::Zero();
@@ -122,5 +123,8 @@ TEST(G1Rounding, FewerDecimalsOnlyWhereMovesAndCornersStayAsDrawn) {
     EXPECT_EQ(io::detail::polyline_rounding(Vec3::Zero(), short_move, 4, 10, false, 30.0).decimals, 5);
     // Given a first move of 20 mm (over 10^4 units of 1e-4 mm), its vertex is rounded too.
     std::vector<Vec3> long_first{Vec3(20.000012, 0, 0), Vec3(30.000031, 1.000047, 0), Vec3(40, 2, 0)};
-    EXPECT_TRUE(io::detail::polyline_rounding(Vec3::Zero(), long_first, 4, 10, false, 30.0).first_rounded);
+    EXPECT_EQ(io::detail::polyline_rounding(Vec3::Zero(), long_first, 4, 10, false, 30.0).first_decimals, 4);
+    // Given a first move of 5e-7 mm, no decimals up to 10 make it 10^4 units: exact.
+    std::vector<Vec3> tiny_first{Vec3(5e-7, 0, 0), Vec3(1, 0.5, 0), Vec3(2, 0, 0)};
+    EXPECT_EQ(io::detail::polyline_rounding(Vec3::Zero(), tiny_first, 4, 10, false, 30.0).first_decimals, 10);
 }
