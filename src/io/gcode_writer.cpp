@@ -117,6 +117,9 @@ public:
 
     // A G5 was written: LinuxCNC's offset for a G5 without I J changed.
     bool wrote_g5() const { return wrote_g5_; }
+    // Where the pass's last move ends as written, where that is its own end
+    // exactly (G1 and G5 output; std::nullopt for arcs and G5.2).
+    const std::optional<Vec3>& exact_end() const { return exact_end_; }
 
     // The plane the pass's arcs are drawn in (detail::arc_plane); 0: no arcs.
     int arcs_plane(const BSpline& path) const {
@@ -165,6 +168,7 @@ private:
                 line(fmt::format("G1 {}", xy(path.control_points()[k])));
                 inner_upto(path.knots()[k + 1]);
             }
+            exact_end_ = path.control_points().back();
             return 10;
         }
         if (options_.gcode_style == GcodeStyle::g5_2 || degree >= 4) return write_nurbs(path);
@@ -204,6 +208,7 @@ private:
             }
             inner_upto(b.t1);
         }
+        if (chain.exact.back()) exact_end_ = chain.points.back();
         return mode;
     }
 
@@ -283,6 +288,7 @@ private:
             }
             inner_upto(at[k]);
         }
+        if (!vertices.empty()) exact_end_ = vertices.back();
         return 10;
     }
 
@@ -383,6 +389,7 @@ private:
     double min_move_;
     bool round_curves_;
     bool wrote_g5_ = false;
+    std::optional<Vec3> exact_end_;
     std::optional<double> feed_;
 };
 
@@ -658,6 +665,7 @@ void GcodeItemWriter::flush_lead() {
 
 void GcodeItemWriter::copy_line(const std::string& text, bool keep_mode,
                                 const std::optional<feed::BlendTolerance>& blend, const GcodeState& state) {
+    written_end_.reset();
     if (!keep_mode && !blend) restore_path_mode();
     if (after_pass_) {
         try {
@@ -755,6 +763,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
                                                                   : pass.source_lines[k])
                   << '\n';
         after_pass_ = after_copy_ = true;
+        written_end_.reset();
         lead_out();
         return;
     }
@@ -780,7 +789,10 @@ void GcodeItemWriter::pass(const Pass& pass) {
     if (state.plane != plane) *out_ << "G" << plane / 10 << "\n";
     std::optional<double> feed;
     if (state.feed_word_in_pass && state.feed) feed = state.feed;
-    if ((pass.path.front() - state.start_position).norm() > start_gap) {
+    // Reached by G1 where it does not start at the current point (the pass
+    // before, rewritten, may end there already).
+    const bool there = written_end_ && (pass.path.front() - *written_end_).norm() <= 1e-12;
+    if ((pass.path.front() - state.start_position).norm() > start_gap && !there) {
         *out_ << "G1 " << writer.xyz(pass.path.front());
         if (feed) *out_ << " F" << detail::format_number(*feed, 6);
         *out_ << '\n';
@@ -788,6 +800,7 @@ void GcodeItemWriter::pass(const Pass& pass) {
     }
     writer.keep_inner(&pass.inner_lines);
     const int mode = writer.write(pass.path, feed);
+    written_end_ = writer.exact_end();
     if (pass.gcode.sets_g5_offset || writer.wrote_g5()) {
         g5_diverged_ = true;
         g5_input_offset_ = pass.gcode.g5_offset_after;
@@ -809,6 +822,7 @@ void GcodeItemWriter::expansion_begin(const ExpansionBegin& begin) {
     restore_path_mode();
     after_pass_ = false;
     expansion_ = begin;
+    written_end_.reset();
     expanded_.str("");
     expanded_.clear();
     expansion_rewritten_ = false;
@@ -832,6 +846,7 @@ void GcodeItemWriter::expansion_end() {
     expansion_.reset();
     expanded_.str("");
     after_pass_ = false;
+    written_end_.reset();
 }
 
 void GcodeItemWriter::finish() {

@@ -646,6 +646,31 @@ TEST(GcodeWriter, ACopiedG5WithoutIJGetsTheOffsetARewrittenPassChanged) {
     EXPECT_NE(as_g1.find("\nG5 X40 Y[#5061] P-2 Q2\n"), std::string::npos) << as_g1;
 }
 
+TEST(GcodeWriter, APassStartingWhereTheRewrittenPassBeforeEndedIsNotReachedAgain) {
+    // Given two passes meeting at a corner the smoothing moved off the
+    // programmed point (10, 0) to (10, 0.001), both rewritten as G1.
+    Program p = read("G21 G90\nG0 X0 Y0 Z-1\nG1 X5 Y0 F500\nX10 Y0\nX10 Y5\nX10 Y10\nG0 Z5\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    const Vec3 joint(10, 0.001, -1);
+    for (int k = 0; k < 2; ++k) {
+        const BSpline& s = p.passes[static_cast<std::size_t>(k)].path;
+        std::vector<Vec3> points = s.control_points();
+        (k == 0 ? points.back() : points.front()) = joint;
+        p.passes[static_cast<std::size_t>(k)].path = BSpline(s.degree(), s.knots(), points, 3);
+    }
+    const WriteOptions g1{.gcode_style = GcodeStyle::g1, .chord = 0.001};
+    // Then the second pass's first move leaves from where the first ended:
+    // no move to that point again after the break.
+    const std::string out = write(p, g1);
+    EXPECT_NE(out.find("G1 X10 Y0.001\n(tpsmooth: pass break)\nG1 X10 Y"), std::string::npos) << out;
+    EXPECT_EQ(out.find("G1 X10 Y0.001 Z-1"), std::string::npos) << out;
+    // Given the first pass copied as programmed (it ends at (10, 0)), the
+    // second is reached by G1 from there.
+    p.passes[0].write_source = true;
+    const std::string kept = write(p, g1);
+    EXPECT_NE(kept.find("(tpsmooth: pass break)\nG1 X10 Y0.001 Z-1\n"), std::string::npos) << kept;
+}
+
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     // Given a pass followed by a modal (G1) retract "Z5".
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");

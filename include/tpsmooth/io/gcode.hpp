@@ -130,6 +130,8 @@ private:
     // A rewritten pass left the output's G5 offset unlike the input's, which is this.
     bool g5_diverged_ = false;
     std::optional<std::array<double, 2>> g5_input_offset_;
+    // Where the last rewritten pass ended as written, exactly, when nothing was written since.
+    std::optional<Vec3> written_end_;
 };
 
 }  // namespace tpsmooth::io
