@@ -473,6 +473,12 @@ constexpr const char* taut_note = "the shortest polyline found within the band: 
 constexpr double coarse_chord_factors[] = {2.0, 4.0};
 constexpr double coarse_chord_share = 0.5;
 constexpr const char* coarse_note = "drawn within a coarser chord: no more moves than programmed";
+// Chords tried, as shares of the output's, for arcs where the path, not the
+// feed, sets a pass's time: arcs within a finer chord follow the spline's
+// curvature closer and leave more of R to the smoother.
+constexpr double fine_arc_chord_factors[] = {0.1, 0.01};
+constexpr double fine_arcs_gain = 0.999;  // taken only 0.1 % faster than the best before
+constexpr const char* fine_arcs_note = "arcs within a finer chord: closer to the spline's curvature";
 
 // Drawn vertices on one line within this of each other are one move; the
 // bound counts it.
@@ -633,6 +639,53 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             if (budget_time(d.g1, d.g1_moves) < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves, coarse_note};
             if (budget_time(d.arcs, d.arcs_moves) < by_arcs.time)
                 by_arcs = {std::move(alt), d.arcs, d.arcs_moves, coarse_note};
+        }
+    }
+    // Where the path sets the time, arcs within a finer chord (04 at F24000,
+    // R 0.05, on LinuxCNC: the pass 5.4 % faster within 0.00005 mm than
+    // within 0.005, in 126 lines against 36). A candidate of the time
+    // objective's: the paper's method keeps the paper's chord.
+    const bool arcs_style = options.style == io::GcodeStyle::arcs;
+    if (options.method == Method::optimal && (arcs_style || options.style == io::GcodeStyle::automatic) &&
+        pass.path.is_planar() && !feed_sets_time(pass, machine, k.time_programmed)) {
+        for (const double factor : fine_arc_chord_factors) {
+            ProgramOptions fine = options;
+            fine.chord = chord_of(options) * factor;
+            if (fine.chord < io::min_chord) break;
+            PassOutcome alt = smooth_in_band(pass, fine);
+            if (alt.unchanged) continue;
+            io::WriteOptions wf = w;
+            wf.chord = fine.chord;
+            Drawn d{};
+            try {
+                d = drawn(alt.result.path, wf);
+            } catch (const Error&) {
+                continue;
+            }
+            // No move a tenth of a servo period long at the feed: alone in a
+            // pass it costs nothing, between two passes it stops the machine
+            // (lcnc-lhchips4-iso-ballnose: 0.0017 mm arcs, the program 0.06 % slower).
+            io::WriteOptions as_arcs = wf;
+            as_arcs.gcode_style = io::GcodeStyle::arcs;
+            const double shortest_allowed = 0.1 * io::min_g1_move(pass, w) / 1.05;
+            bool too_short = false;
+            try {
+                for (const feed::Move& m : io::written_moves(alt.result.path, pass, as_arcs))
+                    too_short = too_short || (m.end - m.start).norm() < shortest_allowed;  // its chord
+            } catch (const Error&) {
+                continue;
+            }
+            if (too_short) continue;
+            alt.draw_chord = fine.chord;
+            // In the arcs style the output's own drawing is the arcs one; in
+            // the automatic style only the arcs are candidates (a finer G1 is
+            // more moves for no curvature).
+            Best& best = arcs_style ? by_g1 : by_arcs;
+            const double time = arcs_style ? d.g1 : d.arcs;
+            const std::size_t moves = arcs_style ? d.g1_moves : d.arcs_moves;
+            // Only a gain over the model's error on arcs is worth the lines (the
+            // engraving at R 0.01: 0.4 ms faster in the model, 3 ms slower on LinuxCNC).
+            if (budget_time(time, moves) < best.time * fine_arcs_gain) best = {std::move(alt), time, moves, fine_arcs_note};
         }
     }
     // Where the feed sets the time, the shortest path in the band is the

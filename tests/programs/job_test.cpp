@@ -211,6 +211,41 @@ TEST(GcodeJob, DefaultStyleDrawsArcsWhereLinuxcncRunsThemNoSlower) {
     EXPECT_LT(c.time->after.motion, c.time->before.motion);
 }
 
+// Given the noisy contour at F24000 (its path, not its feed, sets its time)
+// in the arcs style, then its pass is drawn within a finer chord than R/10:
+// LinuxCNC ran it 2.197 s against 2.233 s within 0.005 mm (the pass 0.666 s
+// against 0.702 s; the fair peer G64 P0.04 Q0.04 0.704 s). At F1800, where
+// the feed sets the time, none is tried.
+TEST(GcodeJob, ArcsStyleDrawsWithinAFinerChordWhereThePathSetsTheTime) {
+    const fs::path dir = test::scratch_dir("gcode-job-fine-arcs");
+    smooth::JobRequest q = gcode_request(0.05);
+    q.write.gcode_style = io::GcodeStyle::arcs;
+    smooth::GcodeJob job = smooth::gcode_job(smooth::settle_job(q));
+    const double chord = job.program.chord;
+    ASSERT_DOUBLE_EQ(chord, 0.005);
+    std::vector<std::optional<double>> chords;
+    job.on_pass = [&](const io::Pass&, const smooth::PassOutcome& o) {
+        if (!o.unchanged) chords.push_back(o.draw_chord);
+    };
+    std::string text = test::slurp(TPSMOOTH_SOURCE_DIR "/examples/programs/04_noisy_contour_2d.ngc");
+    write_text(dir / "slow.ngc", text);
+    for (std::size_t at; (at = text.find("F1800")) != std::string::npos;) text.replace(at, 5, "F24000");
+    write_text(dir / "fast.ngc", text);
+
+    const auto fast = smooth::smooth_gcode_file((dir / "fast.ngc").string(), (dir / "fast-out.ngc").string(), job);
+    ASSERT_EQ(chords.size(), 1u);
+    ASSERT_TRUE(chords[0].has_value());
+    EXPECT_LT(*chords[0], 0.5 * chord);
+    EXPECT_GT(arc_lines(test::slurp(dir / "fast-out.ngc")), 36u);  // 36 within 0.005 mm
+    ASSERT_TRUE(fast.time.has_value());
+    EXPECT_LT(fast.time->after.motion, fast.time->before.motion);
+    for (const auto& o : fast.passes) EXPECT_LE(o.deviation_programmed + o.allowance, 0.05 + 1e-12);
+
+    chords.clear();
+    smooth::smooth_gcode_file((dir / "slow.ngc").string(), (dir / "slow-out.ngc").string(), job);
+    for (const auto& c : chords) EXPECT_FALSE(c.has_value() && *c < chord);
+}
+
 // Given a trochoidal program, then the default style writes its long pass
 // as the shortest polyline in the band, which the paper's rules leave room
 // for, and not as the arcs the model puts 0.04 % slower: against that
