@@ -649,7 +649,7 @@ void GcodeItemWriter::verbatim(const std::string& text, CopiedRole role) {
     // a feed move leading out of it after them.
     const bool keep = role == CopiedRole::inert && lead_out_;
     if (!keep) lead_out_.reset();
-    copy_line(text, keep, std::nullopt, lead_out_state_);
+    copy_line(text, keep, std::nullopt, lead_out_state_, role == CopiedRole::inert);
 }
 
 void GcodeItemWriter::write_lead(const std::optional<feed::BlendTolerance>& blend, const GcodeState& state) {
@@ -664,10 +664,12 @@ void GcodeItemWriter::flush_lead() {
 }
 
 void GcodeItemWriter::copy_line(const std::string& text, bool keep_mode,
-                                const std::optional<feed::BlendTolerance>& blend, const GcodeState& state) {
+                                const std::optional<feed::BlendTolerance>& blend, const GcodeState& state, bool inert) {
     written_end_.reset();
     if (!keep_mode && !blend) restore_path_mode();
-    if (after_pass_) {
+    // An inert line (a zero-length move) reads back inside a pass, as a
+    // comment does: the next pass still needs its break.
+    if (after_pass_ && !inert) {
         try {
             after_pass_ = detail::is_absorbed(detail::lex_line(text, "", 0));
         } catch (const ParseError&) {

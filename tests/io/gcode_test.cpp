@@ -671,6 +671,18 @@ TEST(GcodeWriter, APassStartingWhereTheRewrittenPassBeforeEndedIsNotReachedAgain
     EXPECT_NE(kept.find("(tpsmooth: pass break)\nG1 X10 Y0.001 Z-1\n"), std::string::npos) << kept;
 }
 
+TEST(GcodeWriter, AZeroLengthMoveBetweenTwoPassesKeepsTheBreakBetweenThem) {
+    // Given two G1 passes split at a 45 degree corner with a zero-length move
+    // (X10) at it: read back, X10 is held inside the next run, so the break
+    // must follow it (found by fuzzing: G5 output whose end tangents turn
+    // under the break angle read back as one pass).
+    const Program p = read("G21 G90\nG0 X0 Y0 Z-1\nG1 X5 Y0 F500\nX10 Y0\nX10\nX15 Y5\nX20 Y10\nG0 Z5\nM2\n");
+    ASSERT_EQ(p.passes.size(), 2u);
+    const std::string out = write(p);
+    EXPECT_NE(out.find("\nX10\n(tpsmooth: pass break)\n"), std::string::npos) << out;
+    EXPECT_EQ(read(out).passes.size(), 2u);
+}
+
 TEST(GcodeWriter, RestoresModalG1ForFollowingVerbatimLines) {
     // Given a pass followed by a modal (G1) retract "Z5".
     const Program p = read("G21 G90\nG0 X0 Y0 Z0\nG1 X10 Y0 F100\nX20 Y1\nZ5\nM2\n");

@@ -90,7 +90,7 @@ private:
     // A copied line written: after the program's own mode is restored
     // unless `keep_mode`; `blend` (G64 P p Q0) written right before it.
     void copy_line(const std::string& text, bool keep_mode, const std::optional<feed::BlendTolerance>& blend,
-                   const GcodeState& state);
+                   const GcodeState& state, bool inert = false);
     // The held lead written as copied lines, in `blend` (its first line
     // after G64 P Q0) where given, else in the program's own mode.
     void write_lead(const std::optional<feed::BlendTolerance>& blend, const GcodeState& state);
