@@ -3,20 +3,15 @@
 #include <cmath>
 #include <utility>
 
+#include "io/g1_drawing.hpp"
 #include "io/gcode/reader.hpp"
 #include "tpsmooth/tolerances.hpp"
 
 namespace tpsmooth::io::detail {
 
-int curve_decimals(double chord, bool inch) {
-    int d = inch ? 5 : 4;
-    while (d < 9 && curve_rounding_bound(d, inch) > chord / 20.0) ++d;
-    return d;
-}
+int curve_decimals(double chord, bool inch) { return grid_decimals(2, chord, inch); }
 
-double curve_rounding_bound(int decimals, bool inch) {
-    return 0.5 * std::sqrt(2.0) * std::pow(10.0, -decimals) * (inch ? 25.4 : 1.0);
-}
+double curve_rounding_bound(int decimals, bool inch) { return grid_rounding_bound(2, decimals, inch); }
 
 bool straight_segment(const Bezier& b) {
     const Vec3 a = b.points.front(), d = b.points.back() - a;

@@ -151,15 +151,19 @@ void g1_polyline(const BSpline& path, double chord, double min_move,
     }
 }
 
-int g1_decimals(double chord, bool inch) {
+double grid_rounding_bound(int axes, int decimals, bool inch) {
+    return 0.5 * std::sqrt(static_cast<double>(axes)) * std::pow(10.0, -decimals) * (inch ? 25.4 : 1.0);
+}
+
+int grid_decimals(int axes, double chord, bool inch) {
     int d = inch ? 5 : 4;
-    while (d < 9 && g1_rounding_bound(d, inch) > chord / 20.0) ++d;
+    while (d < 9 && grid_rounding_bound(axes, d, inch) > chord / 20.0) ++d;
     return d;
 }
 
-double g1_rounding_bound(int decimals, bool inch) {
-    return 0.5 * std::sqrt(3.0) * std::pow(10.0, -decimals) * (inch ? 25.4 : 1.0);
-}
+int g1_decimals(double chord, bool inch) { return grid_decimals(3, chord, inch); }
+
+double g1_rounding_bound(int decimals, bool inch) { return grid_rounding_bound(3, decimals, inch); }
 
 double g1_fit_tolerance(double chord, bool inch) {
     return chord - g1_rounding_bound(g1_decimals(chord, inch), inch);

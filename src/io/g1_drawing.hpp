@@ -58,8 +58,13 @@ void g1_polyline(const BSpline& path, double chord, double min_move, const std::
 void g1_polyline(const BSpline& path, double chord, double min_move,
                  const std::function<void(const Vec3&, double)>& vertex);
 
-// Decimals of a G1 drawing's coordinates: the unit's usual ones (4 in mm, 5
-// in inches), more while rounding would take over a twentieth of `chord`.
+// mm: how far rounding a point to `decimals` moves it, half a unit on each
+// of `axes` axes.
+double grid_rounding_bound(int axes, int decimals, bool inch);
+// Decimals of a grid: the unit's usual ones (4 in mm, 5 in inches), more
+// while rounding `axes` axes would take over a twentieth of `chord`.
+int grid_decimals(int axes, double chord, bool inch);
+// Decimals of a G1 drawing's coordinates (grid_decimals of three axes).
 int g1_decimals(double chord, bool inch);
 // mm: how far rounding to `decimals` moves a vertex (half a unit on each of
 // three axes); the polyline between rounded vertices is within it of the

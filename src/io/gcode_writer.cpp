@@ -604,7 +604,8 @@ std::string with_motion_word(const std::string& text, const std::string& code) {
 }
 
 std::string GcodeItemWriter::with_g5_offset(const std::string& text) {
-    if (text.find_first_of("Gg") == std::string::npos) return text;
+    // Alike in input and output, a copied G5 leaves them alike: nothing to look for.
+    if (!g5_diverged_ || text.find_first_of("Gg") == std::string::npos) return text;
     const std::optional<detail::LexedLine> lexed = words_of(text);
     if (!lexed) return text;
     const detail::Word* g5 = nullptr;
@@ -614,8 +615,8 @@ std::string GcodeItemWriter::with_g5_offset(const std::string& text) {
         ij = ij || w.letter == 'I' || w.letter == 'J';
     }
     if (!g5) return text;
-    const bool diverged = std::exchange(g5_diverged_, false);  // this G5 sets it alike in both
-    if (ij || !diverged || !g5_input_offset_) return text;
+    g5_diverged_ = false;  // this G5 sets it alike in both
+    if (ij || !g5_input_offset_) return text;
     const std::string rest = text.substr(g5->end);
     return text.substr(0, g5->end) + fmt::format(" I{} J{}", detail::format_number((*g5_input_offset_)[0], 12),
                                                  detail::format_number((*g5_input_offset_)[1], 12)) +

@@ -617,75 +617,75 @@ PassOutcome judged_pass(const io::Pass& pass, const ProgramOptions& options) {
             if (budget_time(d->arcs, d->arcs_moves) < by_arcs.time) by_arcs = {std::move(alt), d->arcs, d->arcs_moves};
         }
     }
+    // The pass smoothed again within R less another chord, drawn within it;
+    // nullopt where the smoother leaves it as it was.
+    const auto within_chord = [&](double chord) -> std::optional<PassOutcome> {
+        ProgramOptions other = options;
+        other.chord = chord;
+        PassOutcome alt = smooth_in_band(pass, other);
+        if (alt.unchanged) return std::nullopt;
+        alt.draw_chord = chord;
+        return alt;
+    };
     // Every drawing over the moves programmed: the smoothing again within a
     // coarser chord (less of R for the smoother, fewer moves drawn).
     const bool all_over = budgeted && by_g1.time == never && by_arcs.time == never;
     if (all_over) {
         for (const double factor : coarse_chord_factors) {
-            ProgramOptions coarse = options;
-            coarse.chord = chord_of(options) * factor;
-            if (coarse.chord + options.blend > coarse_chord_share * options.smooth.tolerance) break;
-            PassOutcome alt = smooth_in_band(pass, coarse);
-            if (alt.unchanged) continue;
+            const double chord = chord_of(options) * factor;
+            if (chord + options.blend > coarse_chord_share * options.smooth.tolerance) break;
+            std::optional<PassOutcome> alt = within_chord(chord);
+            if (!alt) continue;
             io::WriteOptions wc = w;
-            wc.chord = coarse.chord;
+            wc.chord = chord;
             Drawn d{};
             try {
-                d = drawn(alt.result.path, wc);
+                d = drawn(alt->result.path, wc);
             } catch (const Error&) {
                 continue;
             }
-            alt.draw_chord = coarse.chord;
             if (budget_time(d.g1, d.g1_moves) < by_g1.time) by_g1 = {alt, d.g1, d.g1_moves, coarse_note};
             if (budget_time(d.arcs, d.arcs_moves) < by_arcs.time)
                 by_arcs = {std::move(alt), d.arcs, d.arcs_moves, coarse_note};
         }
     }
     // Where the path sets the time, arcs within a finer chord (04 at F24000,
-    // R 0.05, on LinuxCNC: the pass 5.4 % faster within 0.00005 mm than
+    // R 0.05, on LinuxCNC: the pass 0.666 s within 0.00005 mm against 0.702 s
     // within 0.005, in 126 lines against 36). A candidate of the time
-    // objective's: the paper's method keeps the paper's chord.
+    // objective's: the paper's method keeps the paper's chord. Only arcs: a
+    // finer G1 is more moves for no curvature.
     const bool arcs_style = options.style == io::GcodeStyle::arcs;
     if (options.method == Method::optimal && (arcs_style || options.style == io::GcodeStyle::automatic) &&
         pass.path.is_planar() && !feed_sets_time(pass, machine, k.time_programmed)) {
+        // No move under a tenth of the shortest G1 move the writer keeps: alone
+        // in a pass it costs nothing, between two passes it stops the machine
+        // (lcnc-lhchips4-iso-ballnose: 0.0017 mm arcs, the program 0.06 % slower).
+        const double shortest_allowed = 0.1 * io::min_g1_move(pass, w);
         for (const double factor : fine_arc_chord_factors) {
-            ProgramOptions fine = options;
-            fine.chord = chord_of(options) * factor;
-            if (fine.chord < io::min_chord) break;
-            PassOutcome alt = smooth_in_band(pass, fine);
-            if (alt.unchanged) continue;
-            io::WriteOptions wf = w;
-            wf.chord = fine.chord;
-            Drawn d{};
-            try {
-                d = drawn(alt.result.path, wf);
-            } catch (const Error&) {
-                continue;
-            }
-            // No move a tenth of a servo period long at the feed: alone in a
-            // pass it costs nothing, between two passes it stops the machine
-            // (lcnc-lhchips4-iso-ballnose: 0.0017 mm arcs, the program 0.06 % slower).
-            io::WriteOptions as_arcs = wf;
+            const double chord = chord_of(options) * factor;
+            if (chord < io::min_chord) break;
+            std::optional<PassOutcome> alt = within_chord(chord);
+            if (!alt) continue;
+            io::WriteOptions as_arcs = w;
+            as_arcs.chord = chord;
             as_arcs.gcode_style = io::GcodeStyle::arcs;
-            const double shortest_allowed = 0.1 * io::min_g1_move(pass, w) / 1.05;
-            bool too_short = false;
+            std::vector<feed::Move> moves;
             try {
-                for (const feed::Move& m : io::written_moves(alt.result.path, pass, as_arcs))
-                    too_short = too_short || (m.end - m.start).norm() < shortest_allowed;  // its chord
+                moves = io::written_moves(alt->result.path, pass, as_arcs);
             } catch (const Error&) {
                 continue;
             }
-            if (too_short) continue;
-            alt.draw_chord = fine.chord;
-            // In the arcs style the output's own drawing is the arcs one; in
-            // the automatic style only the arcs are candidates (a finer G1 is
-            // more moves for no curvature).
+            // A move's chord: an arc of a drawing is under a turn.
+            if (std::any_of(moves.begin(), moves.end(),
+                            [&](const feed::Move& m) { return (m.end - m.start).norm() < shortest_allowed; }))
+                continue;
+            const double time = feed::linuxcnc_time(moves, machine).motion;
+            // In the arcs style the output's own drawing is the arcs one.
             Best& best = arcs_style ? by_g1 : by_arcs;
-            const double time = arcs_style ? d.g1 : d.arcs;
-            const std::size_t moves = arcs_style ? d.g1_moves : d.arcs_moves;
             // Only a gain over the model's error on arcs is worth the lines (the
             // engraving at R 0.01: 0.4 ms faster in the model, 3 ms slower on LinuxCNC).
-            if (budget_time(time, moves) < best.time * fine_arcs_gain) best = {std::move(alt), time, moves, fine_arcs_note};
+            if (budget_time(time, moves.size()) < best.time * fine_arcs_gain)
+                best = {std::move(alt), time, moves.size(), fine_arcs_note};
         }
     }
     // Where the feed sets the time, the shortest path in the band is the
